@@ -1,0 +1,1 @@
+"""Quasi-static single-point pusher-slider (Hogan & Rodriguez conventions)."""

@@ -1,0 +1,83 @@
+"""The direct NLP (9) for quasi-static pushing: absolute states and inputs, friction as STC or CC.
+
+Decision variables per knot k = 0..N-1: state x_k = [x, y, theta, py], normal force fn_k,
+tangential components ft_plus_k, ft_minus_k >= 0 (ft = ft_plus - ft_minus), face velocity
+dpy_k, and the friction model's slack / auxiliary variables; then x_N. Dynamics by explicit
+Euler x_{k+1} = x_k + h f(x_k, u_k). Variables and constraints are added stage by stage.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import casadi as ca
+import numpy as np
+
+from formulations.friction import FrictionModel, add_friction
+from formulations.nlp_builder import NlpBuilder, NlpProblem
+from formulations.pusher_slider.model import SliderParams, dynamics
+
+
+@dataclass(frozen=True)
+class PushingLimits:
+    """Input and state bounds: fn in [0, fn_max] N, |dpy| <= dpy_max m/s, |py| <= py_max m."""
+
+    fn_max: float = 1.0
+    dpy_max: float = 0.1
+    py_max: float = 0.045
+
+
+@dataclass(frozen=True)
+class TrackingWeights:
+    """Diagonal weights of (9a): Q, Q_N on [x, y, theta, py], R on [fn, ft, dpy]."""
+
+    q: tuple[float, float, float, float]
+    q_n: tuple[float, float, float, float]
+    r: tuple[float, float, float]
+
+
+def build_pushing_nlp(params: SliderParams, limits: PushingLimits, weights: TrackingWeights,
+                      friction: FrictionModel, h: float, x_init: np.ndarray,
+                      x_ref: np.ndarray, guess: dict[str, np.ndarray] | None = None) -> NlpProblem:
+    """NLP tracking `x_ref` (shape (4, N+1)) from `x_init` with step h (s).
+
+    `guess` may give 'x' (4, N+1) and 'u' (3, N) as the initial point; by default the slider and
+    pusher are static at x_init with zero inputs (the trivial static guess of section 3.4).
+    """
+    n = x_ref.shape[1] - 1
+    mu = params.mu_pusher
+    x_guess = np.repeat(np.asarray(x_init, float)[:, None], n + 1, axis=1)
+    u_guess = np.zeros((3, n))
+    if guess is not None:
+        x_guess, u_guess = guess["x"], guess["u"]
+    q, q_n, r = (np.diag(w) for w in (weights.q, weights.q_n, weights.r))
+    x_lb = np.array([-np.inf, -np.inf, -np.inf, -limits.py_max])
+    x_ub = -x_lb
+
+    b = NlpBuilder()
+    x0 = b.param("x_init", x_init)
+    ref = b.param("x_ref", x_ref)
+    x_k = b.var("x", 4, lb=x_lb, ub=x_ub, init=x_guess[:, 0])
+    b.equal(x_k - x0)
+    for k in range(n):
+        ft_g = u_guess[1, k]
+        fn = b.var("fn", 1, lb=0.0, ub=limits.fn_max, init=u_guess[0, k])
+        ft_plus = b.var("ft_plus", 1, lb=0.0, ub=mu * limits.fn_max, init=max(ft_g, 0.0))
+        ft_minus = b.var("ft_minus", 1, lb=0.0, ub=mu * limits.fn_max, init=max(-ft_g, 0.0))
+        dpy = b.var("dpy", 1, lb=-limits.dpy_max, ub=limits.dpy_max, init=u_guess[2, k])
+        add_friction(b, fn, ft_plus, ft_minus, dpy, mu, friction)
+        u_k = ca.vertcat(fn, ft_plus - ft_minus, dpy)
+        e_k = x_k - ref[:, k]
+        b.cost += ca.bilin(q, e_k, e_k) + ca.bilin(r, u_k, u_k)
+        x_next = b.var("x", 4, lb=x_lb, ub=x_ub, init=x_guess[:, k + 1])
+        b.gap(x_next - (x_k + h * ca.vertcat(*dynamics(x_k, u_k, params, ca))))
+        b.end_stage()
+        x_k = x_next
+    e_n = x_k - ref[:, n]
+    b.cost += ca.bilin(q_n, e_n, e_n)
+    key = repr((params, limits, weights, friction, h, n))
+    return b.build(structure_key=key, meta={"n": n, "h": h})
+
+
+def inputs_of(sol: dict[str, np.ndarray]) -> np.ndarray:
+    """Inputs (3, N) = [fn, ft, dpy] from a decoded solution."""
+    return np.vstack([sol["fn"], sol["ft_plus"] - sol["ft_minus"], sol["dpy"]])

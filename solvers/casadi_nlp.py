@@ -1,0 +1,114 @@
+"""NLP backends through CasADi: `ipopt` (MUMPS), `fatrop` (structure detection), `sqp`
+(sqpmethod with OSQP for the QP subproblems).
+
+Every backend gets the same NlpProblem and initial guess. The YAML states per solver the
+termination tolerance `tol` (mapped to each solver's own option names below), `max_iter` and
+free-form native `options`. A built solver is cached per process by (backend, options,
+problem structure), so trials that differ only in parameters reuse it; its build time is
+reported apart from the solve time.
+"""
+from __future__ import annotations
+
+import time
+
+import casadi as ca
+import numpy as np
+
+from formulations.nlp_builder import NlpProblem
+from solvers.registry import SolverBackend, register
+from solvers.result import SolveResult
+
+_CACHE: dict[tuple, ca.Function] = {}
+
+
+def _plugin_reason(plugin: str) -> str | None:
+    if not ca.has_nlpsol(plugin):
+        return f"CasADi {ca.__version__} has no nlpsol plugin {plugin!r}"
+    return None
+
+
+def _ipopt_options(tol: float, max_iter: int, native: dict, time_limit_s: float | None,
+                   problem: NlpProblem) -> tuple[str, dict]:
+    ipopt = {"tol": tol, "constr_viol_tol": tol, "max_iter": max_iter, "print_level": 5,
+             "sb": "yes", "linear_solver": "mumps"}
+    if time_limit_s:
+        ipopt["max_wall_time"] = float(time_limit_s)
+    ipopt.update(native)
+    return "ipopt", {"ipopt": ipopt, "print_time": False, "record_time": True}
+
+
+def _fatrop_options(tol: float, max_iter: int, native: dict, time_limit_s: float | None,
+                    problem: NlpProblem) -> tuple[str, dict]:
+    fatrop = {"tol": tol, "max_iter": max_iter, "print_level": 5}
+    fatrop.update(native)
+    return "fatrop", {"fatrop": fatrop, "structure_detection": "auto",
+                      "equality": problem.equality, "print_time": False, "record_time": True}
+
+
+def _sqp_options(tol: float, max_iter: int, native: dict, time_limit_s: float | None,
+                 problem: NlpProblem) -> tuple[str, dict]:
+    opts = {"qpsol": "osqp", "convexify_strategy": "eigen-clip", "convexify_margin": 1e-6,
+            "tol_pr": tol, "tol_du": tol, "max_iter": max_iter,
+            "qpsol_options": {"osqp": {"verbose": False, "eps_abs": tol * 1e-2,
+                                       "eps_rel": tol * 1e-2, "max_iter": 20000},
+                              "error_on_fail": False},
+            "error_on_fail": False, "print_time": False, "record_time": True}
+    opts.update(native)
+    return "sqpmethod", opts
+
+
+_OPTION_MAPS = {"ipopt": _ipopt_options, "fatrop": _fatrop_options, "sqp": _sqp_options}
+
+
+def bound_violation(values: np.ndarray, lb: np.ndarray, ub: np.ndarray) -> float:
+    """Largest amount by which `values` leave [lb, ub] (0 if inside)."""
+    if values.size == 0:
+        return 0.0
+    return float(max(np.max(lb - values), np.max(values - ub), 0.0))
+
+
+def _make_solve(name: str):
+    def solve(problem: NlpProblem, tol: float, max_iter: int, options: dict,
+              time_limit_s: float | None = None) -> SolveResult:
+        plugin, opts = _OPTION_MAPS[name](tol, max_iter, dict(options), time_limit_s, problem)
+        key = (name, repr(sorted(opts.items(), key=str)), problem.structure_key)
+        build_s = 0.0
+        if key not in _CACHE:
+            t0 = time.perf_counter()
+            nlp = {"x": problem.w, "p": problem.p, "f": problem.f, "g": problem.g}
+            _CACHE[key] = ca.nlpsol(f"{name}_solver", plugin, nlp, opts)
+            build_s = time.perf_counter() - t0
+        solver = _CACHE[key]
+        t0 = time.perf_counter()
+        sol = solver(x0=problem.w0, p=problem.p_value, lbx=problem.lbw, ubx=problem.ubw,
+                     lbg=problem.lbg, ubg=problem.ubg)
+        wall = time.perf_counter() - t0
+        try:
+            stats = solver.stats()
+        except RuntimeError as exc:  # sqpmethod can fail to report after a failed QP
+            stats = {"success": False, "return_status": f"no stats: {exc}".splitlines()[0]}
+        w = np.asarray(sol["x"]).ravel()
+        g = np.asarray(sol["g"]).ravel()
+        violation = max(bound_violation(w, problem.lbw, problem.ubw),
+                        bound_violation(g, problem.lbg, problem.ubg))
+        extras = {"build_time_s": build_s, "return_status": str(stats.get("return_status"))}
+        it = stats.get("iterations")
+        if isinstance(it, dict) and it.get("inf_du"):
+            extras["final_inf_pr"] = float(it["inf_pr"][-1])
+            extras["final_inf_du"] = float(it["inf_du"][-1])
+        return SolveResult(
+            success=bool(stats.get("success", False)),
+            status=str(stats.get("return_status")),
+            iterations=int(stats.get("iter_count", -1)),
+            wall_time_s=wall,
+            solver_time_s=float(stats.get("t_wall_total", wall)),
+            objective=float(sol["f"]),
+            constraint_violation=violation,
+            solution=w,
+            extras=extras)
+    return solve
+
+
+for _name, _plugin in (("ipopt", "ipopt"), ("fatrop", "fatrop"), ("sqp", "sqpmethod")):
+    register(SolverBackend(name=_name, problem_kind="nlp", solve=_make_solve(_name),
+                           availability=lambda p=_plugin: _plugin_reason(p)))

@@ -1,0 +1,67 @@
+"""Solver registry: backends keyed by name, each telling whether it can run on this machine.
+
+A backend registers itself at import time with the problem kind it solves ('nlp' or 'miqp').
+`get_solver` fails with the list of known names for an unknown name, and with the reason for a
+known but unavailable one (missing optional package, licence), before any trial runs.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Callable
+
+
+class UnknownSolver(KeyError):
+    """The name is not a registered solver."""
+
+
+class SolverUnavailable(RuntimeError):
+    """The solver is known but cannot run here (missing package, plugin or licence)."""
+
+
+@dataclass(frozen=True)
+class SolverBackend:
+    """A named backend: `solve(problem, options, time_limit_s) -> SolveResult`."""
+
+    name: str
+    problem_kind: str
+    solve: Callable
+    availability: Callable[[], str | None]  # None if available, else the reason it is not
+
+
+_REGISTRY: dict[str, SolverBackend] = {}
+
+
+def register(backend: SolverBackend) -> None:
+    _REGISTRY[backend.name] = backend
+
+
+def known_solvers() -> list[str]:
+    _load_backends()
+    return sorted(_REGISTRY)
+
+
+def unavailable_reason(name: str) -> str | None:
+    """None if `name` can run here, else why not. Raises UnknownSolver for unknown names."""
+    return get_backend(name).availability()
+
+
+def get_backend(name: str) -> SolverBackend:
+    _load_backends()
+    if name not in _REGISTRY:
+        raise UnknownSolver(f"unknown solver {name!r}; known solvers: {', '.join(sorted(_REGISTRY))}")
+    return _REGISTRY[name]
+
+
+def get_solver(name: str) -> SolverBackend:
+    """The backend `name`, checked to be available here."""
+    backend = get_backend(name)
+    reason = backend.availability()
+    if reason is not None:
+        raise SolverUnavailable(f"solver {name!r} is unavailable here: {reason}")
+    return backend
+
+
+def _load_backends() -> None:
+    # Importing the backend modules registers them; imports of optional packages happen lazily
+    # inside each backend, so this never fails.
+    from solvers import casadi_nlp, miqp, snopt  # noqa: F401

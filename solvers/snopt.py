@@ -1,0 +1,96 @@
+"""`snopt` backend: SNOPT through the Drake wheel's SnoptSolver (optional extra `snopt`).
+
+The CasADi NLP is handed to a Drake MathematicalProgram as one vector cost and one vector
+constraint whose values and sparse-free Jacobians come from CasADi functions; Drake passes
+AutoDiffXd arrays, which are answered with InitializeAutoDiff(value, gradient).
+"""
+from __future__ import annotations
+
+import time
+
+import casadi as ca
+import numpy as np
+
+from formulations.nlp_builder import NlpProblem
+from solvers.casadi_nlp import bound_violation
+from solvers.registry import SolverBackend, register
+from solvers.result import SolveResult
+
+_CACHE: dict[str, tuple] = {}
+
+
+def _availability() -> str | None:
+    try:
+        from pydrake.solvers import SnoptSolver
+    except ImportError:
+        return "the optional extra 'snopt' (pip package drake) is not installed"
+    if not SnoptSolver().available():
+        return "pydrake is installed but its SnoptSolver is not available"
+    if not SnoptSolver().enabled():
+        return "pydrake's SnoptSolver is not enabled"
+    return None
+
+
+def _functions(problem: NlpProblem):
+    if problem.structure_key not in _CACHE:
+        jac_g = ca.jacobian(problem.g, problem.w)
+        grad_f = ca.gradient(problem.f, problem.w)
+        f = ca.Function("f", [problem.w, problem.p], [problem.f, grad_f])
+        g = ca.Function("g", [problem.w, problem.p], [problem.g, ca.densify(jac_g)])
+        _CACHE[problem.structure_key] = (f, g)
+    return _CACHE[problem.structure_key]
+
+
+def solve(problem: NlpProblem, tol: float, max_iter: int, options: dict,
+          time_limit_s: float | None = None) -> SolveResult:
+    from pydrake.autodiffutils import ExtractGradient, ExtractValue, InitializeAutoDiff
+    from pydrake.solvers import MathematicalProgram, SnoptSolver, SolverOptions
+
+    t_build = time.perf_counter()
+    f_fun, g_fun = _functions(problem)
+    p_val = problem.p_value
+    prog = MathematicalProgram()
+    w = prog.NewContinuousVariables(problem.w.shape[0], "w")
+
+    def cost(z):
+        v = ExtractValue(z).ravel()
+        fv, gf = f_fun(v, p_val)
+        dz = ExtractGradient(z)
+        return InitializeAutoDiff(np.array([float(fv)]), np.asarray(gf).T @ dz)[0, 0]
+
+    def constraint(z):
+        v = ExtractValue(z).ravel()
+        gv, jg = g_fun(v, p_val)
+        return InitializeAutoDiff(np.asarray(gv), np.asarray(jg) @ ExtractGradient(z)).ravel()
+
+    prog.AddCost(cost, w)
+    prog.AddConstraint(constraint, problem.lbg, problem.ubg, w)
+    prog.AddBoundingBoxConstraint(problem.lbw, problem.ubw, w)
+    prog.SetInitialGuess(w, problem.w0)
+    opts = SolverOptions()
+    sid = SnoptSolver().solver_id()
+    native = {"Major optimality tolerance": tol, "Major feasibility tolerance": tol,
+              "Major iterations limit": max_iter, "Iterations limit": 100 * max_iter}
+    if time_limit_s:
+        native["Time limit"] = float(time_limit_s)
+    native.update(options)
+    for k, v in native.items():
+        opts.SetOption(sid, k, v)
+    build_s = time.perf_counter() - t_build
+    t0 = time.perf_counter()
+    res = SnoptSolver().Solve(prog, problem.w0, opts)
+    wall = time.perf_counter() - t0
+    wsol = np.asarray(res.GetSolution(w)).ravel()
+    gv, _ = g_fun(wsol, p_val)
+    gv = np.asarray(gv).ravel()
+    violation = max(bound_violation(wsol, problem.lbw, problem.ubw),
+                    bound_violation(gv, problem.lbg, problem.ubg))
+    details = res.get_solver_details()
+    return SolveResult(
+        success=bool(res.is_success()), status=f"{res.get_solution_result().name} (info {details.info})",
+        iterations=-1, wall_time_s=wall, solver_time_s=float(details.solve_time),
+        objective=float(res.get_optimal_cost()), constraint_violation=violation, solution=wsol,
+        extras={"build_time_s": build_s, "snopt_info": int(details.info)})
+
+
+register(SolverBackend(name="snopt", problem_kind="nlp", solve=solve, availability=_availability))
