@@ -16,7 +16,7 @@ import numpy as np
 
 from formulations.nlp_builder import NlpProblem
 from solvers.registry import SolverBackend, register
-from solvers.result import SolveResult
+from solvers.result import SolverSettings, SolveResult
 
 _CACHE: dict[tuple, ca.Function] = {}
 
@@ -68,9 +68,10 @@ def bound_violation(values: np.ndarray, lb: np.ndarray, ub: np.ndarray) -> float
 
 
 def _make_solve(name: str):
-    def solve(problem: NlpProblem, tol: float, max_iter: int, options: dict,
+    def solve(problem: NlpProblem, settings: SolverSettings,
               time_limit_s: float | None = None) -> SolveResult:
-        plugin, opts = _OPTION_MAPS[name](tol, max_iter, dict(options), time_limit_s, problem)
+        plugin, opts = _OPTION_MAPS[name](settings.tol, settings.max_iter, dict(settings.options),
+                                          time_limit_s, problem)
         key = (name, repr(sorted(opts.items(), key=str)), problem.structure_key)
         build_s = 0.0
         if key not in _CACHE:

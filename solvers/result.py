@@ -23,3 +23,14 @@ class SolveResult:
     constraint_violation: float
     solution: np.ndarray
     extras: dict = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class SolverSettings:
+    """Termination settings every backend reads: NLP tolerance and iteration limit, relative
+    MIP gap, and native options passed to the solver unchanged."""
+
+    tol: float = 1e-6
+    max_iter: int = 1000
+    mip_gap: float = 1e-4
+    options: dict = field(default_factory=dict)

@@ -14,7 +14,7 @@ import numpy as np
 from formulations.nlp_builder import NlpProblem
 from solvers.casadi_nlp import bound_violation
 from solvers.registry import SolverBackend, register
-from solvers.result import SolveResult
+from solvers.result import SolverSettings, SolveResult
 
 _CACHE: dict[str, tuple] = {}
 
@@ -41,7 +41,7 @@ def _functions(problem: NlpProblem):
     return _CACHE[problem.structure_key]
 
 
-def solve(problem: NlpProblem, tol: float, max_iter: int, options: dict,
+def solve(problem: NlpProblem, settings: SolverSettings,
           time_limit_s: float | None = None) -> SolveResult:
     from pydrake.autodiffutils import ExtractGradient, ExtractValue, InitializeAutoDiff
     from pydrake.solvers import MathematicalProgram, SnoptSolver, SolverOptions
@@ -69,11 +69,13 @@ def solve(problem: NlpProblem, tol: float, max_iter: int, options: dict,
     prog.SetInitialGuess(w, problem.w0)
     opts = SolverOptions()
     sid = SnoptSolver().solver_id()
-    native = {"Major optimality tolerance": tol, "Major feasibility tolerance": tol,
-              "Major iterations limit": max_iter, "Iterations limit": 100 * max_iter}
+    native = {"Major optimality tolerance": settings.tol,
+              "Major feasibility tolerance": settings.tol,
+              "Major iterations limit": settings.max_iter,
+              "Iterations limit": 100 * settings.max_iter}
     if time_limit_s:
         native["Time limit"] = float(time_limit_s)
-    native.update(options)
+    native.update(settings.options)
     for k, v in native.items():
         opts.SetOption(sid, k, v)
     build_s = time.perf_counter() - t_build

@@ -1,0 +1,100 @@
+"""Command line: python -m pipeline check|run|report|diff FILE [options]."""
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+from pipeline.config import ConfigError, Experiment, load_experiment
+from pipeline.executor import default_workers
+from pipeline.provenance import ROOT
+
+RESULTS = ROOT / "results"
+REFERENCE = RESULTS / "reference"
+
+
+def out_dir_of(exp: Experiment, out: str | None) -> Path:
+    path = Path(out) / exp.name if out else RESULTS / exp.name
+    if REFERENCE in path.resolve().parents or path.resolve() == REFERENCE:
+        raise SystemExit(f"error: {path} is inside {REFERENCE}, which holds read-only reference "
+                         "results; choose another --out")
+    return path
+
+
+def cmd_check(exp: Experiment, args) -> int:
+    from pipeline.runner import trial_indices, unavailable_conditions
+    conds = exp.select(args.only)
+    n = len(trial_indices(exp, args.trials, args.trial))
+    unavailable = unavailable_conditions(conds)
+    print(f"{exp.name}: {len(conds)} conditions x {n} trials = {len(conds) * n} trials "
+          f"(seed {exp.seed}, time limit {exp.time_limit_s} s)")
+    for c in conds:
+        solver = c.solver.name if c.solver else "-"
+        note = f"   UNAVAILABLE: {unavailable[c.name]}" if c.name in unavailable else ""
+        friction = getattr(c.formulation, "friction", None)
+        desc = c.formulation.kind + (f" friction={friction.model_dump()}" if friction else "")
+        print(f"  {c.name:<28} task={c.task.kind} solver={solver:<7} {desc}{note}")
+    return 0
+
+
+def cmd_run(exp: Experiment, args) -> int:
+    from pipeline.report import write_report
+    from pipeline.runner import UnavailableSolvers, run_experiment
+    t0 = time.monotonic()
+    try:
+        summary = run_experiment(exp, out_dir_of(exp, args.out), only=args.only,
+                                 trials=args.trials, trial=args.trial, workers=args.workers,
+                                 executor=args.executor, address=args.address, force=args.force,
+                                 skip_unavailable=args.skip_unavailable)
+    except UnavailableSolvers as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    md, text = write_report(exp, summary.out_dir)
+    print(text)
+    print(f"{summary.computed} computed, {summary.cached} cached, {summary.failed} failed; "
+          f"skipped conditions: {len(summary.skipped)}; table: {md}; "
+          f"{time.monotonic() - t0:.1f} s")
+    return 0
+
+
+def cmd_report(exp: Experiment, args) -> int:
+    from pipeline.report import write_report
+    md, text = write_report(exp, out_dir_of(exp, args.out))
+    print(text)
+    print(f"written: {md} (+ .csv, .tex)")
+    return 0
+
+
+def cmd_diff(exp: Experiment, args) -> int:
+    from pipeline.diff import diff_tables
+    print(diff_tables(exp, out_dir_of(exp, args.out), REFERENCE / exp.name))
+    return 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m pipeline", description=__doc__)
+    ap.add_argument("command", choices=["check", "run", "report", "diff"])
+    ap.add_argument("file", help="experiment YAML")
+    ap.add_argument("--trials", type=int, help="run trials 0..K-1 instead of the YAML's count")
+    ap.add_argument("--trial", type=int, help="run only trial i")
+    ap.add_argument("--only", help="shell-style pattern of condition names")
+    ap.add_argument("--workers", type=int, default=default_workers())
+    ap.add_argument("--executor", choices=["local", "dask"], default="local")
+    ap.add_argument("--address", help="tcp://HOST:PORT of an existing Dask scheduler")
+    ap.add_argument("--out", help="results root (default: results/)")
+    ap.add_argument("--force", action="store_true", help="recompute cached trials")
+    ap.add_argument("--skip-unavailable", action="store_true",
+                    help="run conditions whose solvers are available, report the rest skipped")
+    args = ap.parse_args(argv)
+    if args.address and args.executor != "dask":
+        args.executor = "dask"
+    try:
+        exp = load_experiment(args.file)
+    except ConfigError as exc:
+        print(f"{args.file}: {len(exc.errors)} error(s):", file=sys.stderr)
+        for e in exc.errors:
+            print(f"  {e}", file=sys.stderr)
+        return 2
+    return {"check": cmd_check, "run": cmd_run, "report": cmd_report, "diff": cmd_diff}[
+        args.command](exp, args)

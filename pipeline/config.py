@@ -1,0 +1,362 @@
+"""Experiment definitions: YAML -> validated pydantic models, with grids expanded.
+
+An experiment file has `name`, `seed`, `trials`, `time_limit_s`, a `task` (chosen by `kind`),
+`conditions` (each names its formulation and solver explicitly) and optional `grids` that
+expand into more conditions. A condition may override any task key with a partial `task`
+mapping. Every error names the file, the key path and what was expected, all at once.
+"""
+from __future__ import annotations
+
+import copy
+import fnmatch
+import itertools
+import re
+from pathlib import Path
+from typing import Annotated, Any, Literal, Union
+
+import yaml
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+
+from solvers.registry import get_backend, known_solvers
+
+
+class Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+# ----------------------------------------------------------------------------- formulations
+class CCFriction(Strict):
+    """Complementarity friction (1), relaxed by slacks with L1 weight `slack_weight`."""
+
+    kind: Literal["cc"]
+    slack_weight: float = Field(1e3, ge=0)
+
+
+class STCFriction(Strict):
+    """STC friction (8) in one of the forms of formulations.stc."""
+
+    kind: Literal["stc"]
+    form: Literal["literal", "smooth", "squared", "aux"]
+    eps: float = Field(1e-2, gt=0)
+    slack_weight: float = Field(0.0, ge=0)
+
+
+class QsNlpFormulation(Strict):
+    """The direct NLP (9) for quasi-static pushing."""
+
+    kind: Literal["qs_nlp"]
+    friction: Annotated[Union[CCFriction, STCFriction], Field(discriminator="kind")]
+
+    @property
+    def problem_kind(self) -> str:
+        return "nlp"
+
+
+class QsMiqpFormulation(Strict):
+    """The hybrid MIQP of Hogan & Rodriguez, linearised about a nominal trajectory."""
+
+    kind: Literal["qs_miqp"]
+    sections: list[int] = [1, 5, 5, 5, 5, 5, 5, 4]
+    mode_weights: list[float] = [0.0, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1]
+    big_m_force: float = Field(0.6, gt=0)
+    big_m_velocity: float = Field(0.2, gt=0)
+    condensed: bool = False
+
+    @property
+    def problem_kind(self) -> str:
+        return "miqp"
+
+    @model_validator(mode="after")
+    def _sections_match(self):
+        if len(self.mode_weights) != len(self.sections):
+            raise ValueError(f"mode_weights has {len(self.mode_weights)} entries but sections has "
+                             f"{len(self.sections)}; give one weight per section")
+        return self
+
+
+class ProbeFormulation(Strict):
+    """No optimisation: the executor probe task's behaviour (for testing the pipeline)."""
+
+    kind: Literal["probe"]
+    behaviour: Literal["ok", "raise", "crash", "hang"] = "ok"
+    sleep_s: float = Field(0.0, ge=0)
+
+    @property
+    def problem_kind(self) -> str:
+        return "none"
+
+
+Formulation = Annotated[Union[QsNlpFormulation, QsMiqpFormulation, ProbeFormulation],
+                        Field(discriminator="kind")]
+
+
+# ----------------------------------------------------------------------------- solvers
+class SolverConfig(Strict):
+    """A registered solver by `name`, with termination settings stated per solver.
+
+    `tol` maps to each NLP solver's own tolerance options (see solvers.casadi_nlp), `mip_gap`
+    to the relative MIP gap, `options` are passed to the solver natively.
+    """
+
+    name: str
+    tol: float = Field(1e-6, gt=0)
+    max_iter: int = Field(1000, gt=0)
+    mip_gap: float = Field(1e-4, ge=0)
+    options: dict[str, Any] = {}
+
+    @field_validator("name")
+    @classmethod
+    def _known(cls, v: str) -> str:
+        if v not in known_solvers():
+            raise ValueError(f"unknown solver {v!r}; known solvers: {', '.join(known_solvers())}")
+        return v
+
+
+# ----------------------------------------------------------------------------- tasks
+class SliderConfig(Strict):
+    side: float = Field(0.09, gt=0, description="m")
+    mass: float = Field(1.05, gt=0, description="kg")
+    mu_ground: float = Field(0.35, gt=0)
+    mu_pusher: float = Field(0.3, gt=0)
+
+
+class LimitsConfig(Strict):
+    fn_max: float = Field(1.0, gt=0, description="N")
+    dpy_max: float = Field(0.1, gt=0, description="m/s")
+    py_max: float = Field(0.045, gt=0, description="m")
+
+
+class WeightsConfig(Strict):
+    q: tuple[float, float, float, float]
+    q_n: tuple[float, float, float, float]
+    r: tuple[float, float, float]
+
+
+class HorizonConfig(Strict):
+    n: int = Field(35, gt=0)
+    h: float = Field(0.1, gt=0, description="s")
+
+
+class Range(Strict):
+    low: float
+    high: float
+
+    @model_validator(mode="after")
+    def _ordered(self):
+        if self.low > self.high:
+            raise ValueError(f"low ({self.low}) must not exceed high ({self.high})")
+        return self
+
+
+class GoalRanges(Strict):
+    """Uniform goal ranges relative to the start pose: x, y in m, theta in rad."""
+
+    x: Range
+    y: Range
+    theta: Range
+
+
+class PlanningSuccess(Strict):
+    position_tol_m: float = Field(gt=0)
+    orientation_tol_rad: float = Field(gt=0)
+    friction_tol: float = Field(gt=0, description="N, largest friction-law violation allowed")
+    slip_threshold: float = Field(1e-3, gt=0, description="m/s, |dpy| above this is sliding")
+
+
+class QsPlanningTask(Strict):
+    """Plan a push from rest to a random goal with a static initial guess; judge the plan by
+    rolling it out on the exact plant."""
+
+    kind: Literal["qs_planning"]
+    slider: SliderConfig = SliderConfig()
+    limits: LimitsConfig = LimitsConfig()
+    weights: WeightsConfig
+    horizon: HorizonConfig = HorizonConfig()
+    goal: GoalRanges
+    success: PlanningSuccess
+    plant_substep_s: float = Field(0.005, gt=0)
+    record: bool = True
+
+
+class ProbeTask(Strict):
+    """Exercises the executor (raise, crash, hang) without solving anything."""
+
+    kind: Literal["probe"]
+    record: bool = False
+
+
+Task = Annotated[Union[QsPlanningTask, ProbeTask], Field(discriminator="kind")]
+
+TASK_FORMULATIONS = {"qs_planning": {"qs_nlp"}, "probe": {"probe"}}
+
+
+# ----------------------------------------------------------------------------- experiment
+class Condition(Strict):
+    name: str = Field(pattern=r"^[A-Za-z0-9_.+-]+$")
+    formulation: Formulation
+    solver: SolverConfig | None = None
+    task: Task
+
+    @model_validator(mode="after")
+    def _compatible(self):
+        allowed = TASK_FORMULATIONS[self.task.kind]
+        if self.formulation.kind not in allowed:
+            raise ValueError(f"task kind {self.task.kind!r} takes formulation kinds "
+                             f"{sorted(allowed)}, not {self.formulation.kind!r}")
+        kind = self.formulation.problem_kind
+        if kind == "none":
+            return self
+        if self.solver is None:
+            raise ValueError(f"formulation {self.formulation.kind!r} needs a solver")
+        solver_kind = get_backend(self.solver.name).problem_kind
+        if solver_kind != kind:
+            raise ValueError(f"solver {self.solver.name!r} solves {solver_kind} problems but "
+                             f"formulation {self.formulation.kind!r} is a {kind}")
+        return self
+
+
+class ReportConfig(Strict):
+    time_shift_s: float = Field(0.01, gt=0, description="shift of the shifted geometric mean, s")
+    baseline: str | None = None
+    paper: dict[str, dict[str, float]] = {}
+    paper_note: str = ""
+
+
+class Experiment(Strict):
+    name: str = Field(pattern=r"^[A-Za-z0-9_-]+$")
+    description: str = ""
+    seed: int
+    trials: int = Field(gt=0)
+    time_limit_s: float = Field(gt=0)
+    conditions: list[Condition]
+    report: ReportConfig = ReportConfig()
+
+    @model_validator(mode="after")
+    def _unique(self):
+        names = [c.name for c in self.conditions]
+        dup = sorted({n for n in names if names.count(n) > 1})
+        if dup:
+            raise ValueError(f"condition names must be unique; repeated: {', '.join(dup)}")
+        if not names:
+            raise ValueError("no conditions: give `conditions` or `grids`")
+        return self
+
+    def condition(self, name: str) -> Condition:
+        return next(c for c in self.conditions if c.name == name)
+
+    def select(self, pattern: str | None) -> list[Condition]:
+        """Conditions whose names match the shell-style `pattern` (all if None)."""
+        if pattern is None:
+            return list(self.conditions)
+        return [c for c in self.conditions if fnmatch.fnmatchcase(c.name, pattern)]
+
+
+class ConfigError(Exception):
+    """A bad experiment file; `errors` lists every problem as 'file: key.path: message'."""
+
+    def __init__(self, errors: list[str]):
+        self.errors = errors
+        super().__init__("\n".join(errors))
+
+
+def _deep_merge(base: dict, override: dict) -> dict:
+    out = copy.deepcopy(base)
+    for k, v in override.items():
+        out[k] = _deep_merge(out[k], v) if isinstance(v, dict) and isinstance(out.get(k), dict) else v
+    return out
+
+
+def _set_dotted(d: dict, dotted: str, value: Any) -> None:
+    keys = dotted.split(".")
+    for k in keys[:-1]:
+        d = d.setdefault(k, {})
+    d[keys[-1]] = value
+
+
+def _expand_grid(grid: Any, where: str, errors: list[str]) -> list[dict]:
+    """A grid {name, base, axes: {dotted.key: [values]}} -> one condition per combination.
+
+    `name` is a template whose {dotted.key} fields are replaced by that axis' value.
+    """
+    if not isinstance(grid, dict) or set(grid) - {"name", "base", "axes"} or "axes" not in grid \
+            or "name" not in grid:
+        errors.append(f"{where}: expected a mapping with keys name, axes and optional base")
+        return []
+    axes = grid["axes"]
+    if not isinstance(axes, dict) or not all(isinstance(v, list) and v for v in axes.values()):
+        errors.append(f"{where}.axes: expected a mapping of dotted keys to non-empty lists")
+        return []
+    out = []
+    for combo in itertools.product(*axes.values()):
+        cond = copy.deepcopy(grid.get("base") or {})
+        values = dict(zip(axes, combo))
+        for dotted, value in values.items():
+            _set_dotted(cond, dotted, value)
+
+        def field(m: re.Match) -> str:
+            key = m.group(1)
+            if key not in values:
+                errors.append(f"{where}.name: field {{{key}}} is not an axis "
+                              f"(axes: {', '.join(axes)})")
+                return key
+            return str(values[key])
+        cond["name"] = re.sub(r"\{([^}]+)\}", field, grid["name"])
+        out.append(cond)
+    return out
+
+
+def _format_loc(loc: tuple, conditions: list) -> str:
+    """Key path of a pydantic error; a condition is named by its `name` where it has one."""
+    parts = [str(p) for p in loc]
+    if len(loc) >= 2 and loc[0] == "conditions" and isinstance(loc[1], int):
+        cond = conditions[loc[1]] if loc[1] < len(conditions) else None
+        if isinstance(cond, dict) and "name" in cond:
+            parts[1] = f"{loc[1]}({cond['name']})"
+    return ".".join(parts)
+
+
+def load_experiment(path: str | Path) -> Experiment:
+    """Read, expand and validate one experiment YAML; raise ConfigError listing every error."""
+    path = Path(path)
+    try:
+        raw = yaml.safe_load(path.read_text())
+    except FileNotFoundError:
+        raise ConfigError([f"{path}: file not found"]) from None
+    except yaml.YAMLError as exc:
+        raise ConfigError([f"{path}: not valid YAML: {exc}"]) from None
+    if not isinstance(raw, dict):
+        raise ConfigError([f"{path}: expected a mapping at the top level"])
+    errors: list[str] = []
+    raw = dict(raw)
+    raw.pop("anchors", None)  # holds YAML anchors only
+    task = raw.pop("task", None)
+    if task is None:
+        errors.append(f"{path}: task: required key missing")
+    conditions = list(raw.pop("conditions", None) or [])
+    for gi, grid in enumerate(raw.pop("grids", None) or []):
+        conditions += _expand_grid(grid, f"{path}: grids.{gi}", errors)
+    resolved = []
+    for cond in conditions:
+        if not isinstance(cond, dict):
+            resolved.append(cond)
+            continue
+        cond = dict(cond)
+        override = cond.pop("task", {}) or {}
+        cond["task"] = _deep_merge(task or {}, override) if isinstance(override, dict) else override
+        resolved.append(cond)
+    raw["conditions"] = resolved
+    try:
+        exp = Experiment.model_validate(raw)
+    except ValidationError as exc:
+        for e in exc.errors():
+            loc = _format_loc(e["loc"], resolved)
+            msg = e["msg"]
+            if e["type"] == "extra_forbidden":
+                msg = f"unknown key {e['loc'][-1]!r} (misspelt?)"
+            elif e["type"] not in ("missing",) and not isinstance(e.get("input"), dict):
+                msg = f"{msg} (got {repr(e.get('input'))[:80]})"
+            errors.append(f"{path}: {loc}: {msg}")
+        exp = None
+    if errors:
+        raise ConfigError(errors)
+    return exp

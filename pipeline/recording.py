@@ -1,0 +1,75 @@
+"""Rerun recordings of a trial's trajectories, with a default blueprint.
+
+Entities (world frame, metres, seconds on the timeline `time`):
+- world/slider (footprint), world/pusher, world/force (contact force arrow on the slider),
+  world/reference (desired path), world/path (executed path), per knot;
+- series/state/<traj>/<x|y|theta|py>, series/input/<fn|ft|dpy>, series/mode/<plan|plant>:
+  time series; the mode is 0 stick, 1 slide_left, 2 slide_right, 3 separate.
+The blueprint shows a top-down 2D view beside time series of forces, slip velocity and modes.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import rerun as rr
+import rerun.blueprint as rrb
+
+STATE_NAMES = ("x", "y", "theta", "py")
+INPUT_NAMES = ("fn", "ft", "dpy")
+
+
+def blueprint() -> rrb.Blueprint:
+    return rrb.Blueprint(rrb.Horizontal(
+        rrb.Spatial2DView(origin="world", name="top-down (world frame, m)"),
+        rrb.Vertical(
+            rrb.TimeSeriesView(origin="series/input", contents=["series/input/fn", "series/input/ft"],
+                               name="contact force on slider (N)"),
+            rrb.TimeSeriesView(origin="series/input/dpy", name="slip velocity dpy (m/s)"),
+            rrb.TimeSeriesView(origin="series/mode", name="friction mode per knot"),
+        ), column_shares=[3, 2]))
+
+
+def footprint(pose: np.ndarray, side: float) -> np.ndarray:
+    """Closed outline (5, 2) of a square slider at pose (x, y, theta)."""
+    h = side / 2
+    corners = np.array([[-h, -h], [h, -h], [h, h], [-h, h], [-h, -h]])
+    c, s = np.cos(pose[2]), np.sin(pose[2])
+    return corners @ np.array([[c, s], [-s, c]]) + pose[:2]
+
+
+def record_trial(path: Path, recording_id: str, traj: dict[str, np.ndarray]) -> None:
+    """Write `traj` (time_s, x_ref, x_rollout, x_plan, u_plan, mode_plan, mode_plant,
+    slider_side_m) to an .rrd file at `path`."""
+    rec = rr.RecordingStream("stc_cip", recording_id=recording_id)
+    rec.save(str(path), default_blueprint=blueprint())
+    t = traj["time_s"]
+    side = float(traj["slider_side_m"])
+    times = rr.TimeColumn("time", duration=t)
+    for name in ("x_ref", "x_plan", "x_rollout"):
+        for i, comp in enumerate(STATE_NAMES):
+            rec.send_columns(f"series/state/{name}/{comp}", indexes=[times],
+                             columns=rr.Scalars.columns(scalars=traj[name][i]))
+    u = traj["u_plan"]
+    knots = rr.TimeColumn("time", duration=t[:-1])
+    for i, comp in enumerate(INPUT_NAMES):
+        rec.send_columns(f"series/input/{comp}", indexes=[knots],
+                         columns=rr.Scalars.columns(scalars=u[i]))
+    for name in ("mode_plan", "mode_plant"):
+        rec.send_columns(f"series/mode/{name.split('_')[1]}", indexes=[knots],
+                         columns=rr.Scalars.columns(scalars=traj[name].astype(float)))
+    rec.log("world/reference", rr.LineStrips2D([traj["x_ref"][:2].T], colors=[[150, 150, 150]]),
+            static=True)
+    x = traj["x_rollout"]
+    for k in range(len(t)):
+        rec.set_time("time", duration=float(t[k]))
+        rec.log("world/slider", rr.LineStrips2D([footprint(x[:, k], side)], colors=[[40, 110, 220]]))
+        c, s = np.cos(x[2, k]), np.sin(x[2, k])
+        tip = x[:2, k] + np.array([c * (-side / 2) - s * x[3, k], s * (-side / 2) + c * x[3, k]])
+        rec.log("world/pusher", rr.Points2D([tip], radii=0.004, colors=[[220, 60, 40]]))
+        rec.log("world/path", rr.LineStrips2D([x[:2, :k + 1].T], colors=[[40, 110, 220]]))
+        if k < u.shape[1]:
+            f = np.array([c * u[0, k] - s * u[1, k], s * u[0, k] + c * u[1, k]]) * 0.05
+            rec.log("world/force", rr.Arrows2D(origins=[tip], vectors=[f], colors=[[240, 170, 0]]))
+    rec.flush()
+    rec.disconnect()

@@ -1,0 +1,137 @@
+"""Tables from stored rows alone: Markdown, CSV and LaTeX, with a provenance header.
+
+Per condition, as the paper's Table 1: average / min / max time over successful runs and the
+success rate; plus the median over successful runs, the shifted geometric mean over all runs
+with failures counted at the time limit (shift stated in the header), a 95% Wilson interval
+for the success rate, paired tests against the baseline condition on the same trials (exact
+McNemar for success, Wilcoxon signed-rank for time, failures at the time limit), and the
+number of trials. Times are the solver-reported solve times (`solver_time_s`).
+"""
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from pipeline.config import Experiment
+from pipeline.runner import SKIPPED_FILE
+from pipeline.stats import (mcnemar_exact, shifted_geometric_mean, wilcoxon_signed_rank,
+                            wilson_interval)
+from pipeline.store import load_table
+
+TIME = "solver_time_s"
+
+
+def paired(df: pd.DataFrame, a: str, b: str, limit: float) -> tuple[float, float, int]:
+    """McNemar and Wilcoxon p-values of conditions a vs b on their common trials."""
+    da = df[df.condition == a].set_index("trial")
+    db = df[df.condition == b].set_index("trial")
+    common = da.index.intersection(db.index)
+    if len(common) == 0:
+        return float("nan"), float("nan"), 0
+    sa, sb = da.loc[common, "success"].astype(bool), db.loc[common, "success"].astype(bool)
+    ta = np.where(sa, da.loc[common, TIME].fillna(limit), limit)
+    tb = np.where(sb, db.loc[common, TIME].fillna(limit), limit)
+    return (mcnemar_exact(int((sa & ~sb).sum()), int((~sa & sb).sum())),
+            wilcoxon_signed_rank(ta, tb), len(common))
+
+
+def condition_table(df: pd.DataFrame, exp: Experiment) -> pd.DataFrame:
+    """One row of statistics per condition, in the YAML's order."""
+    shift = exp.report.time_shift_s
+    limit = exp.time_limit_s
+    base = exp.report.baseline
+    out = []
+    for c in exp.conditions:
+        d = df[df.condition == c.name]
+        if d.empty:
+            continue
+        ok = d.success.astype(bool).to_numpy()
+        t_ok = d.loc[ok, TIME].to_numpy(dtype=float)
+        t_all = np.where(ok, d[TIME].fillna(limit).to_numpy(dtype=float), limit)
+        lo, hi = wilson_interval(int(ok.sum()), len(d))
+        row = {"condition": c.name, "formulation": d.formulation.iloc[0], "solver": d.solver.iloc[0],
+               "trials": len(d), "success_rate": ok.mean(), "success_ci_low": lo,
+               "success_ci_high": hi,
+               "time_avg_s": t_ok.mean() if t_ok.size else np.nan,
+               "time_min_s": t_ok.min() if t_ok.size else np.nan,
+               "time_max_s": t_ok.max() if t_ok.size else np.nan,
+               "time_median_s": np.median(t_ok) if t_ok.size else np.nan,
+               "time_sgm_all_s": shifted_geometric_mean(t_all, shift),
+               "iterations_median": float(np.median(d.iterations)),
+               "timeouts": int((d.status == "timeout").sum()),
+               "crashes": int(d.status.isin(["crashed", "error"]).sum())}
+        if base and base != c.name and (df.condition == base).any():
+            row["mcnemar_p_vs_baseline"], row["wilcoxon_p_vs_baseline"], _ = \
+                paired(df, c.name, base, limit)
+        paper = exp.report.paper.get(c.name, {})
+        for k, v in paper.items():
+            row[f"paper_{k}"] = v
+        out.append(row)
+    return pd.DataFrame(out)
+
+
+def provenance_header(df: pd.DataFrame, exp: Experiment, skipped: dict) -> list[str]:
+    first = df.iloc[0]
+    versions = ", ".join(f"{c.removeprefix('version_')} {first[c]}" for c in df.columns
+                         if c.startswith("version_") and first[c] != "absent")
+    lines = [f"# {exp.name}", "", exp.description.strip(), "",
+             f"- rows: {len(df)}; seed {exp.seed}; time limit {exp.time_limit_s} s per trial",
+             f"- code: git {', '.join(sorted(df.git_commit.unique()))}",
+             f"- CPU: {', '.join(sorted(df.cpu_model.unique()))}; executor: "
+             f"{', '.join(sorted(df.executor.unique()))}",
+             f"- dates: {df.date.min()} .. {df.date.max()}",
+             f"- versions: {versions}",
+             f"- times: solver-reported solve time; avg/min/max/median over successful runs; "
+             f"SGM = shifted geometric mean over all runs with failures at the time limit, "
+             f"shift {exp.report.time_shift_s} s",
+             f"- success: 95% Wilson interval; paired tests vs baseline "
+             f"`{exp.report.baseline}`: exact McNemar (success), Wilcoxon signed-rank (time)"]
+    if skipped:
+        lines.append("- skipped (unavailable here): " +
+                     "; ".join(f"`{k}` ({v})" for k, v in skipped.items()))
+    if exp.report.paper_note:
+        lines.append(f"- paper: {exp.report.paper_note.strip()}")
+    return lines
+
+
+def _markdown(table: pd.DataFrame) -> str:
+    cols = list(table.columns)
+    fmt = []
+    for _, r in table.iterrows():
+        cells = []
+        for c in cols:
+            v = r[c]
+            if isinstance(v, float):
+                cells.append("" if np.isnan(v) else (f"{v:.3g}" if "p_" in c or "rate" in c
+                                                     or "ci" in c else f"{v:.4g}"))
+            else:
+                cells.append(str(v))
+        fmt.append("| " + " | ".join(cells) + " |")
+    return "\n".join(["| " + " | ".join(cols) + " |", "|" + "---|" * len(cols), *fmt])
+
+
+def write_report(exp: Experiment, out_dir: Path) -> tuple[Path, str]:
+    """Write table.md / table.csv / table.tex under out_dir; return the Markdown path and text."""
+    out_dir = Path(out_dir)
+    df = load_table(out_dir)
+    if df.empty:
+        raise ValueError(f"{out_dir}: no stored rows to report")
+    skipped_path = out_dir / SKIPPED_FILE
+    skipped = json.loads(skipped_path.read_text()) if skipped_path.exists() else {}
+    table = condition_table(df, exp)
+    table.to_csv(out_dir / "table.csv", index=False)
+    table.to_latex(out_dir / "table.tex", index=False, float_format="%.4g", na_rep="")
+    failures = df[~df.success.astype(bool)].groupby("condition").failure_reason.agg(
+        lambda s: s.str.split(";").str[0].value_counts().head(3).to_dict())
+    lines = provenance_header(df, exp, skipped) + ["", _markdown(table), ""]
+    if len(failures):
+        lines += ["## Most common failure reasons", ""]
+        lines += [f"- `{c}`: " + "; ".join(f"{k} ({v}x)" for k, v in r.items())
+                  for c, r in failures.items()]
+    text = "\n".join(lines) + "\n"
+    md = out_dir / "table.md"
+    md.write_text(text)
+    return md, text

@@ -1,0 +1,100 @@
+"""Runs an experiment: build the run matrix, skip cached trials, execute, store, consolidate."""
+from __future__ import annotations
+
+import io
+import json
+import sys
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from pipeline.config import Condition, Experiment
+from pipeline.executor import run_dask, run_local
+from pipeline.progress import Progress
+from pipeline.store import Store, trial_key
+from pipeline.trial import TrialSpec
+from solvers.registry import unavailable_reason
+
+SKIPPED_FILE = "skipped.json"
+
+
+class UnavailableSolvers(RuntimeError):
+    """Some conditions need solvers that cannot run here; nothing was run."""
+
+
+@dataclass
+class RunSummary:
+    out_dir: Path
+    total: int
+    cached: int
+    computed: int
+    failed: int
+    skipped: dict[str, str] = field(default_factory=dict)
+
+
+def unavailable_conditions(conditions: list[Condition]) -> dict[str, str]:
+    """Condition name -> why its solver cannot run here."""
+    out = {}
+    for c in conditions:
+        reason = unavailable_reason(c.solver.name) if c.solver else None
+        if reason:
+            out[c.name] = f"solver {c.solver.name!r}: {reason}"
+    return out
+
+
+def trial_indices(exp: Experiment, trials: int | None, trial: int | None) -> list[int]:
+    if trial is not None:
+        return [trial]
+    return list(range(trials if trials is not None else exp.trials))
+
+
+def build_specs(exp: Experiment, conditions: list[Condition], indices: list[int],
+                out_dir: Path) -> list[TrialSpec]:
+    specs = []
+    for c in conditions:
+        cdict = c.model_dump(mode="json")
+        for i in indices:
+            params = {"experiment": exp.name, "condition": cdict, "trial": i, "seed": exp.seed,
+                      "time_limit_s": exp.time_limit_s}
+            specs.append(TrialSpec(experiment=exp.name, condition_name=c.name, condition=cdict,
+                                   trial=i, seed=exp.seed, time_limit_s=exp.time_limit_s,
+                                   key=trial_key(params), out_dir=str(out_dir)))
+    return specs
+
+
+def run_experiment(exp: Experiment, out_dir: Path, *, only: str | None = None,
+                   trials: int | None = None, trial: int | None = None, workers: int = 1,
+                   executor: str = "local", address: str | None = None, force: bool = False,
+                   skip_unavailable: bool = False, quiet: bool = False) -> RunSummary:
+    conditions = exp.select(only)
+    if not conditions:
+        raise ValueError(f"no condition matches {only!r}; conditions: "
+                         f"{', '.join(c.name for c in exp.conditions)}")
+    skipped = unavailable_conditions(conditions)
+    if skipped and not skip_unavailable:
+        lines = "\n".join(f"  {k}: {v}" for k, v in skipped.items())
+        raise UnavailableSolvers(f"conditions need solvers unavailable here:\n{lines}\n"
+                                 "nothing was run; pass --skip-unavailable to run the rest")
+    conditions = [c for c in conditions if c.name not in skipped]
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    (out_dir / SKIPPED_FILE).write_text(json.dumps(skipped, indent=2))
+    store = Store(out_dir)
+    specs = build_specs(exp, conditions, trial_indices(exp, trials, trial), out_dir)
+    todo = [s for s in specs if force or not store.has(s.key)]
+    progress = Progress(exp.name, len(specs), len(specs) - len(todo),
+                        stream=io.StringIO() if quiet else sys.stderr)
+    failed = 0
+    if todo:
+        rows = run_local(todo, workers) if executor == "local" else \
+            run_dask(todo, workers, address)
+        for row in rows:
+            store.put(row["key"], row)
+            failed += 0 if row["success"] else 1
+            progress.update(bool(row["success"]))
+    progress.close()
+    # the table holds every stored trial of the YAML's full matrix, plus this run's extras
+    full = build_specs(exp, [c for c in exp.conditions if c.name not in skipped],
+                       trial_indices(exp, None, None), out_dir)
+    keys = list(dict.fromkeys([s.key for s in full] + [s.key for s in specs]))
+    store.consolidate(keys)
+    return RunSummary(out_dir, len(specs), len(specs) - len(todo), len(todo), failed, skipped)

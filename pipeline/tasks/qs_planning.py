@@ -1,0 +1,128 @@
+"""Quasi-static planning: push from rest at the origin to a random goal pose.
+
+The planner gets only the straight-line desired state trajectory from start to goal and the
+trivial static initial guess. Its plan is executed on the exact plant: the pusher follows the
+planned tip positions, i.e. each step holds the world-frame chord velocity between two planned
+tip positions for h seconds. Success needs the solver's success, the rollout's final pose
+within tolerance of the goal and the friction law within tolerance at every knot.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from formulations.friction import FrictionModel
+from formulations.pusher_slider.model import SliderParams, pusher_position_world
+from formulations.pusher_slider.nlp import (PushingLimits, TrackingWeights, build_pushing_nlp,
+                                            inputs_of)
+from formulations.pusher_slider.plant import (SLIDE_LEFT, SLIDE_RIGHT, STICK, ExactPlant,
+                                              dominant_mode)
+from pipeline.tasks.outcome import TrialOutcome
+from solvers.registry import get_solver
+from solvers.result import SolverSettings
+
+
+def sample(task, rng: np.random.Generator) -> dict:
+    """Goal pose (m, m, rad) drawn uniformly from the task's ranges."""
+    g = task.goal
+    return {"goal_x": float(rng.uniform(g.x.low, g.x.high)),
+            "goal_y": float(rng.uniform(g.y.low, g.y.high)),
+            "goal_theta": float(rng.uniform(g.theta.low, g.theta.high))}
+
+
+def friction_model(cfg) -> FrictionModel:
+    return FrictionModel(kind=cfg.kind, form=getattr(cfg, "form", "smooth"),
+                         eps=getattr(cfg, "eps", 1e-2), slack_weight=cfg.slack_weight)
+
+
+def settings_of(cfg) -> SolverSettings:
+    """Solver settings of a condition's solver config."""
+    return SolverSettings(tol=cfg.tol, max_iter=cfg.max_iter, mip_gap=cfg.mip_gap,
+                          options=dict(cfg.options))
+
+
+def plan_modes(u: np.ndarray, slip_threshold: float) -> np.ndarray:
+    """Friction mode per knot implied by the plan's face velocity dpy (m/s)."""
+    dpy = u[2]
+    return np.where(dpy > slip_threshold, SLIDE_LEFT, np.where(dpy < -slip_threshold,
+                                                               SLIDE_RIGHT, STICK))
+
+
+def friction_violation(u: np.ndarray, mu: float, slip_threshold: float) -> np.ndarray:
+    """Per-knot violation of Coulomb's law (N): outside the cone, or not on the edge that the
+    slip direction demands (ft = +mu fn when dpy > 0, -mu fn when dpy < 0)."""
+    fn, ft, dpy = u
+    cone = np.maximum(np.abs(ft) - mu * fn, 0.0)
+    edge = np.where(dpy > slip_threshold, np.maximum(mu * fn - ft, 0.0),
+                    np.where(dpy < -slip_threshold, np.maximum(mu * fn + ft, 0.0), 0.0))
+    return np.maximum(cone, edge)
+
+
+def rollout(plant: ExactPlant, x_plan: np.ndarray, h: float):
+    """Execute a plan on the plant; returns states (4, N+1), gaps (N+1,), modes (N,)."""
+    p = plant.params
+    tips = np.array([pusher_position_world(x_plan[:, k], p, np) for k in range(x_plan.shape[1])])
+    x = x_plan[:, 0].copy()
+    gap = 0.0
+    xs, gaps, modes = [x], [gap], []
+    for k in range(x_plan.shape[1] - 1):
+        v = (tips[k + 1] - tips[k]) / h
+        x, gap, sub = plant.step(x, gap, v, h)
+        xs.append(x)
+        gaps.append(gap)
+        modes.append(dominant_mode(sub))
+    return np.array(xs).T, np.array(gaps), np.array(modes)
+
+
+def run(condition, sample: dict, time_limit_s: float) -> TrialOutcome:
+    task = condition.task
+    params = SliderParams(**task.slider.model_dump())
+    limits = PushingLimits(**task.limits.model_dump())
+    weights = TrackingWeights(**task.weights.model_dump())
+    n, h = task.horizon.n, task.horizon.h
+    x_init = np.zeros(4)
+    goal = np.array([sample["goal_x"], sample["goal_y"], sample["goal_theta"], 0.0])
+    x_ref = np.linspace(x_init, goal, n + 1).T
+
+    problem = build_pushing_nlp(params, limits, weights, friction_model(condition.formulation.friction),
+                                h, x_init, x_ref)
+    cfg = condition.solver
+    backend = get_solver(cfg.name)
+    res = backend.solve(problem, settings_of(cfg), time_limit_s)
+    sol = problem.decode(res.solution)
+    x_plan, u_plan = sol["x"], inputs_of(sol)
+
+    thr = task.success.slip_threshold
+    x_roll, gaps, plant_modes = rollout(ExactPlant(params, task.plant_substep_s), x_plan, h)
+    planned = plan_modes(u_plan, thr)
+    viol = friction_violation(u_plan, params.mu_pusher, thr)
+    pos_err = float(np.hypot(*(x_roll[:2, -1] - goal[:2])))
+    ang_err = float(abs(np.arctan2(np.sin(x_roll[2, -1] - goal[2]), np.cos(x_roll[2, -1] - goal[2]))))
+    plan_pos_err = float(np.hypot(*(x_plan[:2, -1] - goal[:2])))
+    s = task.success
+    checks = [(res.success, f"solver: {res.status}"),
+              (pos_err <= s.position_tol_m, f"final position error {pos_err:.4f} m > {s.position_tol_m} m"),
+              (ang_err <= s.orientation_tol_rad,
+               f"final orientation error {ang_err:.4f} rad > {s.orientation_tol_rad} rad"),
+              (viol.max() <= s.friction_tol,
+               f"friction law violated by {viol.max():.2e} N > {s.friction_tol} N")]
+    reasons = [msg for ok, msg in checks if not ok]
+    metrics = {
+        "success": not reasons, "failure_reason": "; ".join(reasons), "status": res.status,
+        "solver_success": res.success, "solver_time_s": res.solver_time_s,
+        "solve_wall_time_s": res.wall_time_s, "build_time_s": res.extras.get("build_time_s", 0.0),
+        "iterations": res.iterations, "objective": res.objective,
+        "constraint_violation": res.constraint_violation,
+        "final_position_error_m": pos_err, "final_orientation_error_rad": ang_err,
+        "plan_final_position_error_m": plan_pos_err,
+        "friction_violation_max_n": float(viol.max()),
+        "slip_power_min_w": float(np.min(u_plan[1] * u_plan[2])),
+        "mode_agreement": float(np.mean(planned == plant_modes)),
+        "sliding_knots_planned": int(np.sum(planned != STICK)),
+        "separated_steps": int(np.sum(gaps[1:] > 1e-6)),
+        **{f"solver_{k}": v for k, v in res.extras.items() if k != "build_time_s"},
+    }
+    t = np.arange(n + 1) * h
+    trajectories = {"time_s": t, "x_ref": x_ref, "x_plan": x_plan, "u_plan": u_plan,
+                    "x_rollout": x_roll, "mode_plan": planned, "mode_plant": plant_modes,
+                    "slider_side_m": np.array(params.side)}
+    return TrialOutcome(metrics=metrics, trajectories=trajectories)

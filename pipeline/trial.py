@@ -1,0 +1,122 @@
+"""One trial, end to end: sample, dispatch to the task (formulation + solver), record, row.
+
+This runs inside a sandbox process (pipeline.sandbox); the row it returns is stored by the
+parent. Columns every row has: experiment, condition, trial, seed, key, formulation, solver,
+every condition parameter (dotted names), the sample, status, success, failure_reason,
+wall_time_s, solver_time_s, iterations, objective, constraint_violation, the task's own
+metrics, and provenance (git commit, versions, CPU, date, executor, worker).
+"""
+from __future__ import annotations
+
+import os
+import platform
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from pipeline.config import Condition
+from pipeline.provenance import run_provenance
+from pipeline.sampling import trial_rng
+from pipeline.tasks import task_module
+
+STANDARD_COLUMNS = ("status", "success", "failure_reason", "wall_time_s", "solver_time_s",
+                    "iterations", "objective", "constraint_violation")
+
+
+@dataclass(frozen=True)
+class TrialSpec:
+    """Everything a sandbox needs to run one trial; `condition` is the condition as a dict."""
+
+    experiment: str
+    condition_name: str
+    condition: dict
+    trial: int
+    seed: int
+    time_limit_s: float
+    key: str
+    out_dir: str
+
+
+def flatten(d: dict, prefix: str = "") -> dict:
+    """{'a': {'b': 1}} -> {'a.b': 1}; lists and dicts at the leaves become text."""
+    out = {}
+    for k, v in d.items():
+        name = f"{prefix}{k}"
+        if isinstance(v, dict) and v:
+            out.update(flatten(v, name + "."))
+        else:
+            out[name] = v if isinstance(v, (int, float, str, bool)) or v is None else repr(v)
+    return out
+
+
+def formulation_name(condition: Condition) -> str:
+    """Formulation as text, e.g. 'qs_nlp/stc-smooth' or 'qs_nlp/cc'."""
+    f = condition.formulation
+    friction = getattr(f, "friction", None)
+    if friction is None:
+        return f.kind
+    return f"{f.kind}/{friction.kind}" + (f"-{friction.form}" if friction.kind == "stc" else "")
+
+
+def recording_path(spec: TrialSpec) -> Path:
+    return Path(spec.out_dir) / f"{spec.condition_name}__trial{spec.trial:04d}.rrd"
+
+
+def trajectory_path(spec: TrialSpec) -> Path:
+    return Path(spec.out_dir) / "trajectories" / f"{spec.condition_name}__trial{spec.trial:04d}.npz"
+
+
+def base_row(spec: TrialSpec, executor: str, worker: str) -> tuple[dict, dict]:
+    """The columns known before the trial runs (identity, parameters, sample, provenance),
+    and the trial's sample."""
+    cond = Condition.model_validate(spec.condition)
+    sample = task_module(cond.task.kind).sample(cond.task, trial_rng(spec.seed, spec.trial))
+    params = {k: v for k, v in flatten(spec.condition).items() if k != "name"}
+    return {"experiment": spec.experiment, "condition": spec.condition_name,
+            "trial": spec.trial, "seed": spec.seed, "key": spec.key,
+            "formulation": formulation_name(cond),
+            "solver": cond.solver.name if cond.solver else "none",
+            "time_limit_s": spec.time_limit_s, **params, **sample,
+            "executor": executor, "worker": worker, **run_provenance()}, sample
+
+
+def failed_row(spec: TrialSpec, executor: str, worker: str, status: str, reason: str,
+               wall_time_s: float, log: str) -> dict:
+    """A row for a trial that raised, crashed or ran past its time limit."""
+    row, _ = base_row(spec, executor, worker)
+    row.update({"status": status, "success": False, "failure_reason": reason,
+                "wall_time_s": wall_time_s, "solver_time_s": float("nan"), "iterations": -1,
+                "objective": float("nan"), "constraint_violation": float("nan"),
+                "solver_log": log})
+    return row
+
+
+def run_trial(spec: TrialSpec, executor: str) -> dict:
+    """Run one trial in this process and return its row (exceptions propagate)."""
+    worker = f"{platform.node()}:{os.getpid()}"
+    row, sample = base_row(spec, executor, worker)
+    cond = Condition.model_validate(spec.condition)
+    t0 = time.perf_counter()
+    outcome = task_module(cond.task.kind).run(cond, sample, 0.9 * spec.time_limit_s)
+    row["wall_time_s"] = time.perf_counter() - t0
+    row.update(outcome.metrics)
+    row["solver_log"] = ""
+    t1 = time.perf_counter()
+    if outcome.trajectories:
+        path = trajectory_path(spec)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        np.savez(path, **outcome.trajectories)
+        row["trajectory_file"] = str(path.relative_to(spec.out_dir))
+    if cond.task.record and outcome.trajectories:
+        from pipeline.recording import record_trial
+        path = recording_path(spec)
+        record_trial(path, f"{spec.experiment}/{spec.condition_name}/{spec.trial}",
+                     outcome.trajectories)
+        row["recording"] = path.name
+    row["store_time_s"] = time.perf_counter() - t1
+    missing = [c for c in STANDARD_COLUMNS if c not in row]
+    if missing:
+        raise KeyError(f"task {cond.task.kind!r} returned no {', '.join(missing)}")
+    return row
