@@ -73,3 +73,23 @@ def record_trial(path: Path, recording_id: str, traj: dict[str, np.ndarray]) -> 
             rec.log("world/force", rr.Arrows2D(origins=[tip], vectors=[f], colors=[[240, 170, 0]]))
     rec.flush()
     rec.disconnect()
+
+
+def read_series(path: Path) -> dict[str, tuple[np.ndarray, np.ndarray]]:
+    """Scalar time series of a recording: entity path -> (time in s, values)."""
+    import rerun.chunk as rrc
+    out: dict[str, tuple[list, list]] = {}
+    for chunk in rrc.RrdReader(str(path)).store().stream().to_chunks():
+        batch = chunk.to_record_batch()
+        names = batch.schema.names
+        if "Scalars:scalars" not in names or "time" not in names:
+            continue
+        t, v = out.setdefault(chunk.entity_path, ([], []))
+        ns = batch.column("time").cast("int64").to_numpy()  # durations are stored in ns
+        t += list(ns / 1e9)
+        v += [x.as_py()[0] for x in batch.column("Scalars:scalars")]
+    series = {}
+    for k, (t, v) in out.items():
+        order = np.argsort(t, kind="stable")
+        series[k] = (np.asarray(t)[order], np.asarray(v)[order])
+    return series

@@ -50,7 +50,7 @@ def _sqp_options(tol: float, max_iter: int, native: dict, time_limit_s: float | 
     opts = {"qpsol": "osqp", "convexify_strategy": "eigen-clip", "convexify_margin": 1e-6,
             "tol_pr": tol, "tol_du": tol, "max_iter": max_iter,
             "qpsol_options": {"osqp": {"verbose": False, "eps_abs": tol * 1e-2,
-                                       "eps_rel": tol * 1e-2, "max_iter": 20000},
+                                       "eps_rel": tol * 1e-2, "max_iter": 4000},
                               "error_on_fail": False},
             "error_on_fail": False, "print_time": False, "record_time": True}
     opts.update(native)

@@ -1,7 +1,7 @@
 """`snopt` backend: SNOPT through the Drake wheel's SnoptSolver (optional extra `snopt`).
 
 The CasADi NLP is handed to a Drake MathematicalProgram as one vector cost and one vector
-constraint whose values and sparse-free Jacobians come from CasADi functions; Drake passes
+constraint whose values and Jacobians (with their sparsity pattern) come from CasADi functions; Drake passes
 AutoDiffXd arrays, which are answered with InitializeAutoDiff(value, gradient).
 """
 from __future__ import annotations
@@ -37,7 +37,8 @@ def _functions(problem: NlpProblem):
         grad_f = ca.gradient(problem.f, problem.w)
         f = ca.Function("f", [problem.w, problem.p], [problem.f, grad_f])
         g = ca.Function("g", [problem.w, problem.p], [problem.g, ca.densify(jac_g)])
-        _CACHE[problem.structure_key] = (f, g)
+        rows, cols = jac_g.sparsity().get_triplet()
+        _CACHE[problem.structure_key] = (f, g, list(zip(rows, cols)))
     return _CACHE[problem.structure_key]
 
 
@@ -47,24 +48,31 @@ def solve(problem: NlpProblem, settings: SolverSettings,
     from pydrake.solvers import MathematicalProgram, SnoptSolver, SolverOptions
 
     t_build = time.perf_counter()
-    f_fun, g_fun = _functions(problem)
+    f_fun, g_fun, pattern = _functions(problem)
     p_val = problem.p_value
     prog = MathematicalProgram()
     w = prog.NewContinuousVariables(problem.w.shape[0], "w")
 
+    eye = np.eye(problem.w.shape[0])
+
+    def chain(jac: np.ndarray, dz: np.ndarray) -> np.ndarray:
+        # Drake seeds the decision variables with the identity; skip the product then
+        return jac if dz.shape == eye.shape and np.array_equal(dz, eye) else jac @ dz
+
     def cost(z):
         v = ExtractValue(z).ravel()
         fv, gf = f_fun(v, p_val)
-        dz = ExtractGradient(z)
-        return InitializeAutoDiff(np.array([float(fv)]), np.asarray(gf).T @ dz)[0, 0]
+        return InitializeAutoDiff(np.array([float(fv)]),
+                                  chain(np.asarray(gf).T, ExtractGradient(z)))[0, 0]
 
     def constraint(z):
         v = ExtractValue(z).ravel()
         gv, jg = g_fun(v, p_val)
-        return InitializeAutoDiff(np.asarray(gv), np.asarray(jg) @ ExtractGradient(z)).ravel()
+        return InitializeAutoDiff(np.asarray(gv), chain(np.asarray(jg), ExtractGradient(z))).ravel()
 
     prog.AddCost(cost, w)
-    prog.AddConstraint(constraint, problem.lbg, problem.ubg, w)
+    binding = prog.AddConstraint(constraint, problem.lbg, problem.ubg, w)
+    binding.evaluator().SetGradientSparsityPattern(pattern)  # SNOPT then factorises sparsely
     prog.AddBoundingBoxConstraint(problem.lbw, problem.ubw, w)
     prog.SetInitialGuess(w, problem.w0)
     opts = SolverOptions()

@@ -1,0 +1,49 @@
+# Every target bootstraps the virtual environment it needs from nothing (pinned versions in
+# pyproject.toml). Results go to results/<experiment>/; results/reference/ is read-only.
+PYTHON ?= python3
+VENV   := .venv
+PY     := $(VENV)/bin/python
+STAMP  := $(VENV)/.installed
+EXPERIMENTS := experiments/qs_planning.yaml
+EXP ?= qs_planning
+RUN_FLAGS ?=
+
+.PHONY: setup test test-all qs-planning reproduce report bench view check clean
+
+$(STAMP): pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(VENV)/bin/pip install --quiet --upgrade pip
+	$(VENV)/bin/pip install --quiet -e '.[snopt]'
+	touch $@
+
+setup: $(STAMP)
+
+test: setup                       ## fast test suite (a few minutes)
+	$(PY) -m pytest
+
+test-all: setup                   ## every test, the slow ones included
+	$(PY) -m pytest -m ""
+
+check: setup                      ## validate every experiment file, print the run matrices
+	@for f in $(EXPERIMENTS); do $(PY) -m pipeline check $$f || exit 1; done
+
+qs-planning: setup                ## quasi-static planning table (paper sections 3.3, 3.4)
+	$(PY) -m pipeline run experiments/qs_planning.yaml $(RUN_FLAGS)
+
+reproduce: setup                  ## every implemented table and figure, then results/REPORT.md
+	@start=$$(date +%s); \
+	for f in $(EXPERIMENTS); do $(PY) -m pipeline run $$f $(RUN_FLAGS) || exit 1; done; \
+	$(PY) -m pipeline.summary $(EXPERIMENTS); \
+	echo "make reproduce: total $$(( $$(date +%s) - start )) s"
+
+report: setup                     ## rebuild results/REPORT.md from stored rows
+	$(PY) -m pipeline.summary $(EXPERIMENTS)
+
+bench: setup                      ## speed figures, side by side in one run
+	$(PY) -m pipeline.bench
+
+view: setup                       ## open the recordings of one experiment: make view EXP=qs_planning
+	$(VENV)/bin/rerun results/$(EXP)/*.rrd
+
+clean:                            ## remove fresh results (keeps results/reference)
+	find results -mindepth 1 -maxdepth 1 ! -name reference ! -name README.md -exec rm -rf {} +

@@ -1,0 +1,96 @@
+"""Config errors name the file, the key path and what was expected; grids expand."""
+import sys
+import textwrap
+
+import pytest
+
+from conftest import DATA, ROOT
+from pipeline.config import ConfigError, load_experiment
+from pipeline.runner import UnavailableSolvers, run_experiment
+
+BASE = (DATA / "qs_small.yaml").read_text()
+
+
+def write(tmp_path, text, name="exp.yaml"):
+    p = tmp_path / name
+    p.write_text(textwrap.dedent(text))
+    return p
+
+
+def errors_of(path):
+    with pytest.raises(ConfigError) as exc:
+        load_experiment(path)
+    return exc.value.errors
+
+
+def test_shipped_experiments_validate():
+    for f in sorted((ROOT / "experiments").glob("*.yaml")):
+        assert load_experiment(f).conditions
+
+
+def test_misspelt_key_is_named(tmp_path):
+    p = write(tmp_path, BASE.replace("slack_weight: 1000}}\n    solver: {name: ipopt}\n  - name: cc",
+                                     "slack_wieght: 1000}}\n    solver: {name: ipopt}\n  - name: cc"))
+    errs = errors_of(p)
+    assert any(str(p) in e and "slack_wieght" in e and "unknown key" in e and
+               "conditions.0(stc_smooth-ipopt)" in e for e in errs), errs
+
+
+def test_wrong_type_names_key_and_expectation(tmp_path):
+    p = write(tmp_path, BASE.replace("trials: 2", "trials: many"))
+    errs = errors_of(p)
+    assert any("trials" in e and "integer" in e and "'many'" in e for e in errs), errs
+
+
+def test_unknown_solver_lists_known_ones(tmp_path):
+    p = write(tmp_path, BASE.replace("solver: {name: ipopt}\n  - name: cc", "solver: {name: ipopy}\n  - name: cc"))
+    errs = errors_of(p)
+    assert any("ipopy" in e and "known solvers" in e and "ipopt" in e and "fatrop" in e
+               for e in errs), errs
+
+
+def test_all_errors_reported_at_once(tmp_path):
+    p = write(tmp_path, BASE.replace("trials: 2", "trials: -1").replace("seed: 11", "seed: x"))
+    errs = errors_of(p)
+    assert any("trials" in e for e in errs) and any("seed" in e for e in errs)
+
+
+def test_solver_kind_must_match_formulation(tmp_path):
+    p = write(tmp_path, BASE.replace("solver: {name: ipopt}\n  - name: cc", "solver: {name: scip}\n  - name: cc"))
+    assert any("miqp" in e and "scip" in e for e in errors_of(p))
+
+
+def test_grid_expands_with_named_conditions(tmp_path):
+    text = BASE.split("conditions:")[0] + textwrap.dedent("""\
+        grids:
+          - name: "stc-{formulation.friction.eps}-{solver.name}"
+            base:
+              formulation: {kind: qs_nlp, friction: {kind: stc, form: smooth, slack_weight: 1000}}
+            axes:
+              formulation.friction.eps: [0.01, 0.001]
+              solver.name: [ipopt, fatrop]
+              task.horizon.n: [20]
+        """)
+    exp = load_experiment(write(tmp_path, text))
+    names = [c.name for c in exp.conditions]
+    assert names == ["stc-0.01-ipopt", "stc-0.01-fatrop", "stc-0.001-ipopt", "stc-0.001-fatrop"]
+    c = exp.condition("stc-0.001-fatrop")
+    assert c.formulation.friction.eps == 0.001 and c.solver.name == "fatrop"
+    assert c.task.horizon.n == 20 and c.task.horizon.h == 0.1  # partial task override
+    assert [c.name for c in exp.select("*-ipopt")] == ["stc-0.01-ipopt", "stc-0.001-ipopt"]
+
+
+def test_unavailable_solver_stops_run_before_any_trial(tmp_path, monkeypatch):
+    # the optional extra behind snopt (pydrake) made unimportable, as on a machine without it
+    monkeypatch.setitem(sys.modules, "pydrake", None)
+    monkeypatch.setitem(sys.modules, "pydrake.solvers", None)
+    p = write(tmp_path, BASE.replace("solver: {name: ipopt}\n  - name: cc", "solver: {name: snopt}\n  - name: cc"))
+    exp = load_experiment(p)
+    with pytest.raises(UnavailableSolvers) as exc:
+        run_experiment(exp, tmp_path / "out", quiet=True)
+    assert "snopt" in str(exc.value) and "drake" in str(exc.value)
+    assert not (tmp_path / "out" / "rows").exists()
+    summary = run_experiment(exp, tmp_path / "out", trials=1, only="stc_*",
+                             skip_unavailable=True, quiet=True)
+    assert summary.skipped == {"stc_smooth-ipopt": summary.skipped["stc_smooth-ipopt"]}
+    assert summary.computed == 0

@@ -1,0 +1,68 @@
+"""Executors: failures become rows, the run goes on; Dask and local agree; seeded pairing."""
+import numpy as np
+import pandas as pd
+import pytest
+
+from conftest import DATA
+from pipeline.config import load_experiment
+from pipeline.runner import run_experiment
+from pipeline.sampling import trial_rng
+from pipeline.store import load_table
+from pipeline.tasks import qs_planning
+
+TIME_OR_PROVENANCE = ("wall_time_s", "solver_time_s", "solve_wall_time_s", "build_time_s",
+                      "store_time_s", "executor", "worker", "date", "solver_final_inf_du",
+                      "solver_final_inf_pr")
+
+
+def test_raise_crash_and_timeout_become_failed_rows(tmp_path):
+    exp = load_experiment(DATA / "probe.yaml")
+    summary = run_experiment(exp, tmp_path / "probe", trials=2, workers=2, quiet=True)
+    df = load_table(tmp_path / "probe")
+    assert summary.computed == 8 and len(df) == 8
+    by = {c: d for c, d in df.groupby("condition")}
+    assert by["ok"].success.all() and (by["ok"].status == "ok").all()
+    assert (by["raises"].status == "error").all()
+    assert by["raises"].failure_reason.str.contains("probe raised on purpose").all()
+    assert by["raises"].solver_log.str.contains("Traceback").all()
+    assert (by["crashes"].status == "crashed").all()
+    assert by["crashes"].failure_reason.str.contains("SIGSEGV").all()
+    assert (by["hangs"].status == "timeout").all()
+    assert by["hangs"].failure_reason.str.contains("time limit of 2.0 s").all()
+    assert not df.loc[df.condition != "ok", "success"].any()
+
+
+def test_seeded_pairing_same_sample_for_every_condition_and_alone():
+    exp = load_experiment(DATA / "qs_small.yaml")
+    task = exp.conditions[0].task
+    a = [qs_planning.sample(task, trial_rng(exp.seed, i)) for i in range(5)]
+    b = [qs_planning.sample(exp.conditions[1].task, trial_rng(exp.seed, i)) for i in range(5)]
+    assert a == b
+    assert qs_planning.sample(task, trial_rng(exp.seed, 3)) == a[3]  # trial 3 alone
+    assert len({s["goal_x"] for s in a}) == 5
+
+
+def test_single_trial_run_matches_full_run(tmp_path):
+    exp = load_experiment(DATA / "qs_small.yaml")
+    run_experiment(exp, tmp_path / "full", only="stc_*", quiet=True)
+    run_experiment(exp, tmp_path / "one", only="stc_*", trial=1, quiet=True)
+    full = load_table(tmp_path / "full").set_index("trial")
+    one = load_table(tmp_path / "one").set_index("trial")
+    assert list(one.index) == [1]
+    for col in ("goal_x", "goal_y", "goal_theta", "objective", "final_position_error_m"):
+        assert one.loc[1, col] == pytest.approx(full.loc[1, col], rel=1e-9)
+
+
+def test_dask_and_local_give_same_rows(tmp_path):
+    exp = load_experiment(DATA / "qs_small.yaml")
+    run_experiment(exp, tmp_path / "local", workers=2, quiet=True)
+    run_experiment(exp, tmp_path / "dask", workers=2, executor="dask", quiet=True)
+    a = load_table(tmp_path / "local")
+    b = load_table(tmp_path / "dask")
+    assert set(a.executor) == {"local"} and set(b.executor) == {"dask"}
+    assert b.worker.str.startswith("dask-tcp://").all()
+    assert a.worker.str.startswith("local-").all()
+    cols = [c for c in a.columns if c not in TIME_OR_PROVENANCE]
+    pd.testing.assert_frame_equal(a[cols].reset_index(drop=True), b[cols].reset_index(drop=True),
+                                  check_exact=False, rtol=1e-9)
+    assert np.all(a.success.to_numpy() == b.success.to_numpy())

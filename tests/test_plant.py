@@ -1,0 +1,49 @@
+"""The exact plant's mode decision on cases with a known answer, and its integration."""
+import numpy as np
+
+from formulations.pusher_slider.model import SliderParams, dynamics
+from formulations.pusher_slider.plant import (SEPARATE, SLIDE_LEFT, SLIDE_RIGHT, STICK,
+                                              ExactPlant, contact_stiffness, solve_contact)
+
+P = SliderParams()
+
+
+def test_central_normal_push_sticks_with_no_tangential_force():
+    sol = solve_contact(np.array([0.05, 0.0]), 0.0, P)
+    assert sol.mode == STICK and abs(sol.ft) < 1e-12 and sol.fn > 0
+
+
+def test_pulling_away_separates():
+    assert solve_contact(np.array([-0.01, 0.02]), 0.0, P).mode == SEPARATE
+
+
+def test_mostly_tangential_motion_slides_in_its_direction():
+    left = solve_contact(np.array([0.01, 0.08]), 0.0, P)
+    right = solve_contact(np.array([0.01, -0.08]), 0.0, P)
+    assert left.mode == SLIDE_LEFT and left.dpy > 0
+    assert right.mode == SLIDE_RIGHT and right.dpy < 0
+    # on the cone's edge, the force follows the slip (dissipation)
+    assert np.isclose(left.ft, P.mu_pusher * left.fn) and np.isclose(right.ft, -P.mu_pusher * right.fn)
+
+
+def test_sticking_boundary_matches_motion_cone_edge():
+    # the velocity produced by a force on the cone edge is exactly on the boundary
+    k = contact_stiffness(0.01, P)
+    edge = k @ np.array([1.0, P.mu_pusher])
+    inside = solve_contact(edge * 0.1 + k @ np.array([1.0, 0.0]) * 1e-4, 0.01, P)
+    outside = solve_contact(edge * 0.1 + np.array([0.0, 1e-4]), 0.01, P)
+    assert inside.mode == STICK and outside.mode == SLIDE_LEFT
+
+
+def test_plant_sticking_step_matches_model_dynamics():
+    # hold the pusher velocity that a sticking input implies; the plant moves as the model does
+    x = np.array([0.0, 0.0, 0.0, 0.01])
+    fn, ft = 0.5, 0.05
+    k = contact_stiffness(x[3], P)
+    v_body = k @ np.array([fn, ft])
+    plant = ExactPlant(P, substep=1e-6)
+    dt = 1e-5
+    x1, gap, modes = plant.step(x, 0.0, v_body, dt)
+    rate = (x1 - x) / dt
+    np.testing.assert_allclose(rate, dynamics(x, [fn, ft, 0.0], P, np), rtol=1e-4, atol=1e-12)
+    assert set(modes) == {STICK} and gap == 0.0

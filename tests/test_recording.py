@@ -1,0 +1,29 @@
+"""A recording read back equals the trial's stored trajectory."""
+import numpy as np
+
+from conftest import DATA
+from pipeline.config import load_experiment
+from pipeline.recording import read_series
+from pipeline.runner import run_experiment
+from pipeline.store import load_table
+
+
+def test_recording_matches_stored_trajectory(tmp_path):
+    exp = load_experiment(DATA / "qs_small.yaml")
+    run_experiment(exp, tmp_path, only="stc_*", trial=0, quiet=True)
+    row = load_table(tmp_path).iloc[0]
+    traj = np.load(tmp_path / row.trajectory_file)
+    series = read_series(tmp_path / row.recording)
+    for name in ("x_plan", "x_rollout", "x_ref"):
+        for i, comp in enumerate(("x", "y", "theta", "py")):
+            t, v = series[f"/series/state/{name}/{comp}"]
+            np.testing.assert_allclose(t, traj["time_s"], atol=1e-9)
+            np.testing.assert_allclose(v, traj[name][i], rtol=1e-12, atol=1e-15)
+    t, fn = series["/series/input/fn"]
+    np.testing.assert_allclose(fn, traj["u_plan"][0])
+    _, mode = series["/series/mode/plant"]
+    np.testing.assert_array_equal(mode, traj["mode_plant"])
+    # the row agrees with the trajectory it came from
+    final = traj["x_rollout"][:2, -1]
+    goal = np.array([row.goal_x, row.goal_y])
+    assert np.hypot(*(final - goal)) == row.final_position_error_m
