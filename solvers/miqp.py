@@ -13,7 +13,7 @@ import numpy as np
 from solvers.registry import SolverBackend, register
 from solvers.result import SolverSettings, SolveResult
 
-GUROBI_SIZE_LIMIT = "200 variables and 2000 linear constraints (size-limited pip licence)"
+GUROBI_SIZE_LIMIT = (200, 2000)  # variables, linear constraints: the pip licence with quadratic terms
 
 
 def _scip_availability() -> str | None:
@@ -62,12 +62,14 @@ def solve_scip(miqp, settings: SolverSettings, time_limit_s: float | None = None
     t0 = time.perf_counter()
     miqp.problem.solve(solver=cp.SCIP, scip_params=params)
     wall = time.perf_counter() - t0
-    model = miqp.problem.solver_stats.extra_stats
+    extra = miqp.problem.solver_stats.extra_stats or {}
+    model = extra.get("model")
     gap = float(model.getGap()) if model is not None else float("nan")
-    limited = model is not None and model.getStatus() == "timelimit"
+    status = str(extra.get("scip_status", ""))
+    limited = status == "timelimit"
     ok = miqp.problem.status in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE) or \
         (limited and miqp.problem.value is not None)
-    return _result(miqp.problem, ok, wall, gap, limited, {"scip_status": str(model.getStatus()) if model else ""})
+    return _result(miqp.problem, ok, wall, gap, limited, {"scip_status": status})
 
 
 def solve_gurobi(miqp, settings: SolverSettings, time_limit_s: float | None = None) -> SolveResult:
@@ -76,15 +78,17 @@ def solve_gurobi(miqp, settings: SolverSettings, time_limit_s: float | None = No
     if time_limit_s:
         params["TimeLimit"] = float(time_limit_s)
     t0 = time.perf_counter()
+    data = miqp.problem.get_problem_data(cp.GUROBI)[0]
+    n_var, n_con = data["A"].shape[1], data["A"].shape[0] + data["F"].shape[0]
     try:
         miqp.problem.solve(solver=cp.GUROBI, **params)
     except (cp.SolverError, gp.GurobiError) as exc:
-        if "too large" in str(exc).lower() or "10010" in str(exc):
-            data = miqp.problem.get_problem_data(cp.GUROBI)[0]
+        if n_var > GUROBI_SIZE_LIMIT[0] or n_con > GUROBI_SIZE_LIMIT[1]:
             raise RuntimeError(
-                f"Gurobi refused the model ({data['A'].shape[1]} variables, "
-                f"{data['A'].shape[0]} constraints as sent by cvxpy): its licence allows "
-                f"{GUROBI_SIZE_LIMIT}; use condensed: true or a full licence") from exc
+                f"Gurobi failed on a model of {n_var} variables and {n_con} constraints as sent "
+                f"by cvxpy; its pip licence allows {GUROBI_SIZE_LIMIT[0]} variables and "
+                f"{GUROBI_SIZE_LIMIT[1]} linear constraints with quadratic terms (size-limited): "
+                "use condensed: true or a full licence") from exc
         raise
     wall = time.perf_counter() - t0
     model = miqp.problem.solver_stats.extra_stats

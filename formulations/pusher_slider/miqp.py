@@ -90,13 +90,14 @@ def build_hybrid_miqp(params: SliderParams, limits: PushingLimits, weights: Trac
     mu = params.mu_pusher
     a, b, r = linearise(params, h, x_nom, u_nom)
     q, q_n, rr = (np.diag(w) for w in (weights.q, weights.q_n, weights.r))
-    du = cp.Variable((3, n), name="du")
+    # du_flat = [du_0; du_1; ...]: a plain variable, so quad_form adds no auxiliary columns
+    du_flat = cp.Variable(3 * n, name="du")
+    du = cp.reshape(du_flat, (3, n), order="F")
     z = cp.Variable((3, len(hybrid.sections)), boolean=True, name="modes")
     dx0 = np.asarray(x_init, float) - x_nom[:, 0]
     cons = [cp.sum(z, axis=0) == 1]
     if hybrid.condensed:
         g, e = condense(a, b, r, dx0)
-        du_flat = cp.vec(du, order="F")
         q_big = np.kron(np.eye(n + 1), q)
         q_big[-4:, -4:] = q_n
         q_big[:4, :4] = q  # dx_0 is fixed; kept for the same objective value
@@ -118,7 +119,7 @@ def build_hybrid_miqp(params: SliderParams, limits: PushingLimits, weights: Trac
     mf, mv = hybrid.big_m_force, hybrid.big_m_velocity
     cons += [fn >= 0, fn <= limits.fn_max, ft <= mu * fn, -ft <= mu * fn,
              dpy <= limits.dpy_max, dpy >= -limits.dpy_max,
-             cp.abs(x_nom[3, 1:] + dx[3, 1:]) <= limits.py_max,
+             x_nom[3, 1:] + dx[3, 1:] <= limits.py_max, x_nom[3, 1:] + dx[3, 1:] >= -limits.py_max,
              dpy <= mv * (1 - zs), -dpy <= mv * (1 - zs),
              ft >= mu * fn - mf * (1 - zl), dpy >= -mv * (1 - zl),
              ft <= -mu * fn + mf * (1 - zr), dpy <= mv * (1 - zr)]
@@ -126,7 +127,7 @@ def build_hybrid_miqp(params: SliderParams, limits: PushingLimits, weights: Trac
     problem = cp.Problem(cp.Minimize(cost), cons)
 
     def decode() -> dict[str, np.ndarray]:
-        return {"x": x_nom + np.asarray(dx.value), "u": u_nom + du.value,
+        return {"x": x_nom + np.asarray(dx.value), "u": u_nom + np.asarray(du.value),
                 "modes": np.argmax(z.value, axis=0)}
 
     return MiqpProblem(problem=problem, decode=decode,
