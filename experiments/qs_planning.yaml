@@ -7,7 +7,7 @@ description: >
   N = 35 knots, trivial static initial guess, judged by rollout on the exact plant.
 seed: 20261212
 trials: 100
-time_limit_s: 60          # hard limit per trial (s), enforced by the executor
+time_limit_s: 20          # hard limit per trial (s), enforced by the executor
 
 task:
   kind: qs_planning
@@ -56,24 +56,31 @@ conditions:
     solver: *ipopt
 
 grids:
-  # the best STC form (declared here: smooth same-sign trigger with a penalised slack) and CC
-  # with every other NLP solver, at the same tolerance
-  - name: "stc_smooth-{solver.name}"
+  # The best STC form (declared here: the smooth same-sign trigger with a penalised slack) and
+  # CC with every other NLP solver. Tolerances per solver: IPOPT's tol bounds its *scaled* NLP
+  # error; Fatrop has no NLP scaling and stalled at an unscaled dual infeasibility of ~2e-5 on
+  # sliding plans, so it gets 1e-4 (its optima then agreed with IPOPT's within 0.1% in a trial
+  # of 8 goals); SQP (sqpmethod + OSQP) and SNOPT take tol as primal and dual tolerance.
+  - name: "{formulation.friction.kind}_smooth-{solver.name}"
     base:
       formulation: {kind: qs_nlp, friction: {kind: stc, form: smooth, eps: 0.01, slack_weight: 1000}}
-      solver: {tol: 1.0e-6, max_iter: 1000}
     axes:
-      solver.name: [fatrop, sqp, snopt]
+      solver: [{name: fatrop, tol: 1.0e-4, max_iter: 1000},
+               {name: sqp, tol: 1.0e-6, max_iter: 50},
+               {name: snopt, tol: 1.0e-6, max_iter: 1000}]
   - name: "cc-{solver.name}"
     base:
       formulation: {kind: qs_nlp, friction: {kind: cc, slack_weight: 1000}}
-      solver: {tol: 1.0e-6, max_iter: 1000}
     axes:
-      solver.name: [fatrop, sqp, snopt]
+      solver: [{name: fatrop, tol: 1.0e-4, max_iter: 1000},
+               {name: sqp, tol: 1.0e-6, max_iter: 50},
+               {name: snopt, tol: 1.0e-6, max_iter: 1000}]
 
 report:
   baseline: cc-ipopt
   time_shift_s: 0.01
+  metrics: [final_position_error_m, final_orientation_error_rad, friction_violation_max_n,
+            mode_agreement]
   paper:
     stc_smooth-snopt: {time_avg_s: 0.02}
   paper_note: >

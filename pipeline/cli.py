@@ -30,11 +30,11 @@ def cmd_check(exp: Experiment, args) -> int:
     print(f"{exp.name}: {len(conds)} conditions x {n} trials = {len(conds) * n} trials "
           f"(seed {exp.seed}, time limit {exp.time_limit_s} s)")
     for c in conds:
-        solver = c.solver.name if c.solver else "-"
+        solver = f"{c.solver.name} (tol {c.solver.tol:g})" if c.solver else "-"
         note = f"   UNAVAILABLE: {unavailable[c.name]}" if c.name in unavailable else ""
         friction = getattr(c.formulation, "friction", None)
         desc = c.formulation.kind + (f" friction={friction.model_dump()}" if friction else "")
-        print(f"  {c.name:<28} task={c.task.kind} solver={solver:<7} {desc}{note}")
+        print(f"  {c.name:<26} solver={solver:<20} {desc}{note}")
     return 0
 
 

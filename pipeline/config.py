@@ -95,13 +95,15 @@ class SolverConfig(Strict):
     """A registered solver by `name`, with termination settings stated per solver.
 
     `tol` maps to each NLP solver's own tolerance options (see solvers.casadi_nlp), `mip_gap`
-    to the relative MIP gap, `options` are passed to the solver natively.
+    to the relative MIP gap, `jit` compiles the problem's functions (CasADi solvers), `options`
+    are passed to the solver natively.
     """
 
     name: str
     tol: float = Field(1e-6, gt=0)
     max_iter: int = Field(1000, gt=0)
     mip_gap: float = Field(1e-4, ge=0)
+    jit: bool = False
     options: dict[str, Any] = {}
 
     @field_validator("name")
@@ -216,7 +218,11 @@ class Condition(Strict):
 
 
 class ReportConfig(Strict):
+    """Report settings: shift of the shifted geometric mean (s), baseline condition of the
+    paired tests, task metrics shown as mean, min and max over all trials, the paper's figures."""
+
     time_shift_s: float = Field(0.01, gt=0, description="shift of the shifted geometric mean, s")
+    metrics: list[str] = []
     baseline: str | None = None
     paper: dict[str, dict[str, float]] = {}
     paper_note: str = ""
@@ -273,10 +279,19 @@ def _set_dotted(d: dict, dotted: str, value: Any) -> None:
     d[keys[-1]] = value
 
 
+def _get_dotted(d: Any, dotted: str) -> Any:
+    for k in dotted.split("."):
+        if not isinstance(d, dict) or k not in d:
+            raise KeyError(dotted)
+        d = d[k]
+    return d
+
+
 def _expand_grid(grid: Any, where: str, errors: list[str]) -> list[dict]:
     """A grid {name, base, axes: {dotted.key: [values]}} -> one condition per combination.
 
-    `name` is a template whose {dotted.key} fields are replaced by that axis' value.
+    `name` is a template whose {dotted.key} fields are replaced by that key's value in the
+    resolved condition (base with the axis values set), e.g. "stc-{solver.name}".
     """
     if not isinstance(grid, dict) or set(grid) - {"name", "base", "axes"} or "axes" not in grid \
             or "name" not in grid:
@@ -286,22 +301,22 @@ def _expand_grid(grid: Any, where: str, errors: list[str]) -> list[dict]:
     if not isinstance(axes, dict) or not all(isinstance(v, list) and v for v in axes.values()):
         errors.append(f"{where}.axes: expected a mapping of dotted keys to non-empty lists")
         return []
-    out = []
+    out, missing = [], set()
     for combo in itertools.product(*axes.values()):
         cond = copy.deepcopy(grid.get("base") or {})
-        values = dict(zip(axes, combo))
-        for dotted, value in values.items():
+        for dotted, value in zip(axes, combo):
             _set_dotted(cond, dotted, value)
 
-        def field(m: re.Match) -> str:
-            key = m.group(1)
-            if key not in values:
-                errors.append(f"{where}.name: field {{{key}}} is not an axis "
-                              f"(axes: {', '.join(axes)})")
-                return key
-            return str(values[key])
+        def field(m: re.Match, cond=cond) -> str:
+            try:
+                return str(_get_dotted(cond, m.group(1)))
+            except KeyError:
+                missing.add(m.group(1))
+                return m.group(1)
         cond["name"] = re.sub(r"\{([^}]+)\}", field, grid["name"])
         out.append(cond)
+    errors += [f"{where}.name: field {{{k}}} is not a key of the grid's conditions"
+               for k in sorted(missing)]
     return out
 
 

@@ -39,6 +39,10 @@ def code_hash() -> str:
     return h.hexdigest()
 
 
+def utc_now() -> str:
+    return dt.datetime.now(dt.timezone.utc).isoformat(timespec="seconds")
+
+
 def git_commit() -> str:
     try:
         sha = subprocess.run(["git", "rev-parse", "HEAD"], cwd=ROOT, capture_output=True,
@@ -62,9 +66,8 @@ def cpu_model() -> str:
 
 @lru_cache(maxsize=1)
 def run_provenance() -> dict[str, str]:
-    """Columns shared by every row of a run (executor and worker are added per trial)."""
+    """Columns shared by every row of a process (date, executor and worker are per trial)."""
     return {"git_commit": git_commit(), "cpu_model": cpu_model(),
             "python": platform.python_version(), "hostname": platform.node(),
-            "date": dt.datetime.now(dt.timezone.utc).isoformat(timespec="seconds"),
             "code_hash": code_hash(),
             **{f"version_{k.replace('-', '_')}": v for k, v in package_versions().items()}}

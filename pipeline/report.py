@@ -63,6 +63,11 @@ def condition_table(df: pd.DataFrame, exp: Experiment) -> pd.DataFrame:
                "iterations_median": float(np.median(d.iterations)),
                "timeouts": int((d.status == "timeout").sum()),
                "crashes": int(d.status.isin(["crashed", "error"]).sum())}
+        for m in exp.report.metrics:
+            values = d[m].astype(float) if m in d else pd.Series(dtype=float)
+            row[f"{m}_mean"] = values.mean()
+            row[f"{m}_min"] = values.min()
+            row[f"{m}_max"] = values.max()
         if base and base != c.name and (df.condition == base).any():
             row["mcnemar_p_vs_baseline"], row["wilcoxon_p_vs_baseline"], _ = \
                 paired(df, c.name, base, limit)
@@ -87,6 +92,8 @@ def provenance_header(df: pd.DataFrame, exp: Experiment, skipped: dict) -> list[
              f"- times: solver-reported solve time; avg/min/max/median over successful runs; "
              f"SGM = shifted geometric mean over all runs with failures at the time limit, "
              f"shift {exp.report.time_shift_s} s",
+             f"- task metrics ({', '.join(exp.report.metrics) or 'none'}): mean, min and max over "
+             f"all trials of the condition",
              f"- success: 95% Wilson interval; paired tests vs baseline "
              f"`{exp.report.baseline}`: exact McNemar (success), Wilcoxon signed-rank (time)"]
     if skipped:

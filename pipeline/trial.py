@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from pipeline.config import Condition
-from pipeline.provenance import run_provenance
+from pipeline.provenance import run_provenance, utc_now
 from pipeline.sampling import trial_rng
 from pipeline.tasks import task_module
 
@@ -79,7 +79,7 @@ def base_row(spec: TrialSpec, executor: str, worker: str) -> tuple[dict, dict]:
             "formulation": formulation_name(cond),
             "solver": cond.solver.name if cond.solver else "none",
             "time_limit_s": spec.time_limit_s, **params, **sample,
-            "executor": executor, "worker": worker, **run_provenance()}, sample
+            "executor": executor, "worker": worker, "date": utc_now(), **run_provenance()}, sample
 
 
 def failed_row(spec: TrialSpec, executor: str, worker: str, status: str, reason: str,

@@ -19,6 +19,8 @@ from solvers.registry import SolverBackend, register
 from solvers.result import SolverSettings, SolveResult
 
 _CACHE: dict[tuple, ca.Function] = {}
+JIT_OPTIONS = {"jit": True, "compiler": "shell", "jit_cleanup": True,
+               "jit_options": {"flags": ["-O3"], "verbose": False}}
 
 
 def _plugin_reason(plugin: str) -> str | None:
@@ -72,6 +74,8 @@ def _make_solve(name: str):
               time_limit_s: float | None = None) -> SolveResult:
         plugin, opts = _OPTION_MAPS[name](settings.tol, settings.max_iter, dict(settings.options),
                                           time_limit_s, problem)
+        if settings.jit:
+            opts.update(JIT_OPTIONS)
         key = (name, repr(sorted(opts.items(), key=str)), problem.structure_key)
         build_s = 0.0
         if key not in _CACHE:

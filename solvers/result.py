@@ -27,10 +27,12 @@ class SolveResult:
 
 @dataclass(frozen=True)
 class SolverSettings:
-    """Termination settings every backend reads: NLP tolerance and iteration limit, relative
-    MIP gap, and native options passed to the solver unchanged."""
+    """Settings every backend reads: NLP tolerance and iteration limit, relative MIP gap,
+    whether to JIT-compile the problem's functions (CasADi backends, gcc -O3), and native
+    options passed to the solver unchanged."""
 
     tol: float = 1e-6
     max_iter: int = 1000
     mip_gap: float = 1e-4
+    jit: bool = False
     options: dict = field(default_factory=dict)

@@ -36,7 +36,7 @@ def friction_model(cfg) -> FrictionModel:
 
 def settings_of(cfg) -> SolverSettings:
     """Solver settings of a condition's solver config."""
-    return SolverSettings(tol=cfg.tol, max_iter=cfg.max_iter, mip_gap=cfg.mip_gap,
+    return SolverSettings(tol=cfg.tol, max_iter=cfg.max_iter, mip_gap=cfg.mip_gap, jit=cfg.jit,
                           options=dict(cfg.options))
 
 

@@ -1,0 +1,137 @@
+"""Benchmarks (`make bench`): speed figures measured side by side in one run, one thread.
+
+1. Per-solve time of every qs_planning condition's formulation and solver (and IPOPT with
+   JIT-compiled functions for the best STC form and CC), N = 35, static initial guess, on the
+   same goals; IPOPT on the same friction model is the baseline of each ratio.
+2. The pipeline's own time per trial (sampling, dispatch, storing, recording; the solver build
+   counted apart) against the median trial time, over a real qs_planning run.
+3. A fully cached re-run of a 100-trial experiment, as a user runs it (CLI, new process).
+
+Targets (issue #2): best reliable STC form at a median <= 10 ms per solve; pipeline time under
+10% of the median trial time; cached re-run of 100 trials under 10 s. Nothing is asserted.
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+for _v in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ[_v] = "1"
+
+import numpy as np  # noqa: E402
+
+from formulations.pusher_slider.model import SliderParams  # noqa: E402
+from formulations.pusher_slider.nlp import PushingLimits, TrackingWeights, build_pushing_nlp  # noqa: E402
+from pipeline.config import load_experiment  # noqa: E402
+from pipeline.provenance import ROOT, cpu_model  # noqa: E402
+from pipeline.runner import run_experiment  # noqa: E402
+from pipeline.sampling import trial_rng  # noqa: E402
+from pipeline.store import load_table  # noqa: E402
+from pipeline.tasks import qs_planning  # noqa: E402
+from solvers.registry import get_solver, unavailable_reason  # noqa: E402
+
+EXPERIMENT = ROOT / "experiments" / "qs_planning.yaml"
+QUIET = {"ipopt": {"print_level": 0}, "fatrop": {"print_level": 0},
+         "sqp": {"print_iteration": False, "print_header": False, "print_status": False},
+         "snopt": {}}
+
+
+def solve_times(cond, goals: list[dict], jit: bool = False) -> dict:
+    t = cond.task
+    params = SliderParams(**t.slider.model_dump())
+    limits = PushingLimits(**t.limits.model_dump())
+    weights = TrackingWeights(**t.weights.model_dump())
+    model = qs_planning.friction_model(cond.formulation.friction)
+    settings = qs_planning.settings_of(cond.solver)
+    settings = type(settings)(tol=settings.tol, max_iter=settings.max_iter, jit=jit,
+                              options={**settings.options, **QUIET[cond.solver.name]})
+    backend = get_solver(cond.solver.name)
+    times, iters, ok = [], [], 0
+    for g in goals:
+        goal = np.array([g["goal_x"], g["goal_y"], g["goal_theta"], 0.0])
+        ref = np.linspace(np.zeros(4), goal, t.horizon.n + 1).T
+        prob = build_pushing_nlp(params, limits, weights, model, t.horizon.h, np.zeros(4), ref)
+        backend.solve(prob, settings, 60) if not times and jit else None  # compile outside timing
+        res = backend.solve(prob, settings, 60)
+        times.append(res.wall_time_s)
+        iters.append(res.iterations)
+        ok += bool(res.success)
+    a = np.array(times)
+    return {"median_ms": 1e3 * np.median(a), "p90_ms": 1e3 * np.percentile(a, 90),
+            "max_ms": 1e3 * a.max(), "iters": float(np.median(iters)), "ok": ok, "n": len(goals)}
+
+
+def bench_solves(n_goals: int) -> None:
+    exp = load_experiment(EXPERIMENT)
+    goals = [qs_planning.sample(exp.conditions[0].task, trial_rng(exp.seed, i)) for i in range(n_goals)]
+    print(f"\n## 1. Per-solve time, N = 35, static guess, {n_goals} goals (wall time of the solve call)\n")
+    print("| condition | solver | converged | median ms | p90 ms | max ms | median iters | "
+          "median vs IPOPT same friction |")
+    print("|---|---|---|---|---|---|---|---|")
+    baseline: dict[str, float] = {}
+    rows = []
+    for cond in exp.conditions:
+        if unavailable_reason(cond.solver.name):
+            print(f"| {cond.name} | {cond.solver.name} | unavailable: {unavailable_reason(cond.solver.name)} |")
+            continue
+        friction = repr(cond.formulation.friction)
+        r = solve_times(cond, goals)
+        if cond.solver.name == "ipopt":
+            baseline[friction] = r["median_ms"]
+        rows.append((cond.name, cond.solver.name, friction, r))
+        if cond.solver.name == "ipopt" and cond.name in ("stc_smooth-ipopt", "cc-ipopt"):
+            rows.append((cond.name + "+jit", "ipopt+jit", friction, solve_times(cond, goals, jit=True)))
+    for name, solver, friction, r in rows:
+        ratio = r["median_ms"] / baseline[friction] if friction in baseline else float("nan")
+        print(f"| {name} | {solver} | {r['ok']}/{r['n']} | {r['median_ms']:.1f} | {r['p90_ms']:.1f} | "
+              f"{r['max_ms']:.1f} | {r['iters']:.0f} | {ratio:.2f} |")
+
+
+def bench_pipeline(n_trials: int, out: Path) -> None:
+    exp = load_experiment(EXPERIMENT)
+    t0 = time.perf_counter()
+    run_experiment(exp, out, only="stc_smooth-ipopt", trials=n_trials, workers=1, quiet=True)
+    elapsed = time.perf_counter() - t0
+    df = load_table(out)
+    task = (df.wall_time_s - df.build_time_s).to_numpy()
+    build = df.build_time_s.sum()
+    pipeline = (elapsed - df.wall_time_s.sum()) / n_trials
+    print(f"\n## 2. Pipeline time per trial ({n_trials} qs_planning trials, stc_smooth-ipopt, 1 worker)\n")
+    print(f"- run: {elapsed:.2f} s; task time (solve + rollout, builds excluded): median "
+          f"{1e3 * np.median(task):.1f} ms; solver builds {build:.2f} s in all")
+    print(f"- pipeline time per trial (run - task - builds, incl. sandbox start, recording, "
+          f"storing): {1e3 * pipeline:.1f} ms = {pipeline / np.median(task):.2f} x the median "
+          f"task time; of it recording + trajectory file {1e3 * df.store_time_s.median():.1f} ms")
+
+
+def bench_cached_rerun(out_root: Path) -> None:
+    cmd = [sys.executable, "-m", "pipeline", "run", str(EXPERIMENT), "--only", "stc_smooth-ipopt",
+           "--trials", "100", "--out", str(out_root)]
+    subprocess.run(cmd, cwd=ROOT, check=True, capture_output=True)
+    t0 = time.perf_counter()
+    subprocess.run(cmd, cwd=ROOT, check=True, capture_output=True)
+    cached = time.perf_counter() - t0
+    print("\n## 3. Fully cached re-run of a 100-trial experiment (CLI, new process, report "
+          f"included)\n\n- {cached:.2f} s (target < 10 s)")
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m pipeline.bench", description=__doc__)
+    ap.add_argument("--goals", type=int, default=10)
+    ap.add_argument("--trials", type=int, default=20)
+    args = ap.parse_args(argv)
+    print(f"# Benchmarks on {cpu_model()}, {os.cpu_count()} cores, one thread per solve")
+    bench_solves(args.goals)
+    with tempfile.TemporaryDirectory() as tmp:
+        bench_pipeline(args.trials, Path(tmp) / "pipeline")
+        bench_cached_rerun(Path(tmp) / "cached")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
