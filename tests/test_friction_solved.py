@@ -45,7 +45,25 @@ def test_sliding_plan_dissipates_and_matches_plant(form, py_goal):
     assert np.all(ft * dpy >= -1e-6), "friction on the pusher must not do positive work"
     assert np.all(np.sign(ft[sliding & (fn > 1e-3)]) == np.sign(dpy[sliding & (fn > 1e-3)]))
     assert friction_violation(u, P.mu_pusher, 1e-3).max() < 1e-3
-    _, _, plant_modes = rollout(ExactPlant(P), x, 0.1)
+    _, _, plant_modes = rollout(ExactPlant(P), x, 0.1, 1e-3)
     planned = plan_modes(u, 1e-3)
     both = (planned != STICK) & (fn > 1e-2)
     assert np.mean(plant_modes[both] == planned[both]) >= 0.8
+
+
+def test_sticking_on_the_cone_edge_is_not_counted_as_sliding():
+    # A plan that sticks with ft = -mu fn exactly: executed, the plant may slip by micrometres
+    # (its motion is exact, the plan's Euler step is not); below the slip threshold that is
+    # sticking, as the plan's own modes are read. Regression: modes were read from the cone
+    # alone and such plans showed mode agreement of 0.2.
+    n, h = 35, 0.1
+    u = np.tile([[0.3], [-P.mu_pusher * 0.3], [0.0]], (1, n))
+    x = np.zeros((4, n + 1))
+    x[3, 0] = 0.01
+    from formulations.pusher_slider.model import dynamics
+    for k in range(n):
+        x[:, k + 1] = x[:, k] + h * np.array(dynamics(x[:, k], u[:, k], P, np))
+    x_roll, _, modes = rollout(ExactPlant(P), x, h, 1e-3)
+    # the Euler plan drifts from the exact motion, so the last steps may slip for real
+    assert np.mean(modes == STICK) >= 0.9, modes
+    assert np.all(modes[:30] == STICK), modes

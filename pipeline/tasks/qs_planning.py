@@ -14,8 +14,8 @@ from formulations.friction import FrictionModel
 from formulations.pusher_slider.model import SliderParams, pusher_position_world
 from formulations.pusher_slider.nlp import (PushingLimits, TrackingWeights, build_pushing_nlp,
                                             inputs_of)
-from formulations.pusher_slider.plant import (SLIDE_LEFT, SLIDE_RIGHT, STICK, ExactPlant,
-                                              dominant_mode)
+from formulations.pusher_slider.plant import (SEPARATE, SLIDE_LEFT, SLIDE_RIGHT, STICK,
+                                              ExactPlant, dominant_mode)
 from pipeline.tasks.outcome import TrialOutcome
 from solvers.registry import get_solver
 from solvers.result import SolverSettings
@@ -40,11 +40,15 @@ def settings_of(cfg) -> SolverSettings:
                           options=dict(cfg.options))
 
 
-def plan_modes(u: np.ndarray, slip_threshold: float) -> np.ndarray:
-    """Friction mode per knot implied by the plan's face velocity dpy (m/s)."""
-    dpy = u[2]
+def slip_modes(dpy: np.ndarray, slip_threshold: float) -> np.ndarray:
+    """Friction mode per step from a face velocity dpy (m/s): sliding only above the threshold."""
     return np.where(dpy > slip_threshold, SLIDE_LEFT, np.where(dpy < -slip_threshold,
                                                                SLIDE_RIGHT, STICK))
+
+
+def plan_modes(u: np.ndarray, slip_threshold: float) -> np.ndarray:
+    """Friction mode per knot implied by the plan's face velocity dpy (m/s)."""
+    return slip_modes(u[2], slip_threshold)
 
 
 def friction_violation(u: np.ndarray, mu: float, slip_threshold: float) -> np.ndarray:
@@ -57,8 +61,13 @@ def friction_violation(u: np.ndarray, mu: float, slip_threshold: float) -> np.nd
     return np.maximum(cone, edge)
 
 
-def rollout(plant: ExactPlant, x_plan: np.ndarray, h: float):
-    """Execute a plan on the plant; returns states (4, N+1), gaps (N+1,), modes (N,)."""
+def rollout(plant: ExactPlant, x_plan: np.ndarray, h: float, slip_threshold: float):
+    """Execute a plan on the plant; returns states (4, N+1), gaps (N+1,), modes (N,).
+
+    A step's mode is 'separate' if the pusher left the face for most of it, else it is read
+    from the mean slip over the step with the same threshold as the plan's modes, so a plan
+    that sticks on the cone's edge is not called sliding for a slip of micrometres.
+    """
     p = plant.params
     tips = np.array([pusher_position_world(x_plan[:, k], p, np) for k in range(x_plan.shape[1])])
     x = x_plan[:, 0].copy()
@@ -66,10 +75,12 @@ def rollout(plant: ExactPlant, x_plan: np.ndarray, h: float):
     xs, gaps, modes = [x], [gap], []
     for k in range(x_plan.shape[1] - 1):
         v = (tips[k + 1] - tips[k]) / h
-        x, gap, sub = plant.step(x, gap, v, h)
+        x_next, gap, sub = plant.step(x, gap, v, h)
+        slip = slip_modes(np.array([(x_next[3] - x[3]) / h]), slip_threshold)[0]
+        modes.append(SEPARATE if dominant_mode(sub) == SEPARATE else int(slip))
+        x = x_next
         xs.append(x)
         gaps.append(gap)
-        modes.append(dominant_mode(sub))
     return np.array(xs).T, np.array(gaps), np.array(modes)
 
 
@@ -92,7 +103,7 @@ def run(condition, sample: dict, time_limit_s: float) -> TrialOutcome:
     x_plan, u_plan = sol["x"], inputs_of(sol)
 
     thr = task.success.slip_threshold
-    x_roll, gaps, plant_modes = rollout(ExactPlant(params, task.plant_substep_s), x_plan, h)
+    x_roll, gaps, plant_modes = rollout(ExactPlant(params, task.plant_substep_s), x_plan, h, thr)
     planned = plan_modes(u_plan, thr)
     viol = friction_violation(u_plan, params.mu_pusher, thr)
     pos_err = float(np.hypot(*(x_roll[:2, -1] - goal[:2])))
