@@ -6,7 +6,7 @@ constraints. Path constraints wait until `end_stage()`; `gap()` goes in at once.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Callable
 
 import casadi as ca
@@ -36,7 +36,34 @@ class NlpProblem:
     w0: np.ndarray
     equality: list[bool]
     decode: Callable[[np.ndarray], dict[str, np.ndarray]]
+    var_index: dict[str, list[tuple[int, int]]]
+    param_shapes: dict[str, tuple[int, int]]
     meta: dict = field(default_factory=dict)
+
+    def encode(self, values: dict[str, np.ndarray]) -> np.ndarray:
+        """A primal vector from named trajectories (as `decode` returns them); variables not
+        named keep their default initial value."""
+        w = self.w0.copy()
+        for name, arr in values.items():
+            cols = np.atleast_2d(np.asarray(arr, dtype=float))
+            for j, (i, n) in enumerate(self.var_index[name]):
+                w[i:i + n] = cols[:, j]
+        return w
+
+    def pack_params(self, values: dict[str, np.ndarray]) -> np.ndarray:
+        """The parameter vector from named values, in declaration order (column-major)."""
+        out = []
+        for name, shape in self.param_shapes.items():
+            v = np.asarray(values[name], dtype=float).reshape(shape, order="F")
+            out.append(v.ravel(order="F"))
+        return np.concatenate(out)
+
+    def with_values(self, params: dict[str, np.ndarray],
+                    guess: dict[str, np.ndarray] | None = None) -> "NlpProblem":
+        """The same NLP (same structure, so a built solver is reused) at other parameter values
+        and initial guess."""
+        return replace(self, p_value=self.pack_params(params),
+                       w0=self.encode(guess) if guess else self.w0)
 
     def constraint_violation(self, w: np.ndarray) -> float:
         """Largest violation of bounds and constraints at w (in their own units)."""
@@ -66,6 +93,7 @@ class NlpBuilder:
         self._p: list[ca.SX] = []
         self._p_value: list[float] = []
         self._index: dict[str, list[tuple[int, int]]] = {}
+        self._param_shapes: dict[str, tuple[int, int]] = {}
         self._count = 0
 
     def var(self, name: str, size: int, lb=-np.inf, ub=np.inf, init=0.0) -> ca.SX:
@@ -84,6 +112,7 @@ class NlpBuilder:
         value = np.atleast_1d(np.asarray(value, dtype=float))
         shape = value.shape if value.ndim == 2 else (value.size, 1)
         sym = ca.SX.sym(name, *shape)
+        self._param_shapes[name] = shape
         self._p.append(ca.vec(sym))
         self._p_value += list(value.ravel(order="F"))
         return sym
@@ -139,4 +168,5 @@ class NlpBuilder:
             structure_key=structure_key, f=self.cost, g=ca.vertcat(*self._g),
             lbw=np.array(self._lbw), ubw=np.array(self._ubw),
             lbg=np.array(self._lbg), ubg=np.array(self._ubg), w0=np.array(self._w0),
-            equality=list(self._eq), decode=decode, meta=meta or {})
+            equality=list(self._eq), decode=decode, var_index=index,
+            param_shapes=dict(self._param_shapes), meta=meta or {})

@@ -94,19 +94,26 @@ def bench_solves(n_goals: int) -> None:
 
 def bench_pipeline(n_trials: int, out: Path) -> None:
     exp = load_experiment(EXPERIMENT)
+    probe = load_experiment(ROOT / "tests" / "data" / "probe.yaml")
+    t0 = time.perf_counter()
+    run_experiment(probe, out.parent / "startup", only="ok", trials=1, workers=1, quiet=True)
+    startup = time.perf_counter() - t0 - 0.2  # the probe trial sleeps 0.2 s
     t0 = time.perf_counter()
     run_experiment(exp, out, only="stc_smooth-ipopt", trials=n_trials, workers=1, quiet=True)
     elapsed = time.perf_counter() - t0
     df = load_table(out)
     task = (df.wall_time_s - df.build_time_s).to_numpy()
     build = df.build_time_s.sum()
-    pipeline = (elapsed - df.wall_time_s.sum()) / n_trials
+    pipeline = (elapsed - startup - df.wall_time_s.sum()) / n_trials
     print(f"\n## 2. Pipeline time per trial ({n_trials} qs_planning trials, stc_smooth-ipopt, 1 worker)\n")
     print(f"- run: {elapsed:.2f} s; task time (solve + rollout, builds excluded): median "
           f"{1e3 * np.median(task):.1f} ms; solver builds {build:.2f} s in all")
-    print(f"- pipeline time per trial (run - task - builds, incl. sandbox start, recording, "
-          f"storing): {1e3 * pipeline:.1f} ms = {pipeline / np.median(task):.2f} x the median "
-          f"task time; of it recording + trajectory file {1e3 * df.store_time_s.median():.1f} ms")
+    print(f"- start of the worker sandbox (once per run and worker, measured on a probe run): "
+          f"{startup:.2f} s")
+    print(f"- pipeline time per trial (run - start - task - builds: sampling, dispatch, "
+          f"recording, storing): {1e3 * pipeline:.1f} ms = {pipeline / np.median(task):.2f} x "
+          f"the median task time; of it recording + trajectory file "
+          f"{1e3 * df.store_time_s.median():.1f} ms")
 
 
 def bench_cached_rerun(out_root: Path) -> None:
@@ -123,7 +130,7 @@ def bench_cached_rerun(out_root: Path) -> None:
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python -m pipeline.bench", description=__doc__)
     ap.add_argument("--goals", type=int, default=10)
-    ap.add_argument("--trials", type=int, default=20)
+    ap.add_argument("--trials", type=int, default=100)
     args = ap.parse_args(argv)
     print(f"# Benchmarks on {cpu_model()}, {os.cpu_count()} cores, one thread per solve")
     bench_solves(args.goals)

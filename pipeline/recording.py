@@ -1,14 +1,15 @@
 """Rerun recordings of a trial's trajectories, with a default blueprint.
 
 Entities (world frame, metres, seconds on the timeline `time`):
-- world/slider (footprint), world/pusher, world/force (contact force arrow on the slider),
-  world/reference (desired path), world/path (executed path), per knot;
+- world/slider (footprint), world/pusher, world/force (contact force arrow on the slider,
+  0.05 m per N), per knot; world/reference (desired path) and world/path (executed path);
 - series/state/<traj>/<x|y|theta|py>, series/input/<fn|ft|dpy>, series/mode/<plan|plant>:
   time series; the mode is 0 stick, 1 slide_left, 2 slide_right, 3 separate.
 The blueprint shows a top-down 2D view beside time series of forces, slip velocity and modes.
 """
 from __future__ import annotations
 
+from functools import lru_cache
 from pathlib import Path
 
 import numpy as np
@@ -19,6 +20,7 @@ STATE_NAMES = ("x", "y", "theta", "py")
 INPUT_NAMES = ("fn", "ft", "dpy")
 
 
+@lru_cache(maxsize=1)
 def blueprint() -> rrb.Blueprint:
     return rrb.Blueprint(rrb.Horizontal(
         rrb.Spatial2DView(origin="world", name="top-down (world frame, m)"),
@@ -61,16 +63,19 @@ def record_trial(path: Path, recording_id: str, traj: dict[str, np.ndarray]) -> 
     rec.log("world/reference", rr.LineStrips2D([traj["x_ref"][:2].T], colors=[[150, 150, 150]]),
             static=True)
     x = traj["x_rollout"]
-    for k in range(len(t)):
-        rec.set_time("time", duration=float(t[k]))
-        rec.log("world/slider", rr.LineStrips2D([footprint(x[:, k], side)], colors=[[40, 110, 220]]))
-        c, s = np.cos(x[2, k]), np.sin(x[2, k])
-        tip = x[:2, k] + np.array([c * (-side / 2) - s * x[3, k], s * (-side / 2) + c * x[3, k]])
-        rec.log("world/pusher", rr.Points2D([tip], radii=0.004, colors=[[220, 60, 40]]))
-        rec.log("world/path", rr.LineStrips2D([x[:2, :k + 1].T], colors=[[40, 110, 220]]))
-        if k < u.shape[1]:
-            f = np.array([c * u[0, k] - s * u[1, k], s * u[0, k] + c * u[1, k]]) * 0.05
-            rec.log("world/force", rr.Arrows2D(origins=[tip], vectors=[f], colors=[[240, 170, 0]]))
+    rec.log("world/path", rr.LineStrips2D([x[:2].T], colors=[[40, 110, 220]]), static=True)
+    c, s = np.cos(x[2]), np.sin(x[2])
+    tips = x[:2] + np.vstack([c * (-side / 2) - s * x[3], s * (-side / 2) + c * x[3]])
+    outlines = [footprint(x[:, k], side) for k in range(len(t))]
+    rec.send_columns("world/slider", indexes=[times],
+                     columns=rr.LineStrips2D.columns(strips=outlines).partition([1] * len(t)))
+    rec.send_columns("world/pusher", indexes=[times],
+                     columns=rr.Points2D.columns(positions=tips.T).partition([1] * len(t)))
+    nk = u.shape[1]
+    force = 0.05 * np.vstack([c[:nk] * u[0] - s[:nk] * u[1], s[:nk] * u[0] + c[:nk] * u[1]])
+    rec.send_columns("world/force", indexes=[knots],
+                     columns=rr.Arrows2D.columns(origins=tips[:, :nk].T,
+                                                 vectors=force.T).partition([1] * nk))
     rec.flush()
     rec.disconnect()
 

@@ -13,6 +13,8 @@ import os
 from pathlib import Path
 
 import pandas as pd
+import pyarrow as pa
+import pyarrow.parquet as pq
 
 from pipeline.provenance import code_hash
 
@@ -38,7 +40,7 @@ class Store:
     def put(self, key: str, row: dict) -> None:
         self.rows_dir.mkdir(parents=True, exist_ok=True)
         tmp = self.rows_dir / f".{key}.{os.getpid()}.tmp"
-        pd.DataFrame([row]).to_parquet(tmp, index=False)
+        pq.write_table(pa.Table.from_pylist([row]), tmp, compression="none")
         os.replace(tmp, self.rows_dir / f"{key}.parquet")
 
     def get(self, key: str) -> dict:

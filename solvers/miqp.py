@@ -1,5 +1,6 @@
 """MIQP backends through cvxpy: `scip` (open, the default) and `gurobi` (pip licence: size-limited).
 
+cvxpy is imported on first use (it takes most of a second), so NLP-only runs do not pay for it.
 They solve a formulations.pusher_slider.miqp.MiqpProblem and record the MIP gap and whether the
 time limit cut the solve.
 """
@@ -7,7 +8,6 @@ from __future__ import annotations
 
 import time
 
-import cvxpy as cp
 import numpy as np
 
 from solvers.registry import SolverBackend, register
@@ -17,10 +17,12 @@ GUROBI_SIZE_LIMIT = (200, 2000)  # variables, linear constraints: the pip licenc
 
 
 def _scip_availability() -> str | None:
+    import cvxpy as cp
     return None if "SCIP" in cp.installed_solvers() else "cvxpy cannot find SCIP (pyscipopt)"
 
 
 def _gurobi_availability() -> str | None:
+    import cvxpy as cp
     if "GUROBI" not in cp.installed_solvers():
         return "cvxpy cannot find Gurobi (gurobipy not installed)"
     try:
@@ -56,6 +58,7 @@ def _violation(problem) -> float:
 
 
 def solve_scip(miqp, settings: SolverSettings, time_limit_s: float | None = None) -> SolveResult:
+    import cvxpy as cp
     params = {"limits/gap": settings.mip_gap, **settings.options}
     if time_limit_s:
         params["limits/time"] = float(time_limit_s)
@@ -73,6 +76,7 @@ def solve_scip(miqp, settings: SolverSettings, time_limit_s: float | None = None
 
 
 def solve_gurobi(miqp, settings: SolverSettings, time_limit_s: float | None = None) -> SolveResult:
+    import cvxpy as cp
     import gurobipy as gp
     params = {"MIPGap": settings.mip_gap, "OutputFlag": 1, **settings.options}
     if time_limit_s:

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import cached_property
 
 GRAVITY = 9.81  # m/s^2
 
@@ -39,22 +40,22 @@ class SliderParams:
     mu_ground: float = 0.35     # slider-table friction coefficient
     mu_pusher: float = 0.3      # pusher-slider friction coefficient
 
-    @property
+    @cached_property
     def f_max(self) -> float:
         """Largest friction force of the support, N."""
         return self.mu_ground * self.mass * GRAVITY
 
-    @property
+    @cached_property
     def c(self) -> float:
         """Limit-surface ratio m_max / f_max, m."""
         return square_pressure_radius(self.side)
 
-    @property
+    @cached_property
     def m_max(self) -> float:
         """Largest friction moment of the support, N m."""
         return self.c * self.f_max
 
-    @property
+    @cached_property
     def a_ls(self) -> tuple[float, float, float]:
         """Diagonal of the limit-surface matrix A_ls (twist per wrench)."""
         return (2.0 / self.f_max**2, 2.0 / self.f_max**2, 2.0 / self.m_max**2)

@@ -8,6 +8,7 @@ Euler x_{k+1} = x_k + h f(x_k, u_k). Variables and constraints are added stage b
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import casadi as ca
 import numpy as np
@@ -42,33 +43,43 @@ def build_pushing_nlp(params: SliderParams, limits: PushingLimits, weights: Trac
 
     `guess` may give 'x' (4, N+1) and 'u' (3, N) as the initial point; by default the slider and
     pusher are static at x_init with zero inputs (the trivial static guess of section 3.4).
+    The symbolic problem is built once per structure and reused with new values.
     """
     n = x_ref.shape[1] - 1
-    mu = params.mu_pusher
+    base = _symbolic_nlp(params, limits, weights, friction, h, n)
     x_guess = np.repeat(np.asarray(x_init, float)[:, None], n + 1, axis=1)
     u_guess = np.zeros((3, n))
     if guess is not None:
         x_guess, u_guess = guess["x"], guess["u"]
+    return base.with_values(
+        {"x_init": x_init, "x_ref": x_ref},
+        {"x": x_guess, "fn": u_guess[0], "ft_plus": np.maximum(u_guess[1], 0.0),
+         "ft_minus": np.maximum(-u_guess[1], 0.0), "dpy": u_guess[2]})
+
+
+@lru_cache(maxsize=32)
+def _symbolic_nlp(params: SliderParams, limits: PushingLimits, weights: TrackingWeights,
+                  friction: FrictionModel, h: float, n: int) -> NlpProblem:
+    mu = params.mu_pusher
     q, q_n, r = (np.diag(w) for w in (weights.q, weights.q_n, weights.r))
     x_lb = np.array([-np.inf, -np.inf, -np.inf, -limits.py_max])
     x_ub = -x_lb
 
     b = NlpBuilder()
-    x0 = b.param("x_init", x_init)
-    ref = b.param("x_ref", x_ref)
-    x_k = b.var("x", 4, lb=x_lb, ub=x_ub, init=x_guess[:, 0])
+    x0 = b.param("x_init", np.zeros(4))
+    ref = b.param("x_ref", np.zeros((4, n + 1)))
+    x_k = b.var("x", 4, lb=x_lb, ub=x_ub)
     b.equal(x_k - x0)
     for k in range(n):
-        ft_g = u_guess[1, k]
-        fn = b.var("fn", 1, lb=0.0, ub=limits.fn_max, init=u_guess[0, k])
-        ft_plus = b.var("ft_plus", 1, lb=0.0, ub=mu * limits.fn_max, init=max(ft_g, 0.0))
-        ft_minus = b.var("ft_minus", 1, lb=0.0, ub=mu * limits.fn_max, init=max(-ft_g, 0.0))
-        dpy = b.var("dpy", 1, lb=-limits.dpy_max, ub=limits.dpy_max, init=u_guess[2, k])
+        fn = b.var("fn", 1, lb=0.0, ub=limits.fn_max)
+        ft_plus = b.var("ft_plus", 1, lb=0.0, ub=mu * limits.fn_max)
+        ft_minus = b.var("ft_minus", 1, lb=0.0, ub=mu * limits.fn_max)
+        dpy = b.var("dpy", 1, lb=-limits.dpy_max, ub=limits.dpy_max)
         add_friction(b, fn, ft_plus, ft_minus, dpy, mu, friction)
         u_k = ca.vertcat(fn, ft_plus - ft_minus, dpy)
         e_k = x_k - ref[:, k]
         b.cost += ca.bilin(q, e_k, e_k) + ca.bilin(r, u_k, u_k)
-        x_next = b.var("x", 4, lb=x_lb, ub=x_ub, init=x_guess[:, k + 1])
+        x_next = b.var("x", 4, lb=x_lb, ub=x_ub)
         b.gap(x_next - (x_k + h * ca.vertcat(*dynamics(x_k, u_k, params, ca))))
         b.end_stage()
         x_k = x_next

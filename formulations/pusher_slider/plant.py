@@ -7,6 +7,7 @@ planner: plans are judged by rolling them out here, never by the solver's status
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -34,27 +35,31 @@ def contact_stiffness(py: float, p: SliderParams) -> np.ndarray:
     return np.array([[a1 + a3 * py * py, a3 * py * half], [a3 * py * half, a2 + a3 * half * half]])
 
 
-def solve_contact(v_body: np.ndarray, py: float, p: SliderParams) -> ContactSolution:
+def solve_contact(v_body, py: float, p: SliderParams) -> ContactSolution:
     """Mode and force for a pusher velocity `v_body` (slider frame, m/s) at face coordinate py.
 
     Sticking if the force that moves the contact point with the pusher lies inside the friction
     cone; otherwise the pusher slides on a cone edge (ft = +mu fn when it slides to +y, 'left').
     A pusher moving away from the face (or along it without pushing) separates.
+    Scalar arithmetic throughout: this runs thousands of times per rollout.
     """
-    if v_body[0] <= 0.0:
-        return ContactSolution(SEPARATE, 0.0, 0.0, float(v_body[1]))
-    k = contact_stiffness(py, p)
-    fn, ft = np.linalg.solve(k, v_body)
+    vx, vy = float(v_body[0]), float(v_body[1])
+    if vx <= 0.0:
+        return ContactSolution(SEPARATE, 0.0, 0.0, vy)
+    a1, a2, a3 = p.a_ls
+    half = 0.5 * p.side
+    k11, k12, k22 = a1 + a3 * py * py, a3 * py * half, a2 + a3 * half * half
+    det = k11 * k22 - k12 * k12
+    fn, ft = (k22 * vx - k12 * vy) / det, (k11 * vy - k12 * vx) / det
     mu = p.mu_pusher
     if fn > 0.0 and abs(ft) <= mu * fn:
-        return ContactSolution(STICK, float(fn), float(ft), 0.0)
+        return ContactSolution(STICK, fn, ft, 0.0)
     for sign, mode in ((1.0, SLIDE_LEFT), (-1.0, SLIDE_RIGHT)):
-        edge = np.array([1.0, sign * mu])
-        kf = k @ edge
-        fn_s = v_body[0] / kf[0]
-        dpy = v_body[1] - fn_s * kf[1]
+        kx, ky = k11 + sign * mu * k12, k12 + sign * mu * k22  # K @ (1, sign mu)
+        fn_s = vx / kx
+        dpy = vy - fn_s * ky
         if fn_s > 0.0 and sign * dpy >= 0.0:
-            return ContactSolution(mode, float(fn_s), float(sign * mu * fn_s), float(dpy))
+            return ContactSolution(mode, fn_s, sign * mu * fn_s, dpy)
     raise ArithmeticError(f"no consistent contact mode for v_body={v_body}, py={py}")
 
 
@@ -68,35 +73,40 @@ class ExactPlant:
         self.params = params
         self.substep = substep
 
-    def _field(self, x: np.ndarray, gap: float, v_world: np.ndarray):
-        c, s = np.cos(x[2]), np.sin(x[2])
-        v_body = np.array([c * v_world[0] + s * v_world[1], -s * v_world[0] + c * v_world[1]])
+    def _field(self, x, gap: float, vwx: float, vwy: float):
+        """(dx/dt as 4 floats, d gap/dt, mode) at state x for world pusher velocity (vwx, vwy)."""
+        c, s = math.cos(x[2]), math.sin(x[2])
+        vbx, vby = c * vwx + s * vwy, -s * vwx + c * vwy
         if gap > 0.0:
-            return np.array([0.0, 0.0, 0.0, v_body[1]]), -v_body[0], SEPARATE
-        sol = solve_contact(v_body, float(x[3]), self.params)
+            return (0.0, 0.0, 0.0, vby), -vbx, SEPARATE
+        sol = solve_contact((vbx, vby), x[3], self.params)
         if sol.mode == SEPARATE:
-            return np.array([0.0, 0.0, 0.0, sol.dpy]), -v_body[0], SEPARATE
+            return (0.0, 0.0, 0.0, sol.dpy), -vbx, SEPARATE
         a1, a2, a3 = self.params.a_ls
         moment = -x[3] * sol.fn - 0.5 * self.params.side * sol.ft
         vx, vy, om = a1 * sol.fn, a2 * sol.ft, a3 * moment
-        dx = np.array([c * vx - s * vy, s * vx + c * vy, om, sol.dpy])
-        return dx, 0.0, sol.mode
+        return (c * vx - s * vy, s * vx + c * vy, om, sol.dpy), 0.0, sol.mode
 
     def step(self, x: np.ndarray, gap: float, v_world: np.ndarray, duration: float):
         """Hold `v_world` (m/s) for `duration` s; returns (x, gap, modes seen per substep)."""
         n = max(1, int(np.ceil(duration / self.substep - 1e-9)))
         dt = duration / n
-        x = np.asarray(x, dtype=float).copy()
+        vwx, vwy = float(v_world[0]), float(v_world[1])
+        x = [float(v) for v in x]
         modes = []
+
+        def shifted(k, g, f):
+            return [xi + f * ki for xi, ki in zip(x, k)], max(gap + f * g, 0.0)
+
         for _ in range(n):
-            k1, g1, mode = self._field(x, gap, v_world)
-            k2, g2, _ = self._field(x + 0.5 * dt * k1, max(gap + 0.5 * dt * g1, 0.0), v_world)
-            k3, g3, _ = self._field(x + 0.5 * dt * k2, max(gap + 0.5 * dt * g2, 0.0), v_world)
-            k4, g4, _ = self._field(x + dt * k3, max(gap + dt * g3, 0.0), v_world)
-            x = x + dt / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
+            k1, g1, mode = self._field(x, gap, vwx, vwy)
+            k2, g2, _ = self._field(*shifted(k1, g1, 0.5 * dt), vwx, vwy)
+            k3, g3, _ = self._field(*shifted(k2, g2, 0.5 * dt), vwx, vwy)
+            k4, g4, _ = self._field(*shifted(k3, g3, dt), vwx, vwy)
+            x = [xi + dt / 6.0 * (a + 2 * b + 2 * c + d) for xi, a, b, c, d in zip(x, k1, k2, k3, k4)]
             gap = max(gap + dt / 6.0 * (g1 + 2 * g2 + 2 * g3 + g4), 0.0)
             modes.append(mode)
-        return x, gap, modes
+        return np.array(x), gap, modes
 
 
 def dominant_mode(modes: list[int]) -> int:
