@@ -45,6 +45,10 @@ conditions:
   - name: stc_smooth-ipopt
     formulation: {kind: qs_nlp, friction: {kind: stc, form: smooth, eps: 0.01, slack_weight: 1000}}
     solver: *ipopt
+  - name: stc_smooth_homotopy-ipopt      # widths 0.1, then 0.03, then 0.01 m/s, warm-started
+    formulation: {kind: qs_nlp, friction: {kind: stc, form: smooth, eps: 0.01, slack_weight: 1000,
+                                           homotopy: [0.1, 0.03]}}
+    solver: *ipopt
   - name: stc_smooth_noslack-ipopt
     formulation: {kind: qs_nlp, friction: {kind: stc, form: smooth, eps: 0.01}}
     solver: *ipopt

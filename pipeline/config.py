@@ -33,12 +33,28 @@ class CCFriction(Strict):
 
 
 class STCFriction(Strict):
-    """STC friction (8) in one of the forms of formulations.stc."""
+    """STC friction (8) in one of the forms of formulations.stc.
+
+    `homotopy`: smoothing widths solved first, in order, each solve starting from the previous
+    solution, before the final solve at `eps` (smooth and squared forms only).
+    """
 
     kind: Literal["stc"]
     form: Literal["literal", "smooth", "squared", "aux"]
     eps: float = Field(1e-2, gt=0)
     slack_weight: float = Field(0.0, ge=0)
+    homotopy: list[float] = []
+
+    @model_validator(mode="after")
+    def _homotopy_decreasing(self):
+        if not self.homotopy:
+            return self
+        if self.form not in ("smooth", "squared"):
+            raise ValueError(f"homotopy needs a smoothed form (smooth, squared), not {self.form!r}")
+        widths = [*self.homotopy, self.eps]
+        if any(b >= a for a, b in zip(widths, widths[1:])):
+            raise ValueError(f"homotopy widths must decrease to eps: got {widths}")
+        return self
 
 
 class QsNlpFormulation(Strict):

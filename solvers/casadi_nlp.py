@@ -96,14 +96,19 @@ def _make_solve(name: str):
         g = np.asarray(sol["g"]).ravel()
         violation = max(bound_violation(w, problem.lbw, problem.ubw),
                         bound_violation(g, problem.lbg, problem.ubg))
-        extras = {"build_time_s": build_s, "return_status": str(stats.get("return_status"))}
+        status = str(stats.get("return_status"))
+        if isinstance(stats.get("return_status"), int):  # Fatrop reports a bare code
+            status = f"code {status} ({stats.get('unified_return_status', 'no unified status')})"
+            if not stats.get("success") and stats.get("iter_count", 0) >= settings.max_iter:
+                status += ", iteration limit reached"
+        extras = {"build_time_s": build_s}
         it = stats.get("iterations")
         if isinstance(it, dict) and it.get("inf_du"):
             extras["final_inf_pr"] = float(it["inf_pr"][-1])
             extras["final_inf_du"] = float(it["inf_du"][-1])
         return SolveResult(
             success=bool(stats.get("success", False)),
-            status=str(stats.get("return_status")),
+            status=status,
             iterations=int(stats.get("iter_count", -1)),
             wall_time_s=wall,
             solver_time_s=float(stats.get("t_wall_total", wall)),

@@ -8,9 +8,12 @@ within tolerance of the goal and the friction law within tolerance at every knot
 """
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 
 from formulations.friction import FrictionModel
+from formulations.nlp_builder import NlpProblem
 from formulations.pusher_slider.model import SliderParams, pusher_position_world
 from formulations.pusher_slider.nlp import (PushingLimits, TrackingWeights, build_pushing_nlp,
                                             inputs_of)
@@ -18,7 +21,7 @@ from formulations.pusher_slider.plant import (SEPARATE, SLIDE_LEFT, SLIDE_RIGHT,
                                               ExactPlant, dominant_mode)
 from pipeline.tasks.outcome import TrialOutcome
 from solvers.registry import get_solver
-from solvers.result import SolverSettings
+from solvers.result import SolverSettings, SolveResult
 
 
 def sample(task, rng: np.random.Generator) -> dict:
@@ -29,9 +32,33 @@ def sample(task, rng: np.random.Generator) -> dict:
             "goal_theta": float(rng.uniform(g.theta.low, g.theta.high))}
 
 
-def friction_model(cfg) -> FrictionModel:
+def friction_model(cfg, eps: float | None = None) -> FrictionModel:
+    """The formulation's friction model from its config (`eps` overrides the width)."""
     return FrictionModel(kind=cfg.kind, form=getattr(cfg, "form", "smooth"),
-                         eps=getattr(cfg, "eps", 1e-2), slack_weight=cfg.slack_weight)
+                         eps=eps if eps is not None else getattr(cfg, "eps", 1e-2),
+                         slack_weight=cfg.slack_weight)
+
+
+def solve_plan(build, friction_cfg, backend, settings: SolverSettings,
+               time_limit_s: float) -> tuple[NlpProblem, SolveResult]:
+    """Solve the planning NLP; with a homotopy, solve at each width in turn, every solve
+    starting from the previous solution. Times and iterations are summed over the solves."""
+    widths = [*getattr(friction_cfg, "homotopy", []), getattr(friction_cfg, "eps", None)]
+    results, w0 = [], None
+    for eps in widths:
+        problem = build(friction_model(friction_cfg, eps))
+        if w0 is not None:
+            problem = replace(problem, w0=w0)
+        spent = sum(r.wall_time_s for r in results)
+        res = backend.solve(problem, settings, max(time_limit_s - spent, 1e-3))
+        results.append(res)
+        w0 = res.solution
+    return problem, replace(res, iterations=sum(r.iterations for r in results),
+                            wall_time_s=sum(r.wall_time_s for r in results),
+                            solver_time_s=sum(r.solver_time_s for r in results),
+                            extras={**res.extras, "homotopy_solves": len(results),
+                                    "build_time_s": sum(r.extras.get("build_time_s", 0.0)
+                                                        for r in results)})
 
 
 def settings_of(cfg) -> SolverSettings:
@@ -94,11 +121,10 @@ def run(condition, sample: dict, time_limit_s: float) -> TrialOutcome:
     goal = np.array([sample["goal_x"], sample["goal_y"], sample["goal_theta"], 0.0])
     x_ref = np.linspace(x_init, goal, n + 1).T
 
-    problem = build_pushing_nlp(params, limits, weights, friction_model(condition.formulation.friction),
-                                h, x_init, x_ref)
     cfg = condition.solver
-    backend = get_solver(cfg.name)
-    res = backend.solve(problem, settings_of(cfg), time_limit_s)
+    problem, res = solve_plan(
+        lambda model: build_pushing_nlp(params, limits, weights, model, h, x_init, x_ref),
+        condition.formulation.friction, get_solver(cfg.name), settings_of(cfg), time_limit_s)
     sol = problem.decode(res.solution)
     x_plan, u_plan = sol["x"], inputs_of(sol)
 
