@@ -4,7 +4,8 @@
    JIT-compiled functions for the best STC form and CC), N = 35, static initial guess, on the
    same goals; IPOPT on the same friction model is the baseline of each ratio.
 2. The pipeline's own time per trial (sampling, dispatch, storing, recording; the solver build
-   counted apart) against the median trial time, over a real qs_planning run.
+   counted apart) against the median trial time, over a real qs_planning run (every
+   condition, a few trials each).
 3. A fully cached re-run of a 100-trial experiment, as a user runs it (CLI, new process).
 
 Targets (issue #2): best reliable STC form at a median <= 10 ms per solve; pipeline time under
@@ -99,21 +100,26 @@ def bench_pipeline(n_trials: int, out: Path) -> None:
     run_experiment(probe, out.parent / "startup", only="ok", trials=1, workers=1, quiet=True)
     startup = time.perf_counter() - t0 - 0.2  # the probe trial sleeps 0.2 s
     t0 = time.perf_counter()
-    run_experiment(exp, out, only="stc_smooth-ipopt", trials=n_trials, workers=1, quiet=True)
+    run_experiment(exp, out, trials=n_trials, workers=1, quiet=True)
     elapsed = time.perf_counter() - t0
     df = load_table(out)
-    task = (df.wall_time_s - df.build_time_s).to_numpy()
-    build = df.build_time_s.sum()
-    pipeline = (elapsed - startup - df.wall_time_s.sum()) / n_trials
-    print(f"\n## 2. Pipeline time per trial ({n_trials} qs_planning trials, stc_smooth-ipopt, 1 worker)\n")
-    print(f"- run: {elapsed:.2f} s; task time (solve + rollout, builds excluded): median "
-          f"{1e3 * np.median(task):.1f} ms; solver builds {build:.2f} s in all")
-    print(f"- start of the worker sandbox (once per run and worker, measured on a probe run): "
-          f"{startup:.2f} s")
-    print(f"- pipeline time per trial (run - start - task - builds: sampling, dispatch, "
-          f"recording, storing): {1e3 * pipeline:.1f} ms = {pipeline / np.median(task):.2f} x "
-          f"the median task time; of it recording + trajectory file "
+    n = len(df)
+    trial = (df.wall_time_s - df.build_time_s.fillna(0.0)).to_numpy()
+    pipeline = (elapsed - startup - df.wall_time_s.sum()) / n
+    smooth = df[df.condition == "stc_smooth-ipopt"]
+    smooth_trial = float(np.median(smooth.wall_time_s - smooth.build_time_s))
+    print(f"\n## 2. Pipeline time per trial (qs_planning, {n_trials} trials of each of its "
+          f"{df.condition.nunique()} conditions, 1 worker)\n")
+    print(f"- run: {elapsed:.1f} s for {n} trials; median trial time (task: solve + rollout, "
+          f"solver builds excluded) {1e3 * np.median(trial):.1f} ms; builds "
+          f"{df.build_time_s.sum():.2f} s in all")
+    print(f"- start of a worker sandbox (once per run and worker; probe run): {startup:.2f} s")
+    print(f"- pipeline time per trial (run - start - trials: sampling, dispatch, recording, "
+          f"storing): {1e3 * pipeline:.1f} ms = {100 * pipeline / np.median(trial):.0f}% of the "
+          f"median trial time (target < 10%); of it recording + trajectory file "
           f"{1e3 * df.store_time_s.median():.1f} ms")
+    print(f"- against the fastest condition alone (stc_smooth-ipopt, median trial "
+          f"{1e3 * smooth_trial:.1f} ms): {100 * pipeline / smooth_trial:.0f}%")
 
 
 def bench_cached_rerun(out_root: Path) -> None:
@@ -130,7 +136,7 @@ def bench_cached_rerun(out_root: Path) -> None:
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python -m pipeline.bench", description=__doc__)
     ap.add_argument("--goals", type=int, default=10)
-    ap.add_argument("--trials", type=int, default=100)
+    ap.add_argument("--trials", type=int, default=10, help="trials per condition in part 2")
     args = ap.parse_args(argv)
     print(f"# Benchmarks on {cpu_model()}, {os.cpu_count()} cores, one thread per solve")
     bench_solves(args.goals)

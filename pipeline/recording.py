@@ -3,8 +3,9 @@
 Entities (world frame, metres, seconds on the timeline `time`):
 - world/slider (footprint), world/pusher, world/force (contact force arrow on the slider,
   0.05 m per N), per knot; world/reference (desired path) and world/path (executed path);
-- series/state/<traj>/<x|y|theta|py>, series/input/<fn|ft|dpy>, series/mode/<plan|plant>:
-  time series; the mode is 0 stick, 1 slide_left, 2 slide_right, 3 separate.
+- time series, several lines per entity: series/state/<x_ref|x_plan|x_rollout> (x, y, theta,
+  py), series/force (fn, ft in N), series/slip (dpy in m/s), series/mode (plan, plant; 0 stick,
+  1 slide_left, 2 slide_right, 3 separate).
 The blueprint shows a top-down 2D view beside time series of forces, slip velocity and modes.
 """
 from __future__ import annotations
@@ -25,9 +26,8 @@ def blueprint() -> rrb.Blueprint:
     return rrb.Blueprint(rrb.Horizontal(
         rrb.Spatial2DView(origin="world", name="top-down (world frame, m)"),
         rrb.Vertical(
-            rrb.TimeSeriesView(origin="series/input", contents=["series/input/fn", "series/input/ft"],
-                               name="contact force on slider (N)"),
-            rrb.TimeSeriesView(origin="series/input/dpy", name="slip velocity dpy (m/s)"),
+            rrb.TimeSeriesView(origin="series/force", name="contact force on slider (N)"),
+            rrb.TimeSeriesView(origin="series/slip", name="slip velocity dpy (m/s)"),
             rrb.TimeSeriesView(origin="series/mode", name="friction mode per knot"),
         ), column_shares=[3, 2]))
 
@@ -48,18 +48,17 @@ def record_trial(path: Path, recording_id: str, traj: dict[str, np.ndarray]) -> 
     t = traj["time_s"]
     side = float(traj["slider_side_m"])
     times = rr.TimeColumn("time", duration=t)
-    for name in ("x_ref", "x_plan", "x_rollout"):
-        for i, comp in enumerate(STATE_NAMES):
-            rec.send_columns(f"series/state/{name}/{comp}", indexes=[times],
-                             columns=rr.Scalars.columns(scalars=traj[name][i]))
-    u = traj["u_plan"]
     knots = rr.TimeColumn("time", duration=t[:-1])
-    for i, comp in enumerate(INPUT_NAMES):
-        rec.send_columns(f"series/input/{comp}", indexes=[knots],
-                         columns=rr.Scalars.columns(scalars=u[i]))
-    for name in ("mode_plan", "mode_plant"):
-        rec.send_columns(f"series/mode/{name.split('_')[1]}", indexes=[knots],
-                         columns=rr.Scalars.columns(scalars=traj[name].astype(float)))
+    u = traj["u_plan"]
+    series = [*((f"series/state/{name}", times, STATE_NAMES, traj[name])
+                for name in ("x_ref", "x_plan", "x_rollout")),
+              ("series/force", knots, ("fn", "ft"), u[:2]),
+              ("series/slip", knots, ("dpy",), u[2:]),
+              ("series/mode", knots, ("plan", "plant"),
+               np.vstack([traj["mode_plan"], traj["mode_plant"]]).astype(float))]
+    for entity, index, names, values in series:
+        rec.log(entity, rr.SeriesLines(names=list(names)), static=True)
+        rec.send_columns(entity, indexes=[index], columns=rr.Scalars.columns(scalars=values.T))
     rec.log("world/reference", rr.LineStrips2D([traj["x_ref"][:2].T], colors=[[150, 150, 150]]),
             static=True)
     x = traj["x_rollout"]
@@ -71,7 +70,7 @@ def record_trial(path: Path, recording_id: str, traj: dict[str, np.ndarray]) -> 
                      columns=rr.LineStrips2D.columns(strips=outlines).partition([1] * len(t)))
     rec.send_columns("world/pusher", indexes=[times],
                      columns=rr.Points2D.columns(positions=tips.T).partition([1] * len(t)))
-    nk = u.shape[1]
+    nk = u.shape[1]  # forces act over the knots' steps
     force = 0.05 * np.vstack([c[:nk] * u[0] - s[:nk] * u[1], s[:nk] * u[0] + c[:nk] * u[1]])
     rec.send_columns("world/force", indexes=[knots],
                      columns=rr.Arrows2D.columns(origins=tips[:, :nk].T,
@@ -81,7 +80,7 @@ def record_trial(path: Path, recording_id: str, traj: dict[str, np.ndarray]) -> 
 
 
 def read_series(path: Path) -> dict[str, tuple[np.ndarray, np.ndarray]]:
-    """Scalar time series of a recording: entity path -> (time in s, values)."""
+    """Scalar time series of a recording: entity path -> (time (T,) in s, values (T, lines))."""
     import rerun.chunk as rrc
     out: dict[str, tuple[list, list]] = {}
     for chunk in rrc.RrdReader(str(path)).store().stream().to_chunks():
@@ -92,7 +91,7 @@ def read_series(path: Path) -> dict[str, tuple[np.ndarray, np.ndarray]]:
         t, v = out.setdefault(chunk.entity_path, ([], []))
         ns = batch.column("time").cast("int64").to_numpy()  # durations are stored in ns
         t += list(ns / 1e9)
-        v += [x.as_py()[0] for x in batch.column("Scalars:scalars")]
+        v += [x.as_py() for x in batch.column("Scalars:scalars")]
     series = {}
     for k, (t, v) in out.items():
         order = np.argsort(t, kind="stable")

@@ -1,6 +1,6 @@
-"""Trial rows on disk: one Parquet file per finished trial, consolidated into one table.
+"""Trial rows on disk: one Arrow file per finished trial, consolidated into one Parquet table.
 
-`results/<experiment>/rows/<key>.parquet` is written atomically (temp file + rename) the
+`results/<experiment>/rows/<key>.arrow` is written atomically (temp file + rename) the
 moment a trial finishes, so an interrupted run (Ctrl-C, kill -9) loses nothing that finished.
 `results/<experiment>/trials.parquet` is the consolidated table, rebuilt from the rows.
 A trial's key hashes its resolved parameters and the code hash (pipeline.provenance).
@@ -14,7 +14,7 @@ from pathlib import Path
 
 import pandas as pd
 import pyarrow as pa
-import pyarrow.parquet as pq
+import pyarrow.feather as feather
 
 from pipeline.provenance import code_hash
 
@@ -34,27 +34,27 @@ class Store:
         self.root = Path(root)
         self.rows_dir = self.root / "rows"
 
+    def _path(self, key: str) -> Path:
+        return self.rows_dir / f"{key}.arrow"
+
     def has(self, key: str) -> bool:
-        return (self.rows_dir / f"{key}.parquet").exists()
+        return self._path(key).exists()
 
     def put(self, key: str, row: dict) -> None:
         self.rows_dir.mkdir(parents=True, exist_ok=True)
         tmp = self.rows_dir / f".{key}.{os.getpid()}.tmp"
-        pq.write_table(pa.Table.from_pylist([row]), tmp, compression="none")
-        os.replace(tmp, self.rows_dir / f"{key}.parquet")
-
-    def get(self, key: str) -> dict:
-        return pd.read_parquet(self.rows_dir / f"{key}.parquet").iloc[0].to_dict()
+        feather.write_feather(pa.Table.from_pylist([row]), tmp, compression="uncompressed")
+        os.replace(tmp, self._path(key))
 
     def rows(self, keys: list[str] | None = None) -> pd.DataFrame:
         """Rows for `keys` (all stored rows if None)."""
         if keys is None:
-            files = sorted(self.rows_dir.glob("*.parquet")) if self.rows_dir.exists() else []
+            files = sorted(self.rows_dir.glob("*.arrow")) if self.rows_dir.exists() else []
         else:
-            files = [self.rows_dir / f"{k}.parquet" for k in keys if self.has(k)]
+            files = [self._path(k) for k in keys if self.has(k)]
         if not files:
             return pd.DataFrame()
-        return pd.concat([pd.read_parquet(f) for f in files], ignore_index=True)
+        return pd.concat([feather.read_feather(f) for f in files], ignore_index=True)
 
     def consolidate(self, keys: list[str]) -> Path:
         """Write the table of `keys`' rows (this run's matrix) to trials.parquet atomically."""

@@ -15,14 +15,15 @@ def test_recording_matches_stored_trajectory(tmp_path):
     traj = np.load(tmp_path / row.trajectory_file)
     series = read_series(tmp_path / row.recording)
     for name in ("x_plan", "x_rollout", "x_ref"):
-        for i, comp in enumerate(("x", "y", "theta", "py")):
-            t, v = series[f"/series/state/{name}/{comp}"]
-            np.testing.assert_allclose(t, traj["time_s"], atol=1e-9)
-            np.testing.assert_allclose(v, traj[name][i], rtol=1e-12, atol=1e-15)
-    t, fn = series["/series/input/fn"]
-    np.testing.assert_allclose(fn, traj["u_plan"][0])
-    _, mode = series["/series/mode/plant"]
-    np.testing.assert_array_equal(mode, traj["mode_plant"])
+        t, v = series[f"/series/state/{name}"]
+        np.testing.assert_allclose(t, traj["time_s"], atol=1e-9)
+        np.testing.assert_allclose(v.T, traj[name], rtol=1e-12, atol=1e-15)
+    _, force = series["/series/force"]
+    np.testing.assert_allclose(force.T, traj["u_plan"][:2])
+    _, slip = series["/series/slip"]
+    np.testing.assert_allclose(slip[:, 0], traj["u_plan"][2])
+    _, mode = series["/series/mode"]
+    np.testing.assert_array_equal(mode.T, np.vstack([traj["mode_plan"], traj["mode_plant"]]))
     # the row agrees with the trajectory it came from
     final = traj["x_rollout"][:2, -1]
     goal = np.array([row.goal_x, row.goal_y])

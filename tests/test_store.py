@@ -33,12 +33,12 @@ def test_killed_run_loses_nothing_finished_and_resumes(tmp_path):
                             start_new_session=True)
     store = Store(out / "probe")
     deadline = time.monotonic() + 60
-    while time.monotonic() < deadline and len(list(store.rows_dir.glob("*.parquet"))
+    while time.monotonic() < deadline and len(list(store.rows_dir.glob("*.arrow"))
                                                if store.rows_dir.exists() else []) < 3:
         time.sleep(0.05)
     os.killpg(proc.pid, signal.SIGKILL)
     proc.wait()
-    done = len(list(store.rows_dir.glob("*.parquet")))
+    done = len(list(store.rows_dir.glob("*.arrow")))
     assert 3 <= done < 12, done
     summary = run_experiment(load_experiment(exp_file), out / "probe", only="ok", quiet=True)
     assert summary.cached == done and summary.computed == 12 - done
