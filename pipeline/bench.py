@@ -43,22 +43,25 @@ QUIET = {"ipopt": {"print_level": 0}, "fatrop": {"print_level": 0},
 
 
 def solve_times(cond, goals: list[dict], jit: bool = False) -> dict:
+    """Solve the condition's planning NLP for each goal as the task does (homotopy included)."""
     t = cond.task
     params = SliderParams(**t.slider.model_dump())
     limits = PushingLimits(**t.limits.model_dump())
     weights = TrackingWeights(**t.weights.model_dump())
-    model = qs_planning.friction_model(cond.formulation.friction)
     settings = qs_planning.settings_of(cond.solver)
     settings = type(settings)(tol=settings.tol, max_iter=settings.max_iter, jit=jit,
                               options={**settings.options, **QUIET[cond.solver.name]})
     backend = get_solver(cond.solver.name)
     times, iters, ok = [], [], 0
-    for g in goals:
+    for i, g in enumerate(goals):
         goal = np.array([g["goal_x"], g["goal_y"], g["goal_theta"], 0.0])
         ref = np.linspace(np.zeros(4), goal, t.horizon.n + 1).T
-        prob = build_pushing_nlp(params, limits, weights, model, t.horizon.h, np.zeros(4), ref)
-        backend.solve(prob, settings, 60) if not times and jit else None  # compile outside timing
-        res = backend.solve(prob, settings, 60)
+
+        def build(model):
+            return build_pushing_nlp(params, limits, weights, model, t.horizon.h, np.zeros(4), ref)
+        if i == 0:  # build (and JIT-compile) the solver outside the timing
+            qs_planning.solve_plan(build, cond.formulation.friction, backend, settings, 60)
+        _, res = qs_planning.solve_plan(build, cond.formulation.friction, backend, settings, 60)
         times.append(res.wall_time_s)
         iters.append(res.iterations)
         ok += bool(res.success)

@@ -39,3 +39,14 @@ def test_homotopy_widths_must_decrease_to_eps(tmp_path):
     with pytest.raises(ConfigError) as exc:
         experiment(tmp_path, "[0.1, 0.005]")
     assert any("must decrease" in e and "homotopy" in e for e in exc.value.errors)
+
+
+def test_bench_times_the_homotopy_as_the_task_solves_it():
+    # regression: the bench solved homotopy conditions once, at the final width only
+    from pipeline.bench import EXPERIMENT, solve_times
+    exp = load_experiment(EXPERIMENT)
+    goals = [qs_planning.sample(exp.conditions[0].task, trial_rng(exp.seed, i)) for i in range(2)]
+    hom = solve_times(exp.condition("stc_smooth_homotopy-ipopt"), goals)
+    plain = solve_times(exp.condition("stc_smooth-ipopt"), goals)
+    assert hom["ok"] == plain["ok"] == 2
+    assert hom["iters"] > plain["iters"]
