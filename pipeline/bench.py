@@ -96,33 +96,39 @@ def bench_solves(n_goals: int) -> None:
               f"{r['max_ms']:.1f} | {r['iters']:.0f} | {ratio:.2f} |")
 
 
-def bench_pipeline(n_trials: int, out: Path) -> None:
-    exp = load_experiment(EXPERIMENT)
-    probe = load_experiment(ROOT / "tests" / "data" / "probe.yaml")
+def _pipeline_run(exp, trials: int, out: Path):
+    """(seconds outside the trials, rows) of a one-worker run of `trials` per condition."""
     t0 = time.perf_counter()
-    run_experiment(probe, out.parent / "startup", only="ok", trials=1, workers=1, quiet=True)
-    startup = time.perf_counter() - t0 - 0.2  # the probe trial sleeps 0.2 s
-    t0 = time.perf_counter()
-    run_experiment(exp, out, trials=n_trials, workers=1, quiet=True)
+    run_experiment(exp, out, trials=trials, workers=1, quiet=True)
     elapsed = time.perf_counter() - t0
     df = load_table(out)
-    n = len(df)
+    return elapsed - df.wall_time_s.sum(), df
+
+
+def bench_pipeline(n_trials: int, out: Path) -> None:
+    """Pipeline time per trial as the slope between runs of n/2 and n trials per condition, so
+    fixed costs of a run (sandbox start, availability checks, consolidating) are apart."""
+    exp = load_experiment(EXPERIMENT)
+    half = max(1, n_trials // 2)
+    fixed_half, df_half = _pipeline_run(exp, half, out / "half")
+    fixed_full, df = _pipeline_run(exp, n_trials, out / "full")
+    per_trial = (fixed_full - fixed_half) / (len(df) - len(df_half))
+    fixed = fixed_half - per_trial * len(df_half)
     trial = (df.wall_time_s - df.build_time_s.fillna(0.0)).to_numpy()
-    pipeline = (elapsed - startup - df.wall_time_s.sum()) / n
     smooth = df[df.condition == "stc_smooth-ipopt"]
     smooth_trial = float(np.median(smooth.wall_time_s - smooth.build_time_s))
-    print(f"\n## 2. Pipeline time per trial (qs_planning, {n_trials} trials of each of its "
-          f"{df.condition.nunique()} conditions, 1 worker)\n")
-    print(f"- run: {elapsed:.1f} s for {n} trials; median trial time (task: solve + rollout, "
-          f"solver builds excluded) {1e3 * np.median(trial):.1f} ms; builds "
-          f"{df.build_time_s.sum():.2f} s in all")
-    print(f"- start of a worker sandbox (once per run and worker; probe run): {startup:.2f} s")
-    print(f"- pipeline time per trial (run - start - trials: sampling, dispatch, recording, "
-          f"storing): {1e3 * pipeline:.1f} ms = {100 * pipeline / np.median(trial):.0f}% of the "
+    print(f"\n## 2. Pipeline time per trial (qs_planning, every one of its "
+          f"{df.condition.nunique()} conditions, runs of {half} and {n_trials} trials each, 1 worker)\n")
+    print(f"- median trial time (task: solve + rollout, solver builds excluded) "
+          f"{1e3 * np.median(trial):.1f} ms")
+    print(f"- pipeline time per trial (slope between the two runs: sampling, dispatch, recording, "
+          f"storing): {1e3 * per_trial:.1f} ms = {100 * per_trial / np.median(trial):.0f}% of the "
           f"median trial time (target < 10%); of it recording + trajectory file "
           f"{1e3 * df.store_time_s.median():.1f} ms")
+    print(f"- fixed cost of a run (sandbox start, solver availability checks, consolidating): "
+          f"{fixed:.2f} s")
     print(f"- against the fastest condition alone (stc_smooth-ipopt, median trial "
-          f"{1e3 * smooth_trial:.1f} ms): {100 * pipeline / smooth_trial:.0f}%")
+          f"{1e3 * smooth_trial:.1f} ms): {100 * per_trial / smooth_trial:.0f}%")
 
 
 def bench_cached_rerun(out_root: Path) -> None:
