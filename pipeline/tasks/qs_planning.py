@@ -17,9 +17,9 @@ from formulations.nlp_builder import NlpProblem
 from formulations.pusher_slider.model import SliderParams, pusher_position_world
 from formulations.pusher_slider.nlp import (PushingLimits, TrackingWeights, build_pushing_nlp,
                                             inputs_of)
-from formulations.pusher_slider.plant import (SEPARATE, SLIDE_LEFT, SLIDE_RIGHT, STICK,
-                                              ExactPlant, dominant_mode)
+from formulations.pusher_slider.plant import STICK, ExactPlant
 from pipeline.tasks.outcome import TrialOutcome
+from pipeline.tasks.pushing_execution import execute_step, slip_modes
 from solvers.registry import get_solver
 from solvers.result import SolverSettings, SolveResult
 
@@ -67,12 +67,6 @@ def settings_of(cfg) -> SolverSettings:
                           options=dict(cfg.options))
 
 
-def slip_modes(dpy: np.ndarray, slip_threshold: float) -> np.ndarray:
-    """Friction mode per step from a face velocity dpy (m/s): sliding only above the threshold."""
-    return np.where(dpy > slip_threshold, SLIDE_LEFT, np.where(dpy < -slip_threshold,
-                                                               SLIDE_RIGHT, STICK))
-
-
 def plan_modes(u: np.ndarray, slip_threshold: float) -> np.ndarray:
     """Friction mode per knot implied by the plan's face velocity dpy (m/s)."""
     return slip_modes(u[2], slip_threshold)
@@ -89,25 +83,17 @@ def friction_violation(u: np.ndarray, mu: float, slip_threshold: float) -> np.nd
 
 
 def rollout(plant: ExactPlant, x_plan: np.ndarray, h: float, slip_threshold: float):
-    """Execute a plan on the plant; returns states (4, N+1), gaps (N+1,), modes (N,).
-
-    A step's mode is 'separate' if the pusher left the face for most of it, else it is read
-    from the mean slip over the step with the same threshold as the plan's modes, so a plan
-    that sticks on the cone's edge is not called sliding for a slip of micrometres.
-    """
+    """Execute a plan on the plant; returns states (4, N+1), gaps (N+1,), modes (N,)."""
     p = plant.params
     tips = np.array([pusher_position_world(x_plan[:, k], p, np) for k in range(x_plan.shape[1])])
     x = x_plan[:, 0].copy()
     gap = 0.0
     xs, gaps, modes = [x], [gap], []
     for k in range(x_plan.shape[1] - 1):
-        v = (tips[k + 1] - tips[k]) / h
-        x_next, gap, sub = plant.step(x, gap, v, h)
-        slip = slip_modes(np.array([(x_next[3] - x[3]) / h]), slip_threshold)[0]
-        modes.append(SEPARATE if dominant_mode(sub) == SEPARATE else int(slip))
-        x = x_next
+        x, gap, mode = execute_step(plant, x, gap, (tips[k + 1] - tips[k]) / h, h, slip_threshold)
         xs.append(x)
         gaps.append(gap)
+        modes.append(mode)
     return np.array(xs).T, np.array(gaps), np.array(modes)
 
 
