@@ -196,6 +196,60 @@ class QsPlanningTask(Strict):
     record: bool = True
 
 
+class LineReference(Strict):
+    """Straight line along world +x from the origin, heading 0 (m, m/s)."""
+
+    kind: Literal["line"]
+    length_m: float = Field(gt=0)
+    speed_mps: float = Field(gt=0)
+
+
+class EightReference(Strict):
+    """Two tangent circles of `radius_m` forming an eight, `laps` times at a uniform angular
+    velocity (rad/s); the heading follows the path."""
+
+    kind: Literal["eight"]
+    radius_m: float = Field(gt=0)
+    laps: int = Field(gt=0)
+    angular_velocity_radps: float = Field(gt=0)
+
+
+class EpisodeSuccess(Strict):
+    """Episode success: final position error (m), the slider never farther than `workspace_m`
+    from the reference, the pusher off the face at most `max_off_face_s` in all."""
+
+    final_error_m: float = Field(gt=0)
+    workspace_m: float = Field(gt=0)
+    max_off_face_s: float = Field(ge=0)
+    slip_threshold: float = Field(1e-3, gt=0, description="m/s, |dpy| above this is sliding")
+
+
+class QsMpcTask(Strict):
+    """Closed-loop tracking: a controller re-solved every control period drives the exact
+    plant along a reference from a perturbed start; its first input is applied as a world-frame
+    pusher velocity held over the period."""
+
+    kind: Literal["qs_mpc"]
+    slider: SliderConfig = SliderConfig()
+    limits: LimitsConfig = LimitsConfig()
+    weights: WeightsConfig
+    horizon: HorizonConfig = HorizonConfig()
+    control_period_s: float | None = Field(None, gt=0, description="s; default: horizon.h")
+    reference: Annotated[Union[LineReference, EightReference], Field(discriminator="kind")]
+    perturbation: tuple[float, float, float, float] = Field(
+        description="start drawn uniformly within +-[x m, y m, theta rad, py m] of the reference")
+    initial_control: Literal["feasible", "trivial"] = Field(
+        description="first initial guess / MIQP nominal inputs: the reference's own sticking "
+                    "inputs, or zeros")
+    success: EpisodeSuccess
+    plant_substep_s: float = Field(0.005, gt=0)
+    record: bool = True
+
+    @property
+    def period(self) -> float:
+        return self.control_period_s or self.horizon.h
+
+
 class ProbeTask(Strict):
     """Exercises the executor (raise, crash, hang) without solving anything."""
 
@@ -203,9 +257,10 @@ class ProbeTask(Strict):
     record: bool = False
 
 
-Task = Annotated[Union[QsPlanningTask, ProbeTask], Field(discriminator="kind")]
+Task = Annotated[Union[QsPlanningTask, QsMpcTask, ProbeTask], Field(discriminator="kind")]
 
-TASK_FORMULATIONS = {"qs_planning": {"qs_nlp"}, "probe": {"probe"}}
+TASK_FORMULATIONS = {"qs_planning": {"qs_nlp"}, "qs_mpc": {"qs_nlp", "qs_miqp"},
+                     "probe": {"probe"}}
 
 
 # ----------------------------------------------------------------------------- experiment

@@ -41,8 +41,8 @@ def footprint(pose: np.ndarray, side: float) -> np.ndarray:
 
 
 def record_trial(path: Path, recording_id: str, traj: dict[str, np.ndarray]) -> None:
-    """Write `traj` (time_s, x_ref, x_rollout, x_plan, u_plan, mode_plan, mode_plant,
-    slider_side_m) to an .rrd file at `path`."""
+    """Write `traj` (time_s, x_ref, x_rollout, optional x_plan, u_plan, mode_plan, mode_plant,
+    slider_side_m) to an .rrd file at `path`; inputs and modes are per step (one fewer)."""
     rec = rr.RecordingStream("stc_cip", recording_id=recording_id)
     rec.save(str(path), default_blueprint=blueprint())
     t = traj["time_s"]
@@ -51,7 +51,7 @@ def record_trial(path: Path, recording_id: str, traj: dict[str, np.ndarray]) -> 
     knots = rr.TimeColumn("time", duration=t[:-1])
     u = traj["u_plan"]
     series = [*((f"series/state/{name}", times, STATE_NAMES, traj[name])
-                for name in ("x_ref", "x_plan", "x_rollout")),
+                for name in ("x_ref", "x_plan", "x_rollout") if name in traj),
               ("series/force", knots, ("fn", "ft"), u[:2]),
               ("series/slip", knots, ("dpy",), u[2:]),
               ("series/mode", knots, ("plan", "plant"),

@@ -9,6 +9,8 @@ def task_module(kind: str) -> ModuleType:
     """The module implementing task `kind`."""
     if kind == "qs_planning":
         from pipeline.tasks import qs_planning as mod
+    elif kind == "qs_mpc":
+        from pipeline.tasks import qs_mpc as mod
     elif kind == "probe":
         from pipeline.tasks import probe as mod
     else:

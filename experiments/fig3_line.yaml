@@ -1,0 +1,52 @@
+# Fig. 3 (line): closed-loop tracking of a straight line, NLP-STC vs NLP-CC vs MIQP
+# (paper section 4.2). 100 episodes from perturbed starts; every controller gets a feasible
+# initial control trajectory (the MIQP its nominal). Parameters from the paper.
+name: fig3_line
+description: >
+  Straight line of 0.5 m at 0.05 m/s, h = 0.3 s, N = 35, starts perturbed uniformly within
+  +-[0.03 m, 0.03 m, 0.4 rad, 0.025 m]; exact motion-cone plant, command held for h.
+seed: 20261213
+trials: 100
+time_limit_s: 600
+
+anchors:
+  ipopt: &ipopt {name: ipopt, tol: 1.0e-6, max_iter: 1000}
+
+task:
+  kind: qs_mpc
+  slider: {side: 0.09, mass: 1.05, mu_ground: 0.35, mu_pusher: 0.3}
+  limits: {fn_max: 1.0, dpy_max: 0.1, py_max: 0.045}
+  weights:
+    q: [30.0, 30.0, 1.0, 0.0]           # 10 diag(3, 3, 0.1, 0)
+    q_n: [6000.0, 6000.0, 200.0, 0.0]   # 2000 diag(3, 3, 0.1, 0)
+    r: [0.5, 0.5, 0.005]                # 0.5 diag(1, 1, 0.01)
+  horizon: {n: 35, h: 0.3}              # prediction step (s)
+  control_period_s: 0.3                 # the paper executes u0 and shifts by one step
+  reference: {kind: line, length_m: 0.5, speed_mps: 0.05}
+  perturbation: [0.03, 0.03, 0.4, 0.025]
+  initial_control: feasible
+  success: {final_error_m: 0.02, workspace_m: 0.2, max_off_face_s: 1.0, slip_threshold: 1.0e-3}
+  plant_substep_s: 0.005
+
+conditions:
+  - name: nlp_stc
+    formulation: {kind: qs_nlp, friction: {kind: stc, form: smooth, eps: 0.01, slack_weight: 1000}}
+    solver: *ipopt
+  - name: nlp_cc
+    formulation: {kind: qs_nlp, friction: {kind: cc, slack_weight: 1000}}
+    solver: *ipopt
+  - name: miqp
+    formulation: {kind: qs_miqp, sections: [1, 5, 5, 5, 5, 5, 5, 4],
+                  mode_weights: [0, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1],
+                  big_m_force: 0.6, big_m_velocity: 0.2, condensed: true}
+    solver: {name: gurobi, mip_gap: 1.0e-4}
+
+report:
+  baseline: nlp_cc
+  metrics: [solve_time_median_s, solve_time_max_s, solve_fail_count, tracking_error_mean_m,
+            tracking_error_max_m, final_error_m, mode_agreement]
+  paper:
+    nlp_stc: {nlp_solve_time_avg_s: 0.02}
+  paper_note: >
+    Fig. 3 gives distributions only; the text says the NLP solves within 0.02 s on average and
+    outperforms the MIQP on the line in everything but the maximum error bound.

@@ -1,0 +1,167 @@
+"""Closed-loop quasi-static pushing: one trial is one episode (paper section 3.4).
+
+Every control period the controller (formulation + solver) is solved from the measured state
+over a horizon of N steps of h along the reference (held at its end), warm-started from its
+previous solution shifted by one step. Its first input (fn, ft, dpy) is mapped through the
+motion model to a world-frame pusher velocity held over the period on the exact plant. A
+failed solve is counted and the previous plan's next input is applied (zero velocity if there
+is none). The NLP controllers see only the reference states; the MIQP controller is linearised
+about the reference states with nominal inputs (the reference's sticking inputs if
+`initial_control` is feasible, zeros if trivial), as Hogan & Rodriguez's baseline.
+"""
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from formulations.pusher_slider.miqp import HybridSettings, build_hybrid_miqp
+from formulations.pusher_slider.model import SliderParams, pusher_velocity_world
+from formulations.pusher_slider.nlp import (PushingLimits, TrackingWeights, build_pushing_nlp,
+                                            inputs_of)
+from formulations.pusher_slider.plant import SEPARATE, ExactPlant
+from formulations.pusher_slider.references import duration, reference
+from pipeline.tasks.outcome import TrialOutcome
+from pipeline.tasks.pushing_execution import execute_step, slip_modes
+from pipeline.tasks.qs_planning import friction_model, settings_of
+from solvers.registry import get_solver
+
+
+def sample(task, rng: np.random.Generator) -> dict:
+    """Initial perturbation of [x, y, theta, py] (m, m, rad, m), uniform within the task's bounds."""
+    d = rng.uniform(-1.0, 1.0, 4) * np.asarray(task.perturbation)
+    return {f"start_d{k}": float(v) for k, v in zip(("x", "y", "theta", "py"), d)}
+
+
+def shifted(a: np.ndarray) -> np.ndarray:
+    """Drop the first column, repeat the last: a plan moved one step on."""
+    return np.concatenate([a[:, 1:], a[:, -1:]], axis=1)
+
+
+class Controller:
+    """One formulation + solver, re-solved every control period with its last plan shifted."""
+
+    def __init__(self, condition, params: SliderParams, u_nominal):
+        task = condition.task
+        self.params = params
+        self.limits = PushingLimits(**task.limits.model_dump())
+        self.weights = TrackingWeights(**task.weights.model_dump())
+        self.n, self.h = task.horizon.n, task.horizon.h
+        self.formulation = condition.formulation
+        self.backend = get_solver(condition.solver.name)
+        self.settings = settings_of(condition.solver)
+        self.u_nominal = u_nominal  # t -> (3, N) nominal inputs over the horizon from t
+        self.plan: tuple[np.ndarray, np.ndarray] | None = None  # states (4, N+1), inputs (3, N)
+
+    def solve(self, x: np.ndarray, x_ref: np.ndarray, t: float, time_limit_s: float):
+        """First input (3,), solve result and the predicted horizon states (4, N+1)."""
+        if self.formulation.kind == "qs_miqp":
+            f = self.formulation
+            hybrid = HybridSettings(tuple(f.sections), tuple(f.mode_weights), f.big_m_force,
+                                    f.big_m_velocity, f.condensed)
+            miqp = build_hybrid_miqp(self.params, self.limits, self.weights, hybrid, self.h, x,
+                                     x_ref, self.u_nominal(t))
+            res = self.backend.solve(miqp, self.settings, time_limit_s)
+            sol = miqp.decode() if res.success else None
+            plan = (sol["x"], sol["u"]) if sol else None
+        else:
+            if self.plan is not None:
+                guess = {"x": np.column_stack([x, shifted(self.plan[0])[:, 1:]]),
+                         "u": shifted(self.plan[1])}
+            else:
+                guess = {"x": x_ref.copy(), "u": self.u_nominal(t)}
+                guess["x"][:, 0] = x
+            problem = build_pushing_nlp(self.params, self.limits, self.weights,
+                                        friction_model(self.formulation.friction), self.h, x,
+                                        x_ref, guess)
+            res = self.backend.solve(problem, self.settings, time_limit_s)
+            sol = problem.decode(res.solution)
+            plan = (sol["x"], inputs_of(sol)) if res.success else None
+        if plan is None:  # fallback: the previous plan's next input, or stop
+            u0 = shifted(self.plan[1])[:, 0] if self.plan is not None else None
+            self.plan = (shifted(self.plan[0]), shifted(self.plan[1])) if self.plan else None
+            return u0, res, None
+        self.plan = plan
+        return plan[1][:, 0], res, plan[0]
+
+
+def run(condition, sample: dict, time_limit_s: float) -> TrialOutcome:
+    task = condition.task
+    params = SliderParams(**task.slider.model_dump())
+    n, h, dt = task.horizon.n, task.horizon.h, task.period
+    thr = task.success.slip_threshold
+    steps = int(np.ceil(duration(task.reference) / dt - 1e-9))
+    start = reference(task.reference, np.array([0.0]), params)[0][:, 0]
+    x = start + np.array([sample[f"start_d{k}"] for k in ("x", "y", "theta", "py")])
+    x[3] = np.clip(x[3], -task.limits.py_max, task.limits.py_max)
+
+    def u_nominal(t: float) -> np.ndarray:
+        u = reference(task.reference, t + h * np.arange(n), params)[1]
+        return u if task.initial_control == "feasible" else np.zeros_like(u)
+
+    ctrl = Controller(condition, params, u_nominal)
+    plant = ExactPlant(params, task.plant_substep_s)
+    t0 = time.perf_counter()
+    gap = 0.0
+    rec = {k: [] for k in ("x", "x_ref", "u", "mode_plan", "mode_plant", "solve_s", "iters",
+                           "viol", "ok", "build_s")}
+    off_face_s, left_workspace = 0.0, False
+    for k in range(steps):
+        t = k * dt
+        x_ref = reference(task.reference, t + h * np.arange(n + 1), params)[0]
+        budget = max(time_limit_s - (time.perf_counter() - t0), 1e-3)
+        u0, res, _ = ctrl.solve(x, x_ref, t, budget)
+        rec["x"].append(x)
+        rec["x_ref"].append(x_ref[:, 0])
+        rec["solve_s"].append(res.wall_time_s)
+        rec["iters"].append(res.iterations)
+        rec["viol"].append(res.constraint_violation)
+        rec["ok"].append(res.success)
+        rec["build_s"].append(res.extras.get("build_time_s", 0.0))
+        u0 = np.zeros(3) if u0 is None else u0
+        v = np.array(pusher_velocity_world(x, u0, params, np)) if np.any(u0) else np.zeros(2)
+        x, gap, mode = execute_step(plant, x, gap, v, dt, thr)
+        rec["u"].append(u0)
+        rec["mode_plan"].append(int(slip_modes(np.array([u0[2]]), thr)[0]))
+        rec["mode_plant"].append(mode)
+        off_face_s += dt if mode == SEPARATE else 0.0
+        if np.hypot(*(x[:2] - reference(task.reference, np.array([t + dt]), params)[0][:2, 0])) \
+                > task.success.workspace_m:
+            left_workspace = True
+            break
+    rec["x"].append(x)
+    times = dt * np.arange(len(rec["x"]))
+    x_all = np.array(rec["x"]).T
+    ref_all = reference(task.reference, times, params)[0]
+    err = np.hypot(*(x_all[:2] - ref_all[:2]))
+    ang = np.abs(np.arctan2(np.sin(x_all[2] - ref_all[2]), np.cos(x_all[2] - ref_all[2])))
+    final_ref = reference(task.reference, np.array([duration(task.reference)]), params)[0][:, 0]
+    final_err = float(np.hypot(*(x[:2] - final_ref[:2])))
+    s = task.success
+    checks = [(not left_workspace, f"left the workspace ({s.workspace_m} m from the reference)"),
+              (final_err <= s.final_error_m, f"final error {final_err:.4f} m > {s.final_error_m} m"),
+              (off_face_s <= s.max_off_face_s,
+               f"pusher off the face for {off_face_s:.2f} s > {s.max_off_face_s} s")]
+    reasons = [msg for ok, msg in checks if not ok]
+    solve_s = np.array(rec["solve_s"])
+    plan_modes, plant_modes = np.array(rec["mode_plan"]), np.array(rec["mode_plant"])
+    metrics = {
+        "success": not reasons, "failure_reason": "; ".join(reasons),
+        "status": "completed" if not left_workspace else "left workspace",
+        "solver_time_s": float(solve_s.sum()), "iterations": int(np.sum(rec["iters"])),
+        "objective": float("nan"), "constraint_violation": float(np.max(rec["viol"])),
+        "solve_time_median_s": float(np.median(solve_s)),
+        "solve_time_p90_s": float(np.percentile(solve_s, 90)),
+        "solve_time_max_s": float(solve_s.max()),
+        "solve_fail_count": int(np.sum(~np.array(rec["ok"]))),
+        "tracking_error_mean_m": float(err.mean()), "tracking_error_max_m": float(err.max()),
+        "final_error_m": final_err, "orientation_error_mean_rad": float(ang.mean()),
+        "mode_agreement": float(np.mean(plan_modes == plant_modes)),
+        "control_steps": len(solve_s), "off_face_s": off_face_s,
+        "build_time_s": float(np.sum(rec["build_s"])),
+    }
+    u_all = np.array(rec["u"]).T
+    trajectories = {"time_s": times, "x_ref": ref_all, "x_rollout": x_all, "u_plan": u_all,
+                    "mode_plan": plan_modes, "mode_plant": plant_modes,
+                    "solve_time_s": solve_s, "slider_side_m": np.array(params.side)}
+    return TrialOutcome(metrics=metrics, trajectories=trajectories)

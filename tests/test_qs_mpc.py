@@ -1,0 +1,48 @@
+"""Closed-loop episodes: references, the controllers in the loop, episode metrics."""
+import math
+
+import numpy as np
+import pytest
+
+from conftest import DATA
+from formulations.pusher_slider.model import SliderParams, dynamics
+from formulations.pusher_slider.references import eight_pose, reference, sticking_inputs
+from pipeline.config import load_experiment
+from pipeline.runner import run_experiment
+from pipeline.store import load_table
+
+P = SliderParams()
+
+
+def test_sticking_inputs_produce_the_requested_twist():
+    u = sticking_inputs(np.array([0.05]), np.array([0.3]), P)
+    dx = dynamics(np.zeros(4), u[:, 0], P, np)
+    assert dx[0] == pytest.approx(0.05) and dx[2] == pytest.approx(0.3)
+    assert abs(u[1, 0]) <= P.mu_pusher * u[0, 0]  # inside the friction cone
+
+
+def test_eight_is_continuous_and_closes_after_a_lap():
+    w, r = 0.3, 0.15
+    t = np.linspace(0, 4 * math.pi / w, 2001)
+    pose = eight_pose(t, r, w)
+    assert np.max(np.hypot(*np.diff(pose[:2], axis=1))) < 2 * r * w * (t[1] - t[0])
+    np.testing.assert_allclose(pose[:2, -1], [0.0, 0.0], atol=1e-9)
+    assert pose[1].max() == pytest.approx(2 * r) and pose[1].min() == pytest.approx(-2 * r)
+
+
+@pytest.fixture(scope="module")
+def episodes(tmp_path_factory):
+    out = tmp_path_factory.mktemp("mpc")
+    exp = load_experiment(DATA / "mpc_small.yaml")
+    run_experiment(exp, out, quiet=True)
+    return load_table(out).set_index("condition")
+
+
+@pytest.mark.parametrize("controller", ["nlp_stc", "miqp"])
+def test_controllers_track_the_line_in_closed_loop(episodes, controller):
+    row = episodes.loc[controller]
+    assert row.success, row.failure_reason
+    assert row.control_steps == 7 and row.solve_fail_count == 0
+    assert row.tracking_error_mean_m < 0.03 and row.final_error_m < 0.03
+    assert row.mode_agreement >= 0.7
+    assert row.solve_time_median_s <= row.solve_time_max_s
