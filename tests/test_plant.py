@@ -47,3 +47,14 @@ def test_plant_sticking_step_matches_model_dynamics():
     rate = (x1 - x) / dt
     np.testing.assert_allclose(rate, dynamics(x, [fn, ft, 0.0], P, np), rtol=1e-4, atol=1e-12)
     assert set(modes) == {STICK} and gap == 0.0
+
+
+def test_pusher_sliding_past_the_face_end_leaves_the_slider():
+    # regression: the contact model was applied beyond the corner and the state blew up
+    plant = ExactPlant(P)
+    x = np.array([0.0, 0.0, 0.0, 0.04])
+    x1, gap, modes = plant.step(x, 0.0, np.array([0.001, 0.1]), 1.0)
+    assert np.all(np.isfinite(x1)) and x1[3] > P.side / 2
+    assert modes[-1] == SEPARATE
+    np.testing.assert_allclose(x1[:3], plant.step(x, 0.0, np.array([0.001, 0.1]), 0.06)[0][:3],
+                               atol=1e-3)  # the slider stops moving once the pusher is past

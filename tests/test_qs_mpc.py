@@ -26,6 +26,13 @@ def test_eight_is_continuous_and_closes_after_a_lap():
     t = np.linspace(0, 4 * math.pi / w, 2001)
     pose = eight_pose(t, r, w)
     assert np.max(np.hypot(*np.diff(pose[:2], axis=1))) < 2 * r * w * (t[1] - t[0])
+    # the heading is continuous too (regression: it jumped by 2 pi between the circles)
+    assert np.max(np.abs(np.diff(pose[2]))) < 2 * w * (t[1] - t[0])
+    # and follows the path's direction of travel
+    d = np.diff(pose[:2], axis=1)
+    travel = np.arctan2(d[1], d[0])
+    mid = 0.5 * (pose[2, 1:] + pose[2, :-1])
+    assert np.max(np.abs(np.angle(np.exp(1j * (travel - mid))))) < 1e-2
     np.testing.assert_allclose(pose[:2, -1], [0.0, 0.0], atol=1e-9)
     assert pose[1].max() == pytest.approx(2 * r) and pose[1].min() == pytest.approx(-2 * r)
 

@@ -67,6 +67,8 @@ class ExactPlant:
     """Quasi-static pusher-slider plant driven by world-frame pusher velocities.
 
     The state is [x, y, theta, py] plus the pusher's gap to the face (m, 0 when touching).
+    A pusher that slides past the end of the face (|py| > a/2) is off the slider: it moves on
+    freely and the slider stays put.
     """
 
     def __init__(self, params: SliderParams, substep: float = 0.005):
@@ -77,8 +79,8 @@ class ExactPlant:
         """(dx/dt as 4 floats, d gap/dt, mode) at state x for world pusher velocity (vwx, vwy)."""
         c, s = math.cos(x[2]), math.sin(x[2])
         vbx, vby = c * vwx + s * vwy, -s * vwx + c * vwy
-        if gap > 0.0:
-            return (0.0, 0.0, 0.0, vby), -vbx, SEPARATE
+        if gap > 0.0 or abs(x[3]) > 0.5 * self.params.side:  # off the face or past its end
+            return (0.0, 0.0, 0.0, vby), -vbx if gap > 0.0 else 0.0, SEPARATE
         sol = solve_contact((vbx, vby), x[3], self.params)
         if sol.mode == SEPARATE:
             return (0.0, 0.0, 0.0, sol.dpy), -vbx, SEPARATE

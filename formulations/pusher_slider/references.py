@@ -28,7 +28,8 @@ def eight_pose(t: np.ndarray, radius: float, omega: float) -> np.ndarray:
     first = phase < period
     a = omega * np.where(first, phase, phase - period)
     sign = np.where(first, 1.0, -1.0)
-    return np.vstack([radius * np.sin(a), sign * radius * (1 - np.cos(a)), sign * a,
+    heading = np.where(first, a, 2 * math.pi - a)  # continuous: 0 -> 2 pi -> 0 per lap
+    return np.vstack([radius * np.sin(a), sign * radius * (1 - np.cos(a)), heading,
                       np.zeros_like(a)])
 
 

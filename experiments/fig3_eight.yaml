@@ -1,0 +1,54 @@
+# Fig. 3 and Fig. 4(a) (eight): closed-loop tracking of an eight made of two circles of radius
+# 0.15 m, 5 laps at 0.3 rad/s, NLP-STC vs NLP-CC vs MIQP (paper section 4.2). The controllers
+# get a trivial infeasible initial control sequence (zeros); the MIQP is linearised about the
+# reference states with those zero nominal inputs, as in the paper.
+name: fig3_eight
+description: >
+  Eight of two 0.15 m circles, 5 laps at 0.3 rad/s (209 s), h = 0.3 s, N = 35, trivial
+  initial control; exact motion-cone plant, command held for h.
+seed: 20261214
+trials: 1
+time_limit_s: 3600
+
+anchors:
+  ipopt: &ipopt {name: ipopt, tol: 1.0e-6, max_iter: 1000}
+
+task:
+  kind: qs_mpc
+  slider: {side: 0.09, mass: 1.05, mu_ground: 0.35, mu_pusher: 0.3}
+  limits: {fn_max: 1.0, dpy_max: 0.1, py_max: 0.045}
+  weights:
+    q: [30.0, 30.0, 1.0, 0.0]
+    q_n: [6000.0, 6000.0, 200.0, 0.0]
+    r: [0.5, 0.5, 0.005]
+  horizon: {n: 35, h: 0.3}
+  control_period_s: 0.3
+  reference: {kind: eight, radius_m: 0.15, laps: 5, angular_velocity_radps: 0.3}
+  perturbation: [0.0, 0.0, 0.0, 0.0]
+  initial_control: trivial
+  success: {final_error_m: 0.02, workspace_m: 0.2, max_off_face_s: 1.0, slip_threshold: 1.0e-3}
+  plant_substep_s: 0.005
+
+conditions:
+  - name: nlp_stc
+    formulation: {kind: qs_nlp, friction: {kind: stc, form: smooth, eps: 0.01, slack_weight: 1000}}
+    solver: *ipopt
+  - name: nlp_cc
+    formulation: {kind: qs_nlp, friction: {kind: cc, slack_weight: 1000}}
+    solver: *ipopt
+  - name: miqp
+    formulation: {kind: qs_miqp, sections: [1, 5, 5, 5, 5, 5, 5, 4],
+                  mode_weights: [0, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1],
+                  big_m_force: 0.6, big_m_velocity: 0.2, condensed: true}
+    solver: {name: gurobi, mip_gap: 1.0e-4}
+
+report:
+  baseline: nlp_cc
+  metrics: [solve_time_median_s, solve_time_max_s, solve_fail_count, tracking_error_mean_m,
+            tracking_error_max_m, final_error_m, mode_agreement]
+  paper:
+    nlp_stc: {nlp_solve_time_avg_s: 0.02}
+  paper_note: >
+    Fig. 3 and 4(a) give distributions and paths only; the text says the MIQP without a
+    feasible nominal control sequence does not track the eight while the NLP does, and that
+    the NLP solves within 0.02 s on average.
