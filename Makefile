@@ -4,11 +4,11 @@ PYTHON ?= python3
 VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
-EXPERIMENTS := experiments/qs_planning.yaml
+EXPERIMENTS := experiments/qs_planning.yaml experiments/fig3_line.yaml experiments/fig3_eight.yaml
 EXP ?= qs_planning
 RUN_FLAGS ?=
 
-.PHONY: setup test test-all qs-planning reproduce report bench view check clean
+.PHONY: setup test test-all qs-planning fig3 fig4 reproduce report bench view check clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -30,9 +30,20 @@ check: setup                      ## validate every experiment file, print the r
 qs-planning: setup                ## quasi-static planning table (paper sections 3.3, 3.4)
 	$(PY) -m pipeline run experiments/qs_planning.yaml $(RUN_FLAGS)
 
+fig3: setup                       ## Fig. 3: line (100 perturbed starts) and eight, NLP-STC vs NLP-CC vs MIQP
+	$(PY) -m pipeline run experiments/fig3_line.yaml $(RUN_FLAGS)
+	$(PY) -m pipeline run experiments/fig3_eight.yaml $(RUN_FLAGS)
+	$(PY) -m pipeline.figures fig3 experiments/fig3_line.yaml experiments/fig3_eight.yaml
+
+fig4: setup                       ## Fig. 4(a): the eight's reference and actual paths (reuses fig3's episodes)
+	$(PY) -m pipeline run experiments/fig3_eight.yaml $(RUN_FLAGS)
+	$(PY) -m pipeline.figures fig4 experiments/fig3_eight.yaml
+
 reproduce: setup                  ## every implemented table and figure, then results/REPORT.md
 	@start=$$(date +%s); \
 	for f in $(EXPERIMENTS); do $(PY) -m pipeline run $$f $(RUN_FLAGS) || exit 1; done; \
+	$(PY) -m pipeline.figures fig3 experiments/fig3_line.yaml experiments/fig3_eight.yaml; \
+	$(PY) -m pipeline.figures fig4 experiments/fig3_eight.yaml; \
 	$(PY) -m pipeline.summary $(EXPERIMENTS); \
 	echo "make reproduce: total $$(( $$(date +%s) - start )) s"
 

@@ -89,7 +89,8 @@ def provenance_header(df: pd.DataFrame, exp: Experiment, skipped: dict) -> list[
              f"{', '.join(sorted(df.executor.unique()))}",
              f"- dates: {df.date.min()} .. {df.date.max()}",
              f"- versions: {versions}",
-             f"- times: solver-reported solve time; avg/min/max/median over successful runs; "
+             f"- times: solver-reported solve time per trial (a closed-loop episode: the sum over "
+             f"its solves); avg/min/max/median over successful runs; "
              f"SGM = shifted geometric mean over all runs with failures at the time limit, "
              f"shift {exp.report.time_shift_s} s",
              f"- task metrics ({', '.join(exp.report.metrics) or 'none'}): mean, min and max over "

@@ -34,9 +34,12 @@ def section(yaml_path: str) -> list[str]:
         return lines + [f"Not run yet: `python -m pipeline run {yaml_path}`.", ""]
     table = condition_table(load_table(out_dir), exp)
     paper_cols = [c for c in table.columns if c.startswith("paper_")]
-    cols = list(SHOWN) + paper_cols
+    cols = list(SHOWN) + [f"{m}_mean" for m in exp.report.metrics] + paper_cols
+    figures = [f for f in ("fig3.png", "fig4a.png") if exp.name.startswith("fig3") and
+               (RESULTS / f).exists()]
     lines += [f"Full table with statistics and provenance: [{md.relative_to(RESULTS)}]"
-              f"({md.relative_to(RESULTS)}) (also `.csv`, `.tex`).", "",
+              f"({md.relative_to(RESULTS)}) (also `.csv`, `.tex`)." +
+              "".join(f" Figure: [{f}]({f})." for f in figures), "",
               "| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
     for _, r in table.iterrows():
         lines.append("| " + " | ".join(_cell(r.get(c, "")) for c in cols) + " |")
