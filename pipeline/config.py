@@ -401,9 +401,9 @@ def _format_loc(loc: tuple, conditions: list) -> str:
     return ".".join(parts)
 
 
-def load_experiment(path: str | Path) -> Experiment:
-    """Read, expand and validate one experiment YAML; raise ConfigError listing every error."""
-    path = Path(path)
+def _read_raw(path: Path, seen: tuple[Path, ...] = ()) -> dict:
+    """The file's mapping; with `extends: OTHER.yaml` (relative to the file) it is deep-merged
+    over OTHER's (a variant names only what differs; lists such as conditions are replaced)."""
     try:
         raw = yaml.safe_load(path.read_text())
     except FileNotFoundError:
@@ -412,9 +412,22 @@ def load_experiment(path: str | Path) -> Experiment:
         raise ConfigError([f"{path}: not valid YAML: {exc}"]) from None
     if not isinstance(raw, dict):
         raise ConfigError([f"{path}: expected a mapping at the top level"])
-    errors: list[str] = []
     raw = dict(raw)
     raw.pop("anchors", None)  # holds YAML anchors only
+    parent = raw.pop("extends", None)
+    if parent is None:
+        return raw
+    base_path = (path.parent / str(parent)).resolve()
+    if base_path in seen:
+        raise ConfigError([f"{path}: extends: {parent} makes a cycle"])
+    return _deep_merge(_read_raw(base_path, seen + (path.resolve(),)), raw)
+
+
+def load_experiment(path: str | Path) -> Experiment:
+    """Read, expand and validate one experiment YAML; raise ConfigError listing every error."""
+    path = Path(path)
+    raw = _read_raw(path)
+    errors: list[str] = []
     task = raw.pop("task", None)
     if task is None:
         errors.append(f"{path}: task: required key missing")

@@ -94,3 +94,19 @@ def test_unavailable_solver_stops_run_before_any_trial(tmp_path, monkeypatch):
                              skip_unavailable=True, quiet=True)
     assert summary.skipped == {"stc_smooth-ipopt": summary.skipped["stc_smooth-ipopt"]}
     assert summary.computed == 0
+
+
+def test_variant_extends_a_base_file(tmp_path):
+    base = write(tmp_path, BASE, "base.yaml")
+    variant = write(tmp_path, """\
+        extends: base.yaml
+        name: qs_small_variant
+        task:
+          horizon: {n: 20}
+        """, "variant.yaml")
+    exp, ref = load_experiment(variant), load_experiment(base)
+    assert exp.name == "qs_small_variant" and exp.seed == ref.seed
+    assert [c.name for c in exp.conditions] == [c.name for c in ref.conditions]
+    assert all(c.task.horizon.n == 20 and c.task.horizon.h == 0.1 for c in exp.conditions)
+    loop = write(tmp_path, "extends: loop.yaml\n", "loop.yaml")
+    assert any("cycle" in e for e in errors_of(loop))
