@@ -65,16 +65,6 @@ class NlpProblem:
         return replace(self, p_value=self.pack_params(params),
                        w0=self.encode(guess) if guess else self.w0)
 
-    def constraint_violation(self, w: np.ndarray) -> float:
-        """Largest violation of bounds and constraints at w (in their own units)."""
-        gfun = ca.Function("g", [self.w, self.p], [self.g])
-        gv = np.asarray(gfun(w, self.p_value)).ravel()
-        viol = [np.max(np.maximum(self.lbw - w, 0.0), initial=0.0),
-                np.max(np.maximum(w - self.ubw, 0.0), initial=0.0),
-                np.max(np.maximum(self.lbg - gv, 0.0), initial=0.0),
-                np.max(np.maximum(gv - self.ubg, 0.0), initial=0.0)]
-        return float(max(viol))
-
 
 class NlpBuilder:
     """Collects variables, constraints and cost terms, then emits an NlpProblem."""

@@ -18,7 +18,6 @@ import rerun as rr
 import rerun.blueprint as rrb
 
 STATE_NAMES = ("x", "y", "theta", "py")
-INPUT_NAMES = ("fn", "ft", "dpy")
 
 
 @lru_cache(maxsize=1)

@@ -5,7 +5,6 @@ Usage: python -m pipeline.summary EXPERIMENT.yaml [...]
 from __future__ import annotations
 
 import sys
-from pathlib import Path
 
 import numpy as np
 

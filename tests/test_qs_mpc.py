@@ -6,7 +6,7 @@ import pytest
 
 from conftest import DATA
 from formulations.pusher_slider.model import SliderParams, dynamics
-from formulations.pusher_slider.references import eight_pose, reference, sticking_inputs
+from formulations.pusher_slider.references import eight_pose, sticking_inputs
 from pipeline.config import load_experiment
 from pipeline.runner import run_experiment
 from pipeline.store import load_table

@@ -1,5 +1,4 @@
 """The qs_planning task end to end on one goal, including the homotopy solve strategy."""
-import textwrap
 
 import pytest
 

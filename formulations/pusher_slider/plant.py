@@ -15,7 +15,6 @@ import numpy as np
 from formulations.pusher_slider.model import SliderParams
 
 STICK, SLIDE_LEFT, SLIDE_RIGHT, SEPARATE = 0, 1, 2, 3
-MODE_NAMES = {STICK: "stick", SLIDE_LEFT: "slide_left", SLIDE_RIGHT: "slide_right", SEPARATE: "separate"}
 
 
 @dataclass(frozen=True)
