@@ -68,10 +68,9 @@ def trajectory_path(spec: TrialSpec) -> Path:
     return Path(spec.out_dir) / "trajectories" / f"{spec.condition_name}__trial{spec.trial:04d}.npz"
 
 
-def base_row(spec: TrialSpec, executor: str, worker: str) -> tuple[dict, dict]:
+def base_row(spec: TrialSpec, cond: Condition, executor: str, worker: str) -> tuple[dict, dict]:
     """The columns known before the trial runs (identity, parameters, sample, provenance),
     and the trial's sample."""
-    cond = Condition.model_validate(spec.condition)
     sample = task_module(cond.task.kind).sample(cond.task, trial_rng(spec.seed, spec.trial))
     params = {k: v for k, v in flatten(spec.condition).items() if k != "name"}
     return {"experiment": spec.experiment, "condition": spec.condition_name,
@@ -85,7 +84,7 @@ def base_row(spec: TrialSpec, executor: str, worker: str) -> tuple[dict, dict]:
 def failed_row(spec: TrialSpec, executor: str, worker: str, status: str, reason: str,
                wall_time_s: float, log: str) -> dict:
     """A row for a trial that raised, crashed or ran past its time limit."""
-    row, _ = base_row(spec, executor, worker)
+    row, _ = base_row(spec, Condition.model_validate(spec.condition), executor, worker)
     row.update({"status": status, "success": False, "failure_reason": reason,
                 "wall_time_s": wall_time_s, "solver_time_s": float("nan"), "iterations": -1,
                 "objective": float("nan"), "constraint_violation": float("nan"),
@@ -96,8 +95,8 @@ def failed_row(spec: TrialSpec, executor: str, worker: str, status: str, reason:
 def run_trial(spec: TrialSpec, executor: str) -> dict:
     """Run one trial in this process and return its row (exceptions propagate)."""
     worker = f"{platform.node()}:{os.getpid()}"
-    row, sample = base_row(spec, executor, worker)
     cond = Condition.model_validate(spec.condition)
+    row, sample = base_row(spec, cond, executor, worker)
     t0 = time.perf_counter()
     outcome = task_module(cond.task.kind).run(cond, sample, 0.9 * spec.time_limit_s)
     row["wall_time_s"] = time.perf_counter() - t0

@@ -9,7 +9,11 @@ reported apart from the solve time.
 """
 from __future__ import annotations
 
+import contextlib
+import os
+import tempfile
 import time
+from functools import lru_cache
 
 import casadi as ca
 import numpy as np
@@ -21,6 +25,26 @@ from solvers.result import SolverSettings, SolveResult
 _CACHE: dict[tuple, ca.Function] = {}
 JIT_OPTIONS = {"jit": True, "compiler": "shell", "jit_cleanup": True,
                "jit_options": {"flags": ["-O3"], "verbose": False}}
+
+
+@lru_cache(maxsize=1)
+def _jit_directory() -> str:
+    """A per-process scratch directory for JIT sources and objects (CasADi writes its C file
+    to the working directory and has no option to move it)."""
+    return tempfile.mkdtemp(prefix="stc_cip_jit_")
+
+
+@contextlib.contextmanager
+def _working_directory(path: str | None):
+    if path is None:
+        yield
+        return
+    old = os.getcwd()
+    os.chdir(path)
+    try:
+        yield
+    finally:
+        os.chdir(old)
 
 
 def _plugin_reason(plugin: str) -> str | None:
@@ -81,7 +105,8 @@ def _make_solve(name: str):
         if key not in _CACHE:
             t0 = time.perf_counter()
             nlp = {"x": problem.w, "p": problem.p, "f": problem.f, "g": problem.g}
-            _CACHE[key] = ca.nlpsol(f"{name}_solver", plugin, nlp, opts)
+            with _working_directory(_jit_directory() if settings.jit else None):
+                _CACHE[key] = ca.nlpsol(f"{name}_solver", plugin, nlp, opts)
             build_s = time.perf_counter() - t0
         solver = _CACHE[key]
         t0 = time.perf_counter()
