@@ -11,6 +11,18 @@ time_limit_s: 600
 
 anchors:
   ipopt: &ipopt {name: ipopt, tol: 1.0e-6, max_iter: 1000}
+  # the declared NLP controller: IPOPT from the previous solution shifted by one step, primal
+  # and dual (section 3.4), barrier started small; no iteration log (it costs ~15% per solve)
+  ipopt_warm: &ipopt_warm
+    name: ipopt
+    tol: 1.0e-6
+    max_iter: 1000
+    options: {warm_start_init_point: "yes", mu_init: 1.0e-4, warm_start_bound_push: 1.0e-6,
+              warm_start_mult_bound_push: 1.0e-6, print_level: 0}
+  stc: &stc {kind: qs_nlp, friction: {kind: stc, form: smooth, eps: 0.01, slack_weight: 1000}}
+  hybrid: &hybrid {kind: qs_miqp, sections: [1, 5, 5, 5, 5, 5, 5, 4],
+                   mode_weights: [0, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1],
+                   big_m_force: 0.6, big_m_velocity: 0.2, condensed: true}
 
 task:
   kind: qs_mpc
@@ -29,21 +41,28 @@ task:
   plant_substep_s: 0.005
 
 conditions:
+  # declared up front: nlp_stc is the paper's controller; nlp_stc_fatrop is the same NLP on
+  # the structure-exploiting solver (a speed scheme, reported side by side); the MIQP runs on
+  # Gurobi (pip licence, condensed form) and on DAQP (open) over the same matrices
   - name: nlp_stc
-    formulation: {kind: qs_nlp, friction: {kind: stc, form: smooth, eps: 0.01, slack_weight: 1000}}
-    solver: *ipopt
+    formulation: *stc
+    solver: *ipopt_warm
+  - name: nlp_stc_fatrop
+    formulation: *stc
+    solver: {name: fatrop, tol: 1.0e-6, max_iter: 1000, options: {print_level: 0}}
   - name: nlp_cc
     formulation: {kind: qs_nlp, friction: {kind: cc, slack_weight: 1000}}
-    solver: *ipopt
+    solver: *ipopt_warm
   - name: miqp
-    formulation: {kind: qs_miqp, sections: [1, 5, 5, 5, 5, 5, 5, 4],
-                  mode_weights: [0, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1],
-                  big_m_force: 0.6, big_m_velocity: 0.2, condensed: true}
+    formulation: *hybrid
     solver: {name: gurobi, mip_gap: 1.0e-4}
+  - name: miqp_daqp
+    formulation: *hybrid
+    solver: {name: daqp}
 
 report:
   baseline: nlp_cc
-  metrics: [solve_time_median_s, solve_time_max_s, solve_fail_count, tracking_error_mean_m,
+  metrics: [solve_time_median_s, solve_time_p90_s, solve_time_max_s, solve_fail_count, tracking_error_mean_m,
             tracking_error_max_m, final_error_m, mode_agreement]
   paper:
     nlp_stc: {nlp_solve_time_avg_s: 0.02}

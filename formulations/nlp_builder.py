@@ -2,7 +2,9 @@
 
 Variables are kept in the order they are added. Constraints are ordered per stage as Fatrop's
 structure detection needs: a stage's gap-closing (dynamics) constraints first, then its path
-constraints. Path constraints wait until `end_stage()`; `gap()` goes in at once.
+constraints. Path constraints wait until `end_stage()`; `gap()` goes in at once. Every
+constraint row carries a tag and its stage, so multipliers can be shifted by one stage for a
+receding-horizon warm start.
 """
 from __future__ import annotations
 
@@ -38,12 +40,15 @@ class NlpProblem:
     decode: Callable[[np.ndarray], dict[str, np.ndarray]]
     var_index: dict[str, list[tuple[int, int]]]
     param_shapes: dict[str, tuple[int, int]]
+    row_groups: dict[str, list[np.ndarray]]
     meta: dict = field(default_factory=dict)
+    lam_x0: np.ndarray | None = None
+    lam_g0: np.ndarray | None = None
 
-    def encode(self, values: dict[str, np.ndarray]) -> np.ndarray:
+    def encode(self, values: dict[str, np.ndarray], base: np.ndarray | None = None) -> np.ndarray:
         """A primal vector from named trajectories (as `decode` returns them); variables not
-        named keep their default initial value."""
-        w = self.w0.copy()
+        named keep their value in `base` (default: the initial guess)."""
+        w = (self.w0 if base is None else base).copy()
         for name, arr in values.items():
             cols = np.atleast_2d(np.asarray(arr, dtype=float))
             for j, (i, n) in enumerate(self.var_index[name]):
@@ -65,6 +70,39 @@ class NlpProblem:
         return replace(self, p_value=self.pack_params(params),
                        w0=self.encode(guess) if guess else self.w0)
 
+    def started_from(self, w: np.ndarray, lam_x: np.ndarray | None = None,
+                     lam_g: np.ndarray | None = None, shift: bool = False) -> "NlpProblem":
+        """The same problem started from a point of its own layout (primal and, if given,
+        multipliers), moved one stage on first if `shift` (a receding-horizon warm start)."""
+        if shift:
+            w = self.shift_variables(w)
+            if lam_x is not None:
+                lam_x, lam_g = self.shift_variables(lam_x), self.shift_constraints(lam_g)
+        return replace(self, w0=np.array(w, float), lam_x0=lam_x, lam_g0=lam_g)
+
+    def shift_variables(self, w: np.ndarray) -> np.ndarray:
+        """A vector in the variables' layout (a primal solution or lam_x) moved one stage on:
+        every repeated variable takes its next occurrence's value, the last one is repeated."""
+        return self.encode({name: _shift_columns(cols) for name, cols in self.decode(w).items()},
+                           base=np.asarray(w, float))
+
+    def shift_constraints(self, lam_g: np.ndarray) -> np.ndarray:
+        """Constraint multipliers moved one stage on: the rows of each tag in stage k take those
+        of the same tag in stage k + 1 (when that stage has as many); the rest are kept."""
+        out = np.array(lam_g, dtype=float)
+        for stages in self.row_groups.values():
+            for rows, nxt in zip(stages[:-1], stages[1:]):
+                if rows.size == nxt.size:
+                    out[rows] = lam_g[nxt]
+        return out
+
+
+def _shift_columns(cols: np.ndarray) -> np.ndarray:
+    cols = np.asarray(cols)
+    if cols.ndim == 0 or cols.shape[-1] < 2:
+        return cols
+    return np.concatenate([cols[..., 1:], cols[..., -1:]], axis=-1)
+
 
 class NlpBuilder:
     """Collects variables, constraints and cost terms, then emits an NlpProblem."""
@@ -78,6 +116,8 @@ class NlpBuilder:
         self._lbg: list[float] = []
         self._ubg: list[float] = []
         self._eq: list[bool] = []
+        self._rows: dict[str, dict[int, list[int]]] = {}
+        self._stage = 0
         self._pending: list[tuple] = []
         self.cost: ca.SX = ca.SX(0)
         self._p: list[ca.SX] = []
@@ -107,32 +147,36 @@ class NlpBuilder:
         self._p_value += list(value.ravel(order="F"))
         return sym
 
-    def constrain(self, expr, lb, ub) -> None:
-        """Path constraint lb <= expr <= ub of the current stage; lb == ub marks an equality."""
-        self._pending.append((expr, lb, ub))
+    def constrain(self, expr, lb, ub, tag: str = "path") -> None:
+        """Path constraint lb <= expr <= ub of the current stage; lb == ub marks an equality.
+        Rows with the same tag in consecutive stages correspond (for shifting multipliers)."""
+        self._pending.append((expr, lb, ub, tag))
 
     def gap(self, expr) -> None:
         """Gap-closing constraint expr == 0 of the current stage (x_{k+1} - F(x_k, u_k))."""
-        self._append(expr, 0.0, 0.0)
+        self._append(expr, 0.0, 0.0, "gap")
 
     def end_stage(self) -> None:
         """Emit the current stage's path constraints after its gap-closing constraints."""
         for args in self._pending:
             self._append(*args)
         self._pending = []
+        self._stage += 1
 
-    def _append(self, expr, lb, ub) -> None:
+    def _append(self, expr, lb, ub, tag: str) -> None:
         expr = ca.vertcat(expr)
         n = expr.shape[0]
         lb = np.broadcast_to(lb, n).astype(float)
         ub = np.broadcast_to(ub, n).astype(float)
+        start = len(self._lbg)
+        self._rows.setdefault(tag, {}).setdefault(self._stage, []).extend(range(start, start + n))
         self._g.append(expr)
         self._lbg += list(lb)
         self._ubg += list(ub)
         self._eq += [bool(a == b) for a, b in zip(lb, ub)]
 
-    def equal(self, expr, value=0.0) -> None:
-        self.constrain(expr, value, value)
+    def equal(self, expr, value=0.0, tag: str = "path") -> None:
+        self.constrain(expr, value, value, tag)
 
     def at_most(self, expr, value=0.0) -> None:
         self.constrain(expr, -np.inf, value)
@@ -159,4 +203,7 @@ class NlpBuilder:
             lbw=np.array(self._lbw), ubw=np.array(self._ubw),
             lbg=np.array(self._lbg), ubg=np.array(self._ubg), w0=np.array(self._w0),
             equality=list(self._eq), decode=decode, var_index=index,
-            param_shapes=dict(self._param_shapes), meta=meta or {})
+            param_shapes=dict(self._param_shapes),
+            row_groups={tag: [np.array(rows[k]) for k in sorted(rows)]
+                        for tag, rows in self._rows.items()},
+            meta=meta or {})

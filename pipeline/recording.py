@@ -5,7 +5,9 @@ Entities (world frame, metres, seconds on the timeline `time`):
   0.05 m per N), per knot; world/reference (desired path) and world/path (executed path);
 - time series, several lines per entity: series/state/<x_ref|x_plan|x_rollout> (x, y, theta,
   py), series/force (fn, ft in N), series/slip (dpy in m/s), series/mode (plan, plant; 0 stick,
-  1 slide_left, 2 slide_right, 3 separate).
+  1 slide_left, 2 slide_right, 3 separate);
+- closed-loop episodes also: world/horizon (the predicted slider path of each control step's
+  solution) and series/solver (solve time in ms, iterations, constraint violation per step).
 The blueprint shows a top-down 2D view beside time series of forces, slip velocity and modes.
 """
 from __future__ import annotations
@@ -28,6 +30,7 @@ def blueprint() -> rrb.Blueprint:
             rrb.TimeSeriesView(origin="series/force", name="contact force on slider (N)"),
             rrb.TimeSeriesView(origin="series/slip", name="slip velocity dpy (m/s)"),
             rrb.TimeSeriesView(origin="series/mode", name="friction mode per knot"),
+            rrb.TimeSeriesView(origin="series/solver", name="solver per control step"),
         ), column_shares=[3, 2]))
 
 
@@ -41,7 +44,9 @@ def footprint(pose: np.ndarray, side: float) -> np.ndarray:
 
 def record_trial(path: Path, recording_id: str, traj: dict[str, np.ndarray]) -> None:
     """Write `traj` (time_s, x_ref, x_rollout, optional x_plan, u_plan, mode_plan, mode_plant,
-    slider_side_m) to an .rrd file at `path`; inputs and modes are per step (one fewer)."""
+    slider_side_m; for episodes x_horizon (steps, 4, N+1), solve_time_s, iterations,
+    constraint_violation) to an .rrd file at `path`; inputs, modes and solver figures are per
+    step (one fewer than the times)."""
     rec = rr.RecordingStream("stc_cip", recording_id=recording_id)
     rec.save(str(path), default_blueprint=blueprint())
     t = traj["time_s"]
@@ -55,6 +60,13 @@ def record_trial(path: Path, recording_id: str, traj: dict[str, np.ndarray]) -> 
               ("series/slip", knots, ("dpy",), u[2:]),
               ("series/mode", knots, ("plan", "plant"),
                np.vstack([traj["mode_plan"], traj["mode_plant"]]).astype(float))]
+    if "x_horizon" in traj:
+        series.append(("series/solver", knots, ("solve time (ms)", "iterations", "violation"),
+                       np.vstack([1e3 * traj["solve_time_s"], traj["iterations"],
+                                  traj["constraint_violation"]]).astype(float)))
+        strips = [h[:2].T for h in traj["x_horizon"]]
+        rec.send_columns("world/horizon", indexes=[knots],
+                         columns=rr.LineStrips2D.columns(strips=strips).partition([1] * len(strips)))
     for entity, index, names, values in series:
         rec.log(entity, rr.SeriesLines(names=list(names)), static=True)
         rec.send_columns(entity, indexes=[index], columns=rr.Scalars.columns(scalars=values.T))

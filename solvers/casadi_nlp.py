@@ -109,9 +109,12 @@ def _make_solve(name: str):
                 _CACHE[key] = ca.nlpsol(f"{name}_solver", plugin, nlp, opts)
             build_s = time.perf_counter() - t0
         solver = _CACHE[key]
+        args = {"x0": problem.w0, "p": problem.p_value, "lbx": problem.lbw, "ubx": problem.ubw,
+                "lbg": problem.lbg, "ubg": problem.ubg}
+        if problem.lam_x0 is not None:
+            args.update(lam_x0=problem.lam_x0, lam_g0=problem.lam_g0)
         t0 = time.perf_counter()
-        sol = solver(x0=problem.w0, p=problem.p_value, lbx=problem.lbw, ubx=problem.ubw,
-                     lbg=problem.lbg, ubg=problem.ubg)
+        sol = solver(**args)
         wall = time.perf_counter() - t0
         try:
             stats = solver.stats()
@@ -140,7 +143,9 @@ def _make_solve(name: str):
             objective=float(sol["f"]),
             constraint_violation=violation,
             solution=w,
-            extras=extras)
+            extras=extras,
+            lam_x=np.asarray(sol["lam_x"]).ravel(),
+            lam_g=np.asarray(sol["lam_g"]).ravel())
     return solve
 
 

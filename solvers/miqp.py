@@ -1,8 +1,9 @@
-"""MIQP backends through cvxpy: `scip` (open, the default) and `gurobi` (pip licence: size-limited).
+"""MIQP backends of one formulations.pusher_slider.miqp.MiqpProblem: `scip` (open) and `gurobi`
+(pip licence: size-limited) through cvxpy, `daqp` (open, dual active-set branch-and-bound) on
+the matrices directly (cvxpy's DAQP interface refuses integer variables).
 
 cvxpy is imported on first use (it takes most of a second), so NLP-only runs do not pay for it.
-They solve a formulations.pusher_slider.miqp.MiqpProblem and record the MIP gap and whether the
-time limit cut the solve.
+Every backend records the MIP gap and whether the time limit cut the solve.
 """
 from __future__ import annotations
 
@@ -35,26 +36,18 @@ def _gurobi_availability() -> str | None:
     return None
 
 
-def _result(problem, status_ok: bool, wall: float, gap: float, time_limited: bool,
-            extras: dict) -> SolveResult:
+def _result(miqp, problem, solution, status_ok: bool, wall: float, gap: float,
+            time_limited: bool, extras: dict) -> SolveResult:
     stats = problem.solver_stats
+    v = solution() if status_ok else np.array([])
     return SolveResult(
         success=status_ok, status=str(problem.status),
         iterations=int(stats.num_iters or -1) if stats is not None else -1,
         wall_time_s=wall,
         solver_time_s=float(stats.solve_time) if stats is not None and stats.solve_time else wall,
-        objective=float(problem.value) if problem.value is not None else float("nan"),
-        constraint_violation=_violation(problem),
-        solution=np.concatenate([np.ravel(v.value) for v in problem.variables()
-                                 if v.value is not None]) if status_ok else np.array([]),
-        extras={"mip_gap": gap, "time_limited": time_limited, **extras})
-
-
-def _violation(problem) -> float:
-    try:
-        return float(max((np.max(c.violation()) for c in problem.constraints), default=0.0))
-    except (ValueError, TypeError):  # no values: the solve failed
-        return float("inf")
+        objective=miqp.objective(v) if status_ok else float("nan"),
+        constraint_violation=miqp.violation(v) if status_ok else float("inf"),
+        solution=v, extras={"mip_gap": gap, "time_limited": time_limited, **extras})
 
 
 def solve_scip(miqp, settings: SolverSettings, time_limit_s: float | None = None) -> SolveResult:
@@ -63,16 +56,17 @@ def solve_scip(miqp, settings: SolverSettings, time_limit_s: float | None = None
     if time_limit_s:
         params["limits/time"] = float(time_limit_s)
     t0 = time.perf_counter()
-    miqp.problem.solve(solver=cp.SCIP, scip_params=params)
+    problem, solution = miqp.to_cvxpy()
+    problem.solve(solver=cp.SCIP, scip_params=params)
     wall = time.perf_counter() - t0
-    extra = miqp.problem.solver_stats.extra_stats or {}
+    extra = problem.solver_stats.extra_stats or {}
     model = extra.get("model")
     gap = float(model.getGap()) if model is not None else float("nan")
     status = str(extra.get("scip_status", ""))
     limited = status == "timelimit"
-    ok = miqp.problem.status in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE) or \
-        (limited and miqp.problem.value is not None)
-    return _result(miqp.problem, ok, wall, gap, limited, {"scip_status": status})
+    ok = problem.status in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE) or \
+        (limited and problem.value is not None)
+    return _result(miqp, problem, solution, ok, wall, gap, limited, {"scip_status": status})
 
 
 def solve_gurobi(miqp, settings: SolverSettings, time_limit_s: float | None = None) -> SolveResult:
@@ -82,10 +76,11 @@ def solve_gurobi(miqp, settings: SolverSettings, time_limit_s: float | None = No
     if time_limit_s:
         params["TimeLimit"] = float(time_limit_s)
     t0 = time.perf_counter()
-    data = miqp.problem.get_problem_data(cp.GUROBI)[0]
+    problem, solution = miqp.to_cvxpy()
+    data = problem.get_problem_data(cp.GUROBI)[0]
     n_var, n_con = data["A"].shape[1], data["A"].shape[0] + data["F"].shape[0]
     try:
-        miqp.problem.solve(solver=cp.GUROBI, **params)
+        problem.solve(solver=cp.GUROBI, **params)
     except (cp.SolverError, gp.GurobiError) as exc:
         if n_var > GUROBI_SIZE_LIMIT[0] or n_con > GUROBI_SIZE_LIMIT[1]:
             raise RuntimeError(
@@ -95,14 +90,61 @@ def solve_gurobi(miqp, settings: SolverSettings, time_limit_s: float | None = No
                 "use condensed: true or a full licence") from exc
         raise
     wall = time.perf_counter() - t0
-    model = miqp.problem.solver_stats.extra_stats
+    model = problem.solver_stats.extra_stats
     gap = float(model.MIPGap) if model is not None and model.SolCount > 0 else float("nan")
     limited = model is not None and model.Status == gp.GRB.TIME_LIMIT
-    ok = miqp.problem.status in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE) or \
-        (limited and miqp.problem.value is not None)
-    return _result(miqp.problem, ok, wall, gap, limited, {})
+    ok = problem.status in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE) or \
+        (limited and problem.value is not None)
+    return _result(miqp, problem, solution, ok, wall, gap, limited, {})
 
 
+DAQP_EXIT = {1: "optimal", 2: "soft optimal", -1: "infeasible", -2: "cycling",
+             -3: "unbounded", -4: "iteration limit", -5: "non-convex", -6: "initial point infeasible"}
+DAQP_EQUALITY, DAQP_BINARY = 5, 16
+DAQP_INF = 1e30
+
+
+def _daqp_availability() -> str | None:
+    try:
+        import daqp  # noqa: F401
+    except ImportError as exc:
+        return f"daqp cannot be imported: {exc}"
+    return None
+
+
+def solve_daqp(miqp, settings: SolverSettings, time_limit_s: float | None = None) -> SolveResult:
+    """DAQP on the matrices: simple bounds first (binaries flagged), then the rows of A.
+
+    DAQP's dual active-set method needs a positive definite Hessian; the MIQP has none along
+    the binaries and the unweighted states, so `hessian_regularisation` (in the options,
+    default 1e-6) is added to its diagonal. The reported objective is the unregularised one.
+    DAQP's branch-and-bound has no relative-gap or wall-time setting: it solves to optimality
+    within its tolerances. Other options go to DAQP unchanged (e.g. iter_limit, primal_tol).
+    """
+    import daqp
+    options = dict(settings.options)
+    hess = miqp.h + options.pop("hessian_regularisation", 1e-6) * np.eye(miqp.f.size)
+    upper = np.minimum(np.concatenate([miqp.ub, miqp.hi]), DAQP_INF)
+    lower = np.maximum(np.concatenate([miqp.lb, miqp.lo]), -DAQP_INF)
+    sense = np.where(lower == upper, DAQP_EQUALITY, 0).astype(np.int32)
+    sense[:miqp.binary.size][miqp.binary] = DAQP_BINARY
+    t0 = time.perf_counter()
+    v, _, flag, info = daqp.solve(hess, miqp.f, miqp.a, upper, lower, sense, **options)
+    wall = time.perf_counter() - t0
+    ok = flag in (1, 2)
+    v = np.asarray(v) if ok else np.array([])
+    return SolveResult(
+        success=ok, status=DAQP_EXIT.get(flag, f"exit flag {flag}"),
+        iterations=int(info.get("iterations", -1)), wall_time_s=wall,
+        solver_time_s=float(info.get("solve_time", wall)) + float(info.get("setup_time", 0.0)),
+        objective=miqp.objective(v) if ok else float("nan"),
+        constraint_violation=miqp.violation(v) if ok else float("inf"), solution=v,
+        extras={"mip_gap": 0.0 if ok else float("nan"), "time_limited": False,
+                "nodes": int(info.get("nodes", -1))})
+
+
+register(SolverBackend(name="daqp", problem_kind="miqp", solve=solve_daqp,
+                       availability=_daqp_availability))
 register(SolverBackend(name="scip", problem_kind="miqp", solve=solve_scip,
                        availability=_scip_availability))
 register(SolverBackend(name="gurobi", problem_kind="miqp", solve=solve_gurobi,

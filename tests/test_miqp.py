@@ -27,10 +27,11 @@ def nominal(fn=0.3, ft=0.0, dpy=0.0, py0=0.0):
 
 
 def solve(x0, x_nom, u_nom, weights=W, hybrid=HYB, solver="scip", options=None):
+    """Solve one MIQP; SCIP at its default tolerances unless `options` says otherwise."""
     miqp = build_hybrid_miqp(P, LIM, weights, hybrid, H, x0, x_nom, u_nom)
     res = get_solver(solver).solve(miqp, SolverSettings(mip_gap=1e-6, options=options or {}), 60)
     assert res.success, res.status
-    return res, miqp.decode()
+    return res, miqp.decode(res.solution)
 
 
 def test_condensed_dynamics_equal_rollout_of_linearisation():
@@ -89,3 +90,18 @@ def test_condensed_and_full_forms_and_backends_agree_on_the_optimum():
         np.testing.assert_array_equal(gur_sol["modes"], cond_sol["modes"])
         with pytest.raises(RuntimeError, match="pip licence allows 200 variables"):
             solve(x0, x_nom, u_nom, solver="gurobi")
+    for hybrid in (HYB, cond_hyb):  # DAQP on the same matrices, both forms
+        daqp, daqp_sol = solve(x0, x_nom, u_nom, hybrid=hybrid, solver="daqp")
+        assert daqp.objective == pytest.approx(cond.objective, rel=1e-5)
+        np.testing.assert_array_equal(daqp_sol["modes"], cond_sol["modes"])
+        assert daqp.constraint_violation < 1e-6
+
+
+def test_daqp_needs_the_hessian_regularisation_and_reports_its_failure_without_it():
+    # zero curvature along the binaries and the unweighted py states: DAQP needs a PD Hessian
+    x_nom, u_nom = nominal(ft=0.03)
+    x0 = x_nom[:, 0] + np.array([0.005, -0.01, 0.1, 0.01])
+    miqp = build_hybrid_miqp(P, LIM, W, HYB, H, x0, x_nom, u_nom)
+    bare = get_solver("daqp").solve(miqp, SolverSettings(options={"hessian_regularisation": 0.0}))
+    assert not bare.success and bare.solution.size == 0 and "exit flag" in bare.status
+    assert get_solver("daqp").solve(miqp, SolverSettings()).success

@@ -8,6 +8,7 @@ from conftest import DATA
 from formulations.pusher_slider.model import SliderParams, dynamics
 from formulations.pusher_slider.references import eight_pose, sticking_inputs
 from pipeline.config import load_experiment
+from pipeline.recording import read_series
 from pipeline.runner import run_experiment
 from pipeline.store import load_table
 
@@ -42,7 +43,9 @@ def episodes(tmp_path_factory):
     out = tmp_path_factory.mktemp("mpc")
     exp = load_experiment(DATA / "mpc_small.yaml")
     run_experiment(exp, out, quiet=True)
-    return load_table(out).set_index("condition")
+    table = load_table(out).set_index("condition")
+    table.attrs["out"] = out
+    return table
 
 
 @pytest.mark.parametrize("controller", ["nlp_stc", "miqp"])
@@ -53,3 +56,16 @@ def test_controllers_track_the_line_in_closed_loop(episodes, controller):
     assert row.tracking_error_mean_m < 0.03 and row.final_error_m < 0.03
     assert row.mode_agreement >= 0.7
     assert row.solve_time_median_s <= row.solve_time_max_s
+
+
+def test_episode_records_the_predicted_horizon_and_solver_figures(episodes):
+    row = episodes.loc["nlp_stc"]
+    out = episodes.attrs["out"]
+    traj = np.load(out / row.trajectory_file)
+    horizon = traj["x_horizon"]
+    assert horizon.shape == (row.control_steps, 4, 11)
+    # each prediction starts at the state measured at its step
+    np.testing.assert_allclose(horizon[:, :, 0], traj["x_rollout"][:, :-1].T, atol=1e-6)
+    _, solver = read_series(out / row.recording)["/series/solver"]
+    np.testing.assert_allclose(solver[:, 0], 1e3 * traj["solve_time_s"])
+    np.testing.assert_array_equal(solver[:, 1], traj["iterations"])

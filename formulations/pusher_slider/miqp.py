@@ -1,4 +1,4 @@
-"""The hybrid MIQP of Hogan & Rodriguez for pusher-slider tracking, built with cvxpy.
+"""The hybrid MIQP of Hogan & Rodriguez for pusher-slider tracking, as matrices and in cvxpy.
 
 Deviations (dx, du) from a nominal trajectory (x_nom (4, N+1), u_nom (3, N)) obey the dynamics
 linearised about it, dx_{k+1} = A_k dx_k + B_k du_k + r_k, with r_k the nominal's own Euler
@@ -10,8 +10,12 @@ absolute inputs u = u_nom + du with big-M:
 - slide_right: ft <= -mu fn + M_f (1 - z_right), dpy <= M_v (1 - z_right)
 The friction cone |ft| <= mu fn, 0 <= fn <= fn_max, |dpy| <= dpy_max and |py| <= py_max hold
 always. Cost: sum dx' Q dx + du' R du + dx_N' Q_N dx_N + sum_j W_j (z_left_j + z_right_j).
-`condensed=True` eliminates the states through the dynamics so the model has only inputs and
-binaries (it then fits Gurobi's size-limited pip licence).
+
+The problem is built once as matrices (`MiqpProblem`): min 0.5 v'Hv + f'v + c subject to
+lo <= A v <= hi and lb <= v <= ub, with some v binary, v = [du; dx; z] (dx left out when
+`condensed=True` eliminates the states through the dynamics, which then fits Gurobi's
+size-limited pip licence). Every backend solves these same matrices: cvxpy (SCIP, Gurobi)
+through `to_cvxpy`, DAQP directly.
 """
 from __future__ import annotations
 
@@ -19,7 +23,6 @@ from dataclasses import dataclass
 from typing import Callable
 
 import casadi as ca
-import cvxpy as cp
 import numpy as np
 
 from formulations.pusher_slider.model import SliderParams, dynamics
@@ -28,11 +31,54 @@ from formulations.pusher_slider.nlp import PushingLimits, TrackingWeights
 
 @dataclass
 class MiqpProblem:
-    """A cvxpy mixed-integer problem and a decoder of its solution to named trajectories."""
+    """min 0.5 v'Hv + f'v + c  s.t.  lo <= A v <= hi,  lb <= v <= ub,  v[binary] in {0, 1}.
 
-    problem: cp.Problem
-    decode: Callable[[], dict[str, np.ndarray]]
+    Binary variables come last and carry no quadratic cost; `decode` maps a solution v to
+    named trajectories ('x' (4, N+1), 'u' (3, N), 'modes' per section).
+    """
+
+    h: np.ndarray
+    f: np.ndarray
+    c: float
+    a: np.ndarray
+    lo: np.ndarray
+    hi: np.ndarray
+    lb: np.ndarray
+    ub: np.ndarray
+    binary: np.ndarray
+    decode: Callable[[np.ndarray], dict[str, np.ndarray]]
     meta: dict
+
+    def objective(self, v: np.ndarray) -> float:
+        return float(0.5 * v @ self.h @ v + self.f @ v + self.c)
+
+    def violation(self, v: np.ndarray) -> float:
+        """Largest violation of the rows, the bounds and integrality at v."""
+        av = self.a @ v
+        parts = [self.lo - av, av - self.hi, self.lb - v, v - self.ub,
+                 np.abs(v[self.binary] - np.round(v[self.binary]))]
+        return float(max(0.0, *(np.max(p, initial=0.0) for p in parts)))
+
+    def to_cvxpy(self):
+        """(cvxpy problem, function returning v from its solved variables)."""
+        import cvxpy as cp
+        nc = int(np.sum(~self.binary))
+        if np.any(self.h[nc:]) or np.any(self.h[:, nc:]):
+            raise ValueError("binary variables must come last and have no quadratic cost")
+        vc = cp.Variable(nc, name="continuous")
+        vb = cp.Variable(self.binary.size - nc, boolean=True, name="binary")
+        v = cp.hstack([vc, vb])
+        hcc = 0.5 * (self.h[:nc, :nc] + self.h[:nc, :nc].T)
+        cost = 0.5 * cp.quad_form(vc, cp.psd_wrap(hcc)) + self.f @ v + self.c
+        eq = self.lo == self.hi
+        up, down = ~eq & np.isfinite(self.hi), ~eq & np.isfinite(self.lo)
+        cons = [self.a[eq] @ v == self.hi[eq], self.a[up] @ v <= self.hi[up],
+                self.a[down] @ v >= self.lo[down]]
+        for bound, sign in ((self.lb, 1), (self.ub, -1)):
+            fin = np.isfinite(bound[:nc])
+            cons.append(sign * vc[np.flatnonzero(fin)] >= sign * bound[:nc][fin])
+        problem = cp.Problem(cp.Minimize(cost), cons)
+        return problem, lambda: np.concatenate([vc.value, vb.value])
 
 
 @dataclass(frozen=True)
@@ -87,48 +133,82 @@ def build_hybrid_miqp(params: SliderParams, limits: PushingLimits, weights: Trac
     if sum(hybrid.sections) != n:
         raise ValueError(f"sections {hybrid.sections} cover {sum(hybrid.sections)} steps, "
                          f"the horizon has {n}")
-    mu = params.mu_pusher
+    mu, n_sec = params.mu_pusher, len(hybrid.sections)
     a, b, r = linearise(params, h, x_nom, u_nom)
     q, q_n, rr = (np.diag(w) for w in (weights.q, weights.q_n, weights.r))
-    # du_flat = [du_0; du_1; ...]: a plain variable, so quad_form adds no auxiliary columns
-    du_flat = cp.Variable(3 * n, name="du")
-    du = cp.reshape(du_flat, (3, n), order="F")
-    z = cp.Variable((3, len(hybrid.sections)), boolean=True, name="modes")
+    q_big = np.kron(np.eye(n + 1), q)
+    q_big[-4:, -4:] = q_n
     dx0 = np.asarray(x_init, float) - x_nom[:, 0]
-    cons = [cp.sum(z, axis=0) == 1]
-    if hybrid.condensed:
+    n_du, n_dx = 3 * n, 0 if hybrid.condensed else 4 * (n + 1)
+    n_v = n_du + n_dx + 3 * n_sec
+    iu, iz = np.arange(n_du), n_du + n_dx + np.arange(3 * n_sec)  # z = [stick, left, right] per section
+    hess, grad = np.zeros((n_v, n_v)), np.zeros(n_v)
+    rows: list[tuple[np.ndarray, float, float]] = []
+
+    def row(coef: dict[int, float], lo: float, hi: float) -> None:
+        vec = np.zeros(n_v)
+        for i, c in coef.items():
+            vec[i] += c
+        rows.append((vec, lo, hi))
+
+    lb, ub = np.full(n_v, -np.inf), np.full(n_v, np.inf)
+    if hybrid.condensed:  # dX = G dU + e
         g, e = condense(a, b, r, dx0)
-        q_big = np.kron(np.eye(n + 1), q)
-        q_big[-4:, -4:] = q_n
-        q_big[:4, :4] = q  # dx_0 is fixed; kept for the same objective value
-        hess = g.T @ q_big @ g + np.kron(np.eye(n), rr)
-        hess = 0.5 * (hess + hess.T)
-        cost = cp.quad_form(du_flat, cp.psd_wrap(hess)) + 2 * (g.T @ q_big @ e) @ du_flat \
-            + float(e @ q_big @ e)
-        dx = cp.reshape(g @ du_flat + e, (4, n + 1), order="F")
+        hess[:n_du, :n_du] = 2 * (g.T @ q_big @ g + np.kron(np.eye(n), rr))
+        grad[:n_du] = 2 * g.T @ q_big @ e
+        const = float(e @ q_big @ e)
+        for k in range(1, n + 1):  # |py_k| <= py_max through the condensed states
+            vec = np.zeros(n_v)
+            vec[:n_du] = g[4 * k + 3]
+            rows.append((vec, -limits.py_max - x_nom[3, k] - e[4 * k + 3],
+                         limits.py_max - x_nom[3, k] - e[4 * k + 3]))
     else:
-        dx = cp.Variable((4, n + 1), name="dx")
-        cons += [dx[:, 0] == dx0]
-        cons += [dx[:, k + 1] == a[k] @ dx[:, k] + b[k] @ du[:, k] + r[k] for k in range(n)]
-        cost = sum(cp.quad_form(dx[:, k], q) + cp.quad_form(du[:, k], rr) for k in range(n)) \
-            + cp.quad_form(dx[:, n], q_n)
-    u = u_nom + du
-    fn, ft, dpy = u[0], u[1], u[2]
-    sec = section_of_step(hybrid.sections)
-    zs, zl, zr = z[0, sec], z[1, sec], z[2, sec]
+        ix = n_du + np.arange(n_dx)
+        hess[np.ix_(iu, iu)] = 2 * np.kron(np.eye(n), rr)
+        hess[np.ix_(ix, ix)] = 2 * q_big
+        const = 0.0
+        lb[ix[:4]] = ub[ix[:4]] = dx0
+        lb[ix[7::4]] = -limits.py_max - x_nom[3, 1:]
+        ub[ix[7::4]] = limits.py_max - x_nom[3, 1:]
+        for k in range(n):  # dx_{k+1} - A_k dx_k - B_k du_k = r_k
+            for i in range(4):
+                vec = np.zeros(n_v)
+                vec[ix[4 * (k + 1) + i]] = 1.0
+                vec[ix[4 * k:4 * k + 4]] -= a[k][i]
+                vec[iu[3 * k:3 * k + 3]] -= b[k][i]
+                rows.append((vec, r[k][i], r[k][i]))
     mf, mv = hybrid.big_m_force, hybrid.big_m_velocity
-    cons += [fn >= 0, fn <= limits.fn_max, ft <= mu * fn, -ft <= mu * fn,
-             dpy <= limits.dpy_max, dpy >= -limits.dpy_max,
-             x_nom[3, 1:] + dx[3, 1:] <= limits.py_max, x_nom[3, 1:] + dx[3, 1:] >= -limits.py_max,
-             dpy <= mv * (1 - zs), -dpy <= mv * (1 - zs),
-             ft >= mu * fn - mf * (1 - zl), dpy >= -mv * (1 - zl),
-             ft <= -mu * fn + mf * (1 - zr), dpy <= mv * (1 - zr)]
-    cost = cost + np.asarray(hybrid.mode_weights) @ (z[1] + z[2])
-    problem = cp.Problem(cp.Minimize(cost), cons)
+    sec = section_of_step(hybrid.sections)
+    for j in range(n_sec):  # one mode per section
+        row({iz[3 * j]: 1.0, iz[3 * j + 1]: 1.0, iz[3 * j + 2]: 1.0}, 1.0, 1.0)
+        grad[iz[3 * j + 1]] = grad[iz[3 * j + 2]] = hybrid.mode_weights[j]
+    for k in range(n):
+        fn0, ft0, dp0 = u_nom[:, k]
+        dfn, dft, ddp = iu[3 * k:3 * k + 3]
+        zs, zl, zr = iz[3 * sec[k]:3 * sec[k] + 3]
+        lb[dfn], ub[dfn] = -fn0, limits.fn_max - fn0
+        lb[ddp], ub[ddp] = -limits.dpy_max - dp0, limits.dpy_max - dp0
+        row({dft: 1.0, dfn: -mu}, -np.inf, mu * fn0 - ft0)           # ft <= mu fn
+        row({dft: -1.0, dfn: -mu}, -np.inf, mu * fn0 + ft0)          # -ft <= mu fn
+        row({ddp: 1.0, zs: mv}, -np.inf, mv - dp0)                   # stick
+        row({ddp: -1.0, zs: mv}, -np.inf, mv + dp0)
+        row({dft: 1.0, dfn: -mu, zl: -mf}, mu * fn0 - ft0 - mf, np.inf)  # slide left
+        row({ddp: 1.0, zl: -mv}, -mv - dp0, np.inf)
+        row({dft: 1.0, dfn: mu, zr: mf}, -np.inf, mf - ft0 - mu * fn0)   # slide right
+        row({ddp: 1.0, zr: mv}, -np.inf, mv - dp0)
+    lb[iz], ub[iz] = 0.0, 1.0
+    binary = np.zeros(n_v, bool)
+    binary[iz] = True
 
-    def decode() -> dict[str, np.ndarray]:
-        return {"x": x_nom + np.asarray(dx.value), "u": u_nom + np.asarray(du.value),
-                "modes": np.argmax(z.value, axis=0)}
+    def decode(v: np.ndarray) -> dict[str, np.ndarray]:
+        du = v[iu].reshape((3, n), order="F")
+        dx = (g @ v[iu] + e) if hybrid.condensed else v[n_du:n_du + n_dx]
+        z = v[iz].reshape((3, n_sec), order="F")
+        return {"x": x_nom + dx.reshape((4, n + 1), order="F"), "u": u_nom + du,
+                "modes": np.argmax(z, axis=0)}
 
-    return MiqpProblem(problem=problem, decode=decode,
-                       meta={"n": n, "binaries": z.size, "condensed": hybrid.condensed})
+    mat = np.array([rw[0] for rw in rows])
+    return MiqpProblem(h=hess, f=grad, c=const, a=mat, lo=np.array([rw[1] for rw in rows]),
+                       hi=np.array([rw[2] for rw in rows]), lb=lb, ub=ub, binary=binary,
+                       decode=decode,
+                       meta={"n": n, "binaries": 3 * n_sec, "condensed": hybrid.condensed})

@@ -69,7 +69,7 @@ def _symbolic_nlp(params: SliderParams, limits: PushingLimits, weights: Tracking
     x0 = b.param("x_init", np.zeros(4))
     ref = b.param("x_ref", np.zeros((4, n + 1)))
     x_k = b.var("x", 4, lb=x_lb, ub=x_ub)
-    b.equal(x_k - x0)
+    b.equal(x_k - x0, tag="initial_state")
     for k in range(n):
         fn = b.var("fn", 1, lb=0.0, ub=limits.fn_max)
         ft_plus = b.var("ft_plus", 1, lb=0.0, ub=mu * limits.fn_max)

@@ -11,7 +11,6 @@ about the reference states with nominal inputs (the reference's sticking inputs 
 """
 from __future__ import annotations
 
-import time
 
 import numpy as np
 
@@ -52,6 +51,13 @@ class Controller:
         self.settings = settings_of(condition.solver)
         self.u_nominal = u_nominal  # t -> (3, N) nominal inputs over the horizon from t
         self.plan: tuple[np.ndarray, np.ndarray] | None = None  # states (4, N+1), inputs (3, N)
+        self.warm: tuple | None = None  # NLP start for the next step: (w, lam_x, lam_g)
+
+    def _nominal_guess(self, x: np.ndarray, x_ref: np.ndarray, t: float) -> dict:
+        """First step: the reference states from the measured state, the nominal inputs."""
+        states = x_ref.copy()
+        states[:, 0] = x
+        return {"x": states, "u": self.u_nominal(t)}
 
     def solve(self, x: np.ndarray, x_ref: np.ndarray, t: float, time_limit_s: float):
         """First input (3,), solve result and the predicted horizon states (4, N+1)."""
@@ -62,21 +68,24 @@ class Controller:
             miqp = build_hybrid_miqp(self.params, self.limits, self.weights, hybrid, self.h, x,
                                      x_ref, self.u_nominal(t))
             res = self.backend.solve(miqp, self.settings, time_limit_s)
-            sol = miqp.decode() if res.success else None
+            sol = miqp.decode(res.solution) if res.success else None
             plan = (sol["x"], sol["u"]) if sol else None
         else:
-            if self.plan is not None:
-                guess = {"x": np.column_stack([x, shifted(self.plan[0])[:, 1:]]),
-                         "u": shifted(self.plan[1])}
-            else:
-                guess = {"x": x_ref.copy(), "u": self.u_nominal(t)}
-                guess["x"][:, 0] = x
+            guess = None if self.warm else self._nominal_guess(x, x_ref, t)
             problem = build_pushing_nlp(self.params, self.limits, self.weights,
                                         friction_model(self.formulation.friction), self.h, x,
                                         x_ref, guess)
+            if self.warm:  # the last solution, primal and dual, moved one stage on
+                problem = problem.started_from(*self.warm, shift=True)
+                first = problem.var_index["x"][0][0]
+                problem.w0[first:first + 4] = x
             res = self.backend.solve(problem, self.settings, time_limit_s)
             sol = problem.decode(res.solution)
             plan = (sol["x"], inputs_of(sol)) if res.success else None
+            if res.success:
+                self.warm = (res.solution, res.lam_x, res.lam_g)
+            elif self.warm:
+                self.warm = (problem.w0, problem.lam_x0, problem.lam_g0)
         if plan is None:  # fallback: the previous plan's next input, or stop
             u0 = shifted(self.plan[1])[:, 0] if self.plan is not None else None
             self.plan = (shifted(self.plan[0]), shifted(self.plan[1])) if self.plan else None
@@ -101,16 +110,19 @@ def run(condition, sample: dict, time_limit_s: float) -> TrialOutcome:
 
     ctrl = Controller(condition, params, u_nominal)
     plant = ExactPlant(params, task.plant_substep_s)
-    t0 = time.perf_counter()
     gap = 0.0
     rec = {k: [] for k in ("x", "x_ref", "u", "mode_plan", "mode_plant", "solve_s", "iters",
-                           "viol", "ok", "build_s")}
+                           "viol", "ok", "build_s", "horizon", "gap", "limited")}
     off_face_s, left_workspace = 0.0, False
     for k in range(steps):
         t = k * dt
         x_ref = reference(task.reference, t + h * np.arange(n + 1), params)[0]
-        budget = max(time_limit_s - (time.perf_counter() - t0), 1e-3)
-        u0, res, _ = ctrl.solve(x, x_ref, t, budget)
+        # the same limit every step: a solver is built once per option set (the sandbox
+        # enforces the episode's own limit)
+        u0, res, predicted = ctrl.solve(x, x_ref, t, time_limit_s)
+        rec["horizon"].append(np.full((4, n + 1), np.nan) if predicted is None else predicted)
+        rec["gap"].append(res.extras.get("mip_gap", np.nan))
+        rec["limited"].append(bool(res.extras.get("time_limited", False)))
         rec["x"].append(x)
         rec["x_ref"].append(x_ref[:, 0])
         rec["solve_s"].append(res.wall_time_s)
@@ -159,9 +171,14 @@ def run(condition, sample: dict, time_limit_s: float) -> TrialOutcome:
         "mode_agreement": float(np.mean(plan_modes == plant_modes)),
         "control_steps": len(solve_s), "off_face_s": off_face_s,
         "build_time_s": float(np.sum(rec["build_s"])),
+        "mip_gap_max": float(np.nanmax(rec["gap"])) if np.any(np.isfinite(rec["gap"]))
+        else float("nan"),
+        "time_limited_count": int(np.sum(rec["limited"])),
     }
     u_all = np.array(rec["u"]).T
     trajectories = {"time_s": times, "x_ref": ref_all, "x_rollout": x_all, "u_plan": u_all,
                     "mode_plan": plan_modes, "mode_plant": plant_modes,
-                    "solve_time_s": solve_s, "slider_side_m": np.array(params.side)}
+                    "solve_time_s": solve_s, "slider_side_m": np.array(params.side),
+                    "x_horizon": np.array(rec["horizon"]), "iterations": np.array(rec["iters"]),
+                    "constraint_violation": np.array(rec["viol"], dtype=float)}
     return TrialOutcome(metrics=metrics, trajectories=trajectories)

@@ -49,8 +49,9 @@ def solve_plan(build, friction_cfg, backend, settings: SolverSettings,
         problem = build(friction_model(friction_cfg, eps))
         if w0 is not None:
             problem = replace(problem, w0=w0)
-        spent = sum(r.wall_time_s for r in results)
-        res = backend.solve(problem, settings, max(time_limit_s - spent, 1e-3))
+        # the trial's limit for every solve, so one built solver serves every trial (the
+        # sandbox enforces the trial's own limit)
+        res = backend.solve(problem, settings, time_limit_s)
         results.append(res)
         w0 = res.solution
     return problem, replace(res, iterations=sum(r.iterations for r in results),

@@ -1,0 +1,74 @@
+"""Receding-horizon warm starts: shifting primal and dual vectors by one stage, and what the
+shifted start buys in a closed-loop episode."""
+import casadi as ca
+import numpy as np
+
+from conftest import DATA
+from formulations.nlp_builder import NlpBuilder
+from pipeline.config import load_experiment
+from pipeline.sampling import trial_rng
+from pipeline.tasks import qs_mpc
+from solvers import casadi_nlp
+
+
+def staged_problem(stages=3):
+    """x_0..x_S with x_0 fixed, one input and one path row per stage."""
+    b = NlpBuilder()
+    x = b.var("x", 1)
+    b.equal(x - 1.0, tag="initial_state")
+    for _ in range(stages):
+        u = b.var("u", 1)
+        b.at_most(u - 2.0)
+        x_next = b.var("x", 1)
+        b.gap(x_next - x - u)
+        b.end_stage()
+        x = x_next
+    b.cost += x * x
+    return b.build("staged")
+
+
+def test_shift_moves_every_variable_and_row_one_stage_on():
+    prob = staged_problem()
+    w = prob.encode({"x": [10, 11, 12, 13], "u": [20, 21, 22]})
+    sol = prob.decode(prob.shift_variables(w))
+    np.testing.assert_array_equal(sol["x"], [11, 12, 13, 13])
+    np.testing.assert_array_equal(sol["u"], [21, 22, 22])
+    lam = np.arange(prob.lbg.size, dtype=float)
+    shifted = prob.shift_constraints(lam)
+    gap, path = prob.row_groups["gap"], prob.row_groups["path"]
+    for k in range(2):
+        np.testing.assert_array_equal(shifted[gap[k]], lam[gap[k + 1]])
+        np.testing.assert_array_equal(shifted[path[k]], lam[path[k + 1]])
+    np.testing.assert_array_equal(shifted[gap[2]], lam[gap[2]])  # the last stage is kept
+    init = prob.row_groups["initial_state"][0]
+    np.testing.assert_array_equal(shifted[init], lam[init])       # no next stage to take from
+    assert isinstance(prob.w, ca.SX)
+
+
+def test_an_episode_builds_its_solver_once():
+    # regression: the per-step time budget was part of the solver's cache key, so every
+    # control step built (and with JIT compiled) a new solver
+    exp = load_experiment(DATA / "mpc_small.yaml")
+    cond = next(c for c in exp.conditions if c.name == "nlp_stc")
+    cond = cond.model_copy(update={"task": cond.task.model_copy(
+        update={"horizon": cond.task.horizon.model_copy(update={"n": 9})})})
+    before = len(casadi_nlp._CACHE)
+    out = qs_mpc.run(cond, qs_mpc.sample(cond.task, trial_rng(exp.seed, 0)), 120.0)
+    assert out.metrics["control_steps"] > 1
+    assert len(casadi_nlp._CACHE) == before + 1
+
+
+def test_primal_dual_warm_start_cuts_ipopt_iterations_at_the_same_tracking():
+    exp = load_experiment(DATA / "mpc_small.yaml")
+    cold = next(c for c in exp.conditions if c.name == "nlp_stc")
+    warm_solver = cold.solver.model_copy(update={"options": {
+        "warm_start_init_point": "yes", "mu_init": 1e-4, "warm_start_bound_push": 1e-6,
+        "warm_start_mult_bound_push": 1e-6}})
+    warm = cold.model_copy(update={"solver": warm_solver})
+    sample = qs_mpc.sample(cold.task, trial_rng(exp.seed, 0))
+    a, b = (qs_mpc.run(c, sample, 120.0) for c in (cold, warm))
+    steps = a.metrics["control_steps"]
+    # the first step has no warm start; later steps need fewer iterations
+    assert b.trajectories["iterations"][1:].sum() < 0.8 * a.trajectories["iterations"][1:].sum()
+    assert b.metrics["solve_fail_count"] == 0 and steps == b.metrics["control_steps"]
+    assert abs(b.metrics["tracking_error_mean_m"] - a.metrics["tracking_error_mean_m"]) < 2e-3
