@@ -4,11 +4,12 @@ PYTHON ?= python3
 VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
-EXPERIMENTS := experiments/qs_planning.yaml experiments/fig3_line.yaml experiments/fig3_eight.yaml
+EXPERIMENTS := experiments/qs_planning.yaml experiments/fig3_line.yaml experiments/fig3_eight.yaml \
+               experiments/fig3_line_mujoco.yaml experiments/fig3_eight_mujoco.yaml
 EXP ?= qs_planning
 RUN_FLAGS ?=
 
-.PHONY: setup test test-all qs-planning fig3 fig3-h003 fig4 reproduce report bench view check clean
+.PHONY: setup test test-all qs-planning fig3 fig3-h003 fig3-mujoco fig4 reproduce report bench view check clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -38,6 +39,10 @@ fig3: setup                       ## Fig. 3: line (100 perturbed starts) and eig
 fig3-h003: setup                  ## Fig. 3 with h = 0.03 s (Hogan & Rodriguez's step); tables only
 	$(PY) -m pipeline run experiments/fig3_line_h003.yaml $(RUN_FLAGS)
 	$(PY) -m pipeline run experiments/fig3_eight_h003.yaml $(RUN_FLAGS)
+
+fig3-mujoco: setup                ## Fig. 3's experiments against the MuJoCo plant; tables only
+	$(PY) -m pipeline run experiments/fig3_line_mujoco.yaml $(RUN_FLAGS)
+	$(PY) -m pipeline run experiments/fig3_eight_mujoco.yaml $(RUN_FLAGS)
 
 fig4: setup                       ## Fig. 4(a): the eight's reference and actual paths (reuses fig3's episodes)
 	$(PY) -m pipeline run experiments/fig3_eight.yaml $(RUN_FLAGS)

@@ -38,12 +38,12 @@ task:
   perturbation: [0.03, 0.03, 0.4, 0.025]
   initial_control: feasible
   success: {final_error_m: 0.02, workspace_m: 0.2, max_off_face_s: 1.0, slip_threshold: 1.0e-3}
-  plant_substep_s: 0.005
+  plant: {kind: motion_cone, substep_s: 0.005}
 
 conditions:
   # declared up front: nlp_stc is the paper's controller; nlp_stc_fatrop is the same NLP on
   # the structure-exploiting solver (a speed scheme, reported side by side); the MIQP runs on
-  # Gurobi (pip licence, condensed form) and on DAQP (open) over the same matrices
+  # Gurobi (pip licence, condensed form) and on DAQP (open, full form), one formulation
   - name: nlp_stc
     formulation: *stc
     solver: *ipopt_warm
@@ -56,8 +56,8 @@ conditions:
   - name: miqp
     formulation: *hybrid
     solver: {name: gurobi, mip_gap: 1.0e-4}
-  - name: miqp_daqp
-    formulation: *hybrid
+  - name: miqp_daqp          # the full form (states kept): DAQP fails on the condensed one at h = 0.3
+    formulation: {<<: *hybrid, condensed: false}
     solver: {name: daqp}
 
 report:

@@ -17,6 +17,7 @@ from typing import Annotated, Any, Literal, Union
 import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
+from formulations.pusher_slider.mujoco_plant import MujocoPlantParams as _MJ
 from solvers.registry import get_backend, known_solvers
 
 
@@ -224,10 +225,41 @@ class EpisodeSuccess(Strict):
     slip_threshold: float = Field(1e-3, gt=0, description="m/s, |dpy| above this is sliding")
 
 
+class MotionConePlantConfig(Strict):
+    """The exact quasi-static motion-cone plant, integrated with RK4 substeps."""
+
+    kind: Literal["motion_cone"]
+    substep_s: float = Field(0.005, gt=0)
+
+
+class MujocoPlantConfig(Strict):
+    """MuJoCo box on a grid of support spheres, pushed by a velocity-driven round pusher; the
+    fields, units and defaults are those of formulations.pusher_slider.mujoco_plant's
+    MujocoPlantParams. Its mode is read from the pusher's slip along the face with
+    `slip_threshold_mps`."""
+
+    kind: Literal["mujoco"]
+    timestep_s: float = Field(_MJ.timestep_s, gt=0)
+    support_grid: int = Field(_MJ.support_grid, ge=2)
+    support_radius_m: float = Field(_MJ.support_radius_m, gt=0)
+    slider_height_m: float = Field(_MJ.slider_height_m, gt=0)
+    pusher_radius_m: float = Field(_MJ.pusher_radius_m, gt=0)
+    pusher_gain: float = Field(_MJ.pusher_gain, gt=0)
+    pusher_mass_kg: float = Field(_MJ.pusher_mass_kg, gt=0)
+    solref: tuple[float, float] = _MJ.solref
+    solimp: tuple[float, float, float] = _MJ.solimp
+    cone: Literal["elliptic", "pyramidal"] = _MJ.cone
+    slip_threshold_mps: float = Field(_MJ.slip_threshold_mps, gt=0)
+
+
+PlantConfig = Annotated[Union[MotionConePlantConfig, MujocoPlantConfig],
+                        Field(discriminator="kind")]
+
+
 class QsMpcTask(Strict):
-    """Closed-loop tracking: a controller re-solved every control period drives the exact
-    plant along a reference from a perturbed start; its first input is applied as a world-frame
-    pusher velocity held over the period."""
+    """Closed-loop tracking: a controller re-solved every control period drives a plant (the
+    exact motion-cone plant or MuJoCo) along a reference from a perturbed start; its first input
+    is applied as a world-frame pusher velocity held over the period."""
 
     kind: Literal["qs_mpc"]
     slider: SliderConfig = SliderConfig()
@@ -242,7 +274,7 @@ class QsMpcTask(Strict):
         description="first initial guess / MIQP nominal inputs: the reference's own sticking "
                     "inputs, or zeros")
     success: EpisodeSuccess
-    plant_substep_s: float = Field(0.005, gt=0)
+    plant: PlantConfig = MotionConePlantConfig(kind="motion_cone")
     record: bool = True
 
     @property
@@ -337,9 +369,13 @@ class ConfigError(Exception):
 
 
 def _deep_merge(base: dict, override: dict) -> dict:
+    """`override` on top of `base`, nested dicts merged key by key, except that a dict naming
+    another `kind` (another member of a tagged union) replaces the base's dict whole."""
     out = copy.deepcopy(base)
     for k, v in override.items():
-        out[k] = _deep_merge(out[k], v) if isinstance(v, dict) and isinstance(out.get(k), dict) else v
+        merge = isinstance(v, dict) and isinstance(out.get(k), dict) \
+            and v.get("kind", out[k].get("kind")) == out[k].get("kind")
+        out[k] = _deep_merge(out[k], v) if merge else v
     return out
 
 

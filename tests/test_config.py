@@ -110,3 +110,20 @@ def test_variant_extends_a_base_file(tmp_path):
     assert all(c.task.horizon.n == 20 and c.task.horizon.h == 0.1 for c in exp.conditions)
     loop = write(tmp_path, "extends: loop.yaml\n", "loop.yaml")
     assert any("cycle" in e for e in errors_of(loop))
+
+
+def test_variant_switching_a_tagged_section_replaces_it_whole(tmp_path):
+    # regression: merging key by key kept the motion-cone plant's substep_s in a MuJoCo plant
+    text = (DATA / "mpc_small.yaml").read_text().replace(
+        "task:\n", "task:\n  plant: {kind: motion_cone, substep_s: 0.01}\n", 1)
+    write(tmp_path, text, "base.yaml")
+    variant = write(tmp_path, """\
+        extends: base.yaml
+        task:
+          plant: {kind: mujoco, support_grid: 3}
+        """, "variant.yaml")
+    plant = load_experiment(variant).conditions[0].task.plant
+    assert plant.kind == "mujoco" and plant.support_grid == 3
+    same_kind = write(tmp_path, "extends: base.yaml\ntask:\n  plant: {substep_s: 0.002}\n", "v2.yaml")
+    plant = load_experiment(same_kind).conditions[0].task.plant
+    assert plant.kind == "motion_cone" and plant.substep_s == 0.002

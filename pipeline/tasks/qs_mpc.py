@@ -18,10 +18,10 @@ from formulations.pusher_slider.miqp import HybridSettings, build_hybrid_miqp
 from formulations.pusher_slider.model import SliderParams, pusher_velocity_world
 from formulations.pusher_slider.nlp import (PushingLimits, TrackingWeights, build_pushing_nlp,
                                             inputs_of)
-from formulations.pusher_slider.plant import SEPARATE, ExactPlant
+from formulations.pusher_slider.plant import SEPARATE
 from formulations.pusher_slider.references import duration, reference
 from pipeline.tasks.outcome import TrialOutcome
-from pipeline.tasks.pushing_execution import execute_step, slip_modes
+from pipeline.tasks.pushing_execution import make_plant, slip_modes
 from pipeline.tasks.qs_planning import friction_model, settings_of
 from solvers.registry import get_solver
 
@@ -109,8 +109,8 @@ def run(condition, sample: dict, time_limit_s: float) -> TrialOutcome:
         return u if task.initial_control == "feasible" else np.zeros_like(u)
 
     ctrl = Controller(condition, params, u_nominal)
-    plant = ExactPlant(params, task.plant_substep_s)
-    gap = 0.0
+    plant = make_plant(task.plant, params, x, thr)
+    x = plant.state
     rec = {k: [] for k in ("x", "x_ref", "u", "mode_plan", "mode_plant", "solve_s", "iters",
                            "viol", "ok", "build_s", "horizon", "gap", "limited")}
     off_face_s, left_workspace = 0.0, False
@@ -132,7 +132,7 @@ def run(condition, sample: dict, time_limit_s: float) -> TrialOutcome:
         rec["build_s"].append(res.extras.get("build_time_s", 0.0))
         u0 = np.zeros(3) if u0 is None else u0
         v = np.array(pusher_velocity_world(x, u0, params, np)) if np.any(u0) else np.zeros(2)
-        x, gap, mode = execute_step(plant, x, gap, v, dt, thr)
+        x, mode = plant.step(v, dt)
         rec["u"].append(u0)
         rec["mode_plan"].append(int(slip_modes(np.array([u0[2]]), thr)[0]))
         rec["mode_plant"].append(mode)
@@ -174,6 +174,7 @@ def run(condition, sample: dict, time_limit_s: float) -> TrialOutcome:
         "mip_gap_max": float(np.nanmax(rec["gap"])) if np.any(np.isfinite(rec["gap"]))
         else float("nan"),
         "time_limited_count": int(np.sum(rec["limited"])),
+        **plant.describe(),
     }
     u_all = np.array(rec["u"]).T
     trajectories = {"time_s": times, "x_ref": ref_all, "x_rollout": x_all, "u_plan": u_all,
