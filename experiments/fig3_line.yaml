@@ -42,14 +42,16 @@ task:
 
 conditions:
   # declared up front: nlp_stc is the paper's controller; nlp_stc_fatrop is the same NLP on
-  # the structure-exploiting solver (a speed scheme, reported side by side); the MIQP runs on
-  # Gurobi (pip licence, condensed form) and on DAQP (open, full form), one formulation
+  # the structure-exploiting solver with JIT-compiled functions (the speed scheme, reported
+  # side by side); the MIQP runs on Gurobi (pip licence, condensed form) and on DAQP (open,
+  # full form), one formulation
   - name: nlp_stc
     formulation: *stc
     solver: *ipopt_warm
-  - name: nlp_stc_fatrop
+  - name: nlp_stc_fatrop      # Fatrop stalls at tol 1e-6 (unscaled dual infeasibility ~1e-5)
     formulation: *stc
-    solver: {name: fatrop, tol: 1.0e-6, max_iter: 1000, options: {print_level: 0}}
+    solver: {name: fatrop, tol: 1.0e-4, max_iter: 200, jit: true,
+             options: {mu_init: 1.0e-3, print_level: 0}}
   - name: nlp_cc
     formulation: {kind: qs_nlp, friction: {kind: cc, slack_weight: 1000}}
     solver: *ipopt_warm

@@ -7,9 +7,15 @@
    counted apart) against the median trial time, over a real qs_planning run (every
    condition, a few trials each).
 3. A fully cached re-run of a 100-trial experiment, as a user runs it (CLI, new process).
+4. Closed-loop MPC per control step (fig3_line): every controller of the YAML, plus the declared
+   NLP-STC controller without its warm-start options and with JIT, on the same perturbed starts
+   of the exact plant; tracking and mode agreement beside the times, since a fast scheme must
+   track as well as the converged IPOPT controller.
 
 Targets (issue #2): best reliable STC form at a median <= 10 ms per solve; pipeline time under
-10% of the median trial time; cached re-run of 100 trials under 10 s. Nothing is asserted.
+10% of the median trial time; cached re-run of 100 trials under 10 s. Issue #3: NLP-STC median
+<= 2 ms and p99 <= 10 ms per control step; an open MIQP solver at a median <= 50 ms per step.
+Nothing is asserted.
 """
 from __future__ import annotations
 
@@ -33,10 +39,11 @@ from pipeline.provenance import ROOT, cpu_model  # noqa: E402
 from pipeline.runner import run_experiment  # noqa: E402
 from pipeline.sampling import trial_rng  # noqa: E402
 from pipeline.store import load_table  # noqa: E402
-from pipeline.tasks import qs_planning  # noqa: E402
+from pipeline.tasks import qs_mpc, qs_planning  # noqa: E402
 from solvers.registry import get_solver, unavailable_reason  # noqa: E402
 
 EXPERIMENT = ROOT / "experiments" / "qs_planning.yaml"
+MPC_EXPERIMENT = ROOT / "experiments" / "fig3_line.yaml"
 QUIET = {"ipopt": {"print_level": 0}, "fatrop": {"print_level": 0},
          "sqp": {"print_iteration": False, "print_header": False, "print_status": False},
          "snopt": {}}
@@ -142,16 +149,71 @@ def bench_cached_rerun(out_root: Path) -> None:
           f"included)\n\n- {cached:.2f} s (target < 10 s)")
 
 
+def mpc_controllers(exp) -> list:
+    """The YAML's controllers, and the declared NLP-STC one without warm-start options and
+    with JIT, named apart."""
+    out = []
+    for cond in exp.conditions:
+        out.append(cond)
+        if cond.name == "nlp_stc":
+            quiet = {"print_level": 0}
+            out.append(cond.model_copy(update={
+                "name": "nlp_stc, no warm-start options",
+                "solver": cond.solver.model_copy(update={"options": quiet})}))
+            out.append(cond.model_copy(update={
+                "name": "nlp_stc + JIT", "solver": cond.solver.model_copy(update={"jit": True})}))
+    return out
+
+
+def bench_mpc(n_episodes: int) -> None:
+    exp = load_experiment(MPC_EXPERIMENT)
+    samples = [qs_mpc.sample(exp.conditions[0].task, trial_rng(exp.seed, i))
+               for i in range(n_episodes)]
+    print(f"\n## 4. MPC per control step ({exp.name}, {n_episodes} episodes each, exact plant, "
+          "solver builds excluded)\n")
+    print("| controller | solver | failed steps | median ms | p90 ms | p99 ms | max ms | "
+          "mean error mm | mode agreement | median vs target | median vs nlp_stc |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    reference = None
+    for cond in mpc_controllers(exp):
+        if unavailable_reason(cond.solver.name):
+            print(f"| {cond.name} | {cond.solver.name} | unavailable: "
+                  f"{unavailable_reason(cond.solver.name)} |")
+            continue
+        qs_mpc.run(cond, samples[0], 600.0)  # build (and JIT-compile) outside the timing
+        steps, fails, err, modes = [], 0, [], []
+        for sample in samples:
+            out = qs_mpc.run(cond, sample, 600.0)
+            steps.append(out.trajectories["solve_time_s"])
+            fails += out.metrics["solve_fail_count"]
+            err.append(out.metrics["tracking_error_mean_m"])
+            modes.append(out.metrics["mode_agreement"])
+        a = 1e3 * np.concatenate(steps)
+        med = float(np.median(a))
+        reference = med if cond.name == "nlp_stc" else reference
+        target = 50.0 if cond.formulation.kind == "qs_miqp" else 2.0
+        print(f"| {cond.name} | {cond.solver.name} | {fails}/{a.size} | {med:.1f} | "
+              f"{np.percentile(a, 90):.1f} | {np.percentile(a, 99):.1f} | {a.max():.1f} | "
+              f"{1e3 * np.mean(err):.1f} | {np.mean(modes):.2f} | {med / target:.1f}x "
+              f"({target:g} ms) | {med / reference:.2f} |")
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python -m pipeline.bench", description=__doc__)
     ap.add_argument("--goals", type=int, default=10)
     ap.add_argument("--trials", type=int, default=10, help="trials per condition in part 2")
+    ap.add_argument("--episodes", type=int, default=3, help="episodes per controller in part 4")
+    ap.add_argument("--only-mpc", action="store_true", help="run part 4 alone")
     args = ap.parse_args(argv)
     print(f"# Benchmarks on {cpu_model()}, {os.cpu_count()} cores, one thread per solve")
+    if args.only_mpc:
+        bench_mpc(args.episodes)
+        return 0
     bench_solves(args.goals)
     with tempfile.TemporaryDirectory() as tmp:
         bench_pipeline(args.trials, Path(tmp) / "pipeline")
         bench_cached_rerun(Path(tmp) / "cached")
+    bench_mpc(args.episodes)
     return 0
 
 
