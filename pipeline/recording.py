@@ -7,7 +7,8 @@ Entities (world frame, metres, seconds on the timeline `time`):
   py), series/force (fn, ft in N), series/slip (dpy in m/s), series/mode (plan, plant; 0 stick,
   1 slide_left, 2 slide_right, 3 separate);
 - closed-loop episodes also: world/horizon (the predicted slider path of each control step's
-  solution) and series/solver (solve time in ms, iterations, constraint violation per step).
+  solution), series/command (the world-frame pusher velocity applied, m/s) and series/solver
+  (solve time in ms, iterations, constraint violation per step).
 The blueprint shows a top-down 2D view beside time series of forces, slip velocity and modes.
 """
 from __future__ import annotations
@@ -30,6 +31,7 @@ def blueprint() -> rrb.Blueprint:
             rrb.TimeSeriesView(origin="series/force", name="contact force on slider (N)"),
             rrb.TimeSeriesView(origin="series/slip", name="slip velocity dpy (m/s)"),
             rrb.TimeSeriesView(origin="series/mode", name="friction mode per knot"),
+            rrb.TimeSeriesView(origin="series/command", name="pusher velocity command (m/s)"),
             rrb.TimeSeriesView(origin="series/solver", name="solver per control step"),
         ), column_shares=[3, 2]))
 
@@ -45,7 +47,8 @@ def footprint(pose: np.ndarray, side: float) -> np.ndarray:
 def record_trial(path: Path, recording_id: str, traj: dict[str, np.ndarray]) -> None:
     """Write `traj` (time_s, x_ref, x_rollout, optional x_plan, u_plan, mode_plan, mode_plant,
     slider_side_m; for episodes x_horizon (steps, 4, N+1), solve_time_s, iterations,
-    constraint_violation) to an .rrd file at `path`; inputs, modes and solver figures are per
+    constraint_violation, pusher_velocity_world) to an .rrd file at `path`; inputs, modes,
+    commands and solver figures are per
     step (one fewer than the times)."""
     rec = rr.RecordingStream("stc_cip", recording_id=recording_id)
     rec.save(str(path), default_blueprint=blueprint())
@@ -64,6 +67,7 @@ def record_trial(path: Path, recording_id: str, traj: dict[str, np.ndarray]) -> 
         series.append(("series/solver", knots, ("solve time (ms)", "iterations", "violation"),
                        np.vstack([1e3 * traj["solve_time_s"], traj["iterations"],
                                   traj["constraint_violation"]]).astype(float)))
+        series.append(("series/command", knots, ("vx", "vy"), traj["pusher_velocity_world"]))
         strips = [h[:2].T for h in traj["x_horizon"]]
         rec.send_columns("world/horizon", indexes=[knots],
                          columns=rr.LineStrips2D.columns(strips=strips).partition([1] * len(strips)))

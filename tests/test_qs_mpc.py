@@ -66,6 +66,9 @@ def test_episode_records_the_predicted_horizon_and_solver_figures(episodes):
     assert horizon.shape == (row.control_steps, 4, 11)
     # each prediction starts at the state measured at its step
     np.testing.assert_allclose(horizon[:, :, 0], traj["x_rollout"][:, :-1].T, atol=1e-6)
-    _, solver = read_series(out / row.recording)["/series/solver"]
+    series = read_series(out / row.recording)
+    _, command = series["/series/command"]
+    np.testing.assert_allclose(command.T, traj["pusher_velocity_world"])
+    _, solver = series["/series/solver"]
     np.testing.assert_allclose(solver[:, 0], 1e3 * traj["solve_time_s"])
     np.testing.assert_array_equal(solver[:, 1], traj["iterations"])

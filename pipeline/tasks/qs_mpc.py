@@ -112,7 +112,7 @@ def run(condition, sample: dict, time_limit_s: float) -> TrialOutcome:
     plant = make_plant(task.plant, params, x, thr)
     x = plant.state
     rec = {k: [] for k in ("x", "x_ref", "u", "mode_plan", "mode_plant", "solve_s", "iters",
-                           "viol", "ok", "build_s", "horizon", "gap", "limited")}
+                           "viol", "ok", "build_s", "horizon", "gap", "limited", "v")}
     off_face_s, left_workspace = 0.0, False
     for k in range(steps):
         t = k * dt
@@ -134,6 +134,7 @@ def run(condition, sample: dict, time_limit_s: float) -> TrialOutcome:
         v = np.array(pusher_velocity_world(x, u0, params, np)) if np.any(u0) else np.zeros(2)
         x, mode = plant.step(v, dt)
         rec["u"].append(u0)
+        rec["v"].append(v)
         rec["mode_plan"].append(int(slip_modes(np.array([u0[2]]), thr)[0]))
         rec["mode_plant"].append(mode)
         off_face_s += dt if mode == SEPARATE else 0.0
@@ -181,5 +182,6 @@ def run(condition, sample: dict, time_limit_s: float) -> TrialOutcome:
                     "mode_plan": plan_modes, "mode_plant": plant_modes,
                     "solve_time_s": solve_s, "slider_side_m": np.array(params.side),
                     "x_horizon": np.array(rec["horizon"]), "iterations": np.array(rec["iters"]),
+                    "pusher_velocity_world": np.array(rec["v"]).T,
                     "constraint_violation": np.array(rec["viol"], dtype=float)}
     return TrialOutcome(metrics=metrics, trajectories=trajectories)
