@@ -23,6 +23,18 @@ def test_reset_places_box_and_pusher_as_the_state_says():
     np.testing.assert_allclose(MujocoPushingPlant(P, M, x0).state, x0, atol=1e-9)
 
 
+def test_heading_stays_continuous_past_pi():
+    # regression: theta was wrapped to (-pi, pi], so an eight's heading jumped by 2 pi and the
+    # controller chased a 2 pi orientation error
+    plant = MujocoPushingPlant(P, M, np.array([0.0, 0.0, 3.0, 0.0]))
+    quat = plant.model.joint("slider").qposadr[0] + 3
+    theta = [plant.state[2]]
+    for turn in np.linspace(3.0, 9.0, 25)[1:]:  # turn the box on by 0.25 rad at a time
+        plant.data.qpos[quat:quat + 4] = [math.cos(turn / 2), 0, 0, math.sin(turn / 2)]
+        theta.append(plant.state[2])
+    np.testing.assert_allclose(theta, np.linspace(3.0, 9.0, 25), atol=1e-9)
+
+
 def test_central_push_moves_the_box_straight_at_the_pusher_speed_and_sticks():
     plant = MujocoPushingPlant(P, M, np.zeros(4))
     plant.step(np.array([0.05, 0.0]), 0.3)  # close the contact

@@ -6,11 +6,12 @@ import pytest
 
 from conftest import DATA
 from formulations.pusher_slider.model import SliderParams, dynamics
-from formulations.pusher_slider.references import eight_pose, sticking_inputs
+from formulations.pusher_slider.references import eight_pose, reference, sticking_inputs
 from pipeline.config import load_experiment
 from pipeline.recording import read_series
 from pipeline.runner import run_experiment
 from pipeline.store import load_table
+from pipeline.tasks.qs_mpc import Controller
 
 P = SliderParams()
 
@@ -72,3 +73,19 @@ def test_episode_records_the_predicted_horizon_and_solver_figures(episodes):
     _, solver = series["/series/solver"]
     np.testing.assert_allclose(solver[:, 0], 1e3 * traj["solve_time_s"])
     np.testing.assert_array_equal(solver[:, 1], traj["iterations"])
+
+
+def test_controller_solves_from_a_measured_state_past_the_face_bound():
+    # a measured py beyond py_max (MuJoCo's round pusher at the face end) made the NLP's
+    # fixed initial state infeasible, and every solve of the episode failed
+    exp = load_experiment(DATA / "mpc_small.yaml")
+    cond = next(c for c in exp.conditions if c.name == "nlp_stc")
+    task = cond.task
+    n, h = task.horizon.n, task.horizon.h
+    params = SliderParams()
+    x_ref, u_ref = reference(task.reference, h * np.arange(n + 1), params)
+    ctrl = Controller(cond, params, lambda t: u_ref[:, :n])
+    x = x_ref[:, 0] + np.array([0.0, 0.0, 0.0, task.limits.py_max + 0.004])
+    u0, res, predicted = ctrl.solve(x, x_ref, 0.0, 60.0)
+    assert res.success and u0 is not None
+    assert predicted[3, 0] == pytest.approx(task.limits.py_max)

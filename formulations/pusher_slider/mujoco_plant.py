@@ -108,17 +108,21 @@ class MujocoPushingPlant:
         q[self._pusher_q] = x[0] + c * bx - s * x[3]
         q[self._pusher_q + 1] = x[1] + s * bx + c * x[3]
         self._mj.mj_forward(self.model, self.data)
+        self._theta = float(x[2])
 
     @property
     def state(self) -> np.ndarray:
-        """[x, y, theta, py] (m, m, rad, m): the box pose and the pusher's face coordinate."""
+        """[x, y, theta, py] (m, m, rad, m): the box pose and the pusher's face coordinate.
+        theta is continuous (unwrapped from the last reading), as the references' heading is."""
         q = self.data.qpos
         x, y = q[self._slider_q], q[self._slider_q + 1]
         w, qz = q[self._slider_q + 3], q[self._slider_q + 6]
-        theta = 2.0 * math.atan2(qz, w)
+        wrapped = 2.0 * math.atan2(qz, w)
+        turn = wrapped - self._theta
+        self._theta += math.atan2(math.sin(turn), math.cos(turn))
         dx, dy = q[self._pusher_q] - x, q[self._pusher_q + 1] - y
-        py = -math.sin(theta) * dx + math.cos(theta) * dy
-        return np.array([x, y, math.atan2(math.sin(theta), math.cos(theta)), py])
+        py = -math.sin(wrapped) * dx + math.cos(wrapped) * dy
+        return np.array([x, y, self._theta, py])
 
     def describe(self) -> dict[str, float]:
         """Figures of this plant for the trial's row: its measured limit-surface ratio c (m)."""

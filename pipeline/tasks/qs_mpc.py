@@ -60,7 +60,12 @@ class Controller:
         return {"x": states, "u": self.u_nominal(t)}
 
     def solve(self, x: np.ndarray, x_ref: np.ndarray, t: float, time_limit_s: float):
-        """First input (3,), solve result and the predicted horizon states (4, N+1)."""
+        """First input (3,), solve result and the predicted horizon states (4, N+1).
+
+        A measured face coordinate past the model's bound |py| <= py_max (a round pusher at the
+        face's end) is projected onto it: the NLP would be infeasible from there."""
+        x = np.array(x, dtype=float)
+        x[3] = np.clip(x[3], -self.limits.py_max, self.limits.py_max)
         if self.formulation.kind == "qs_miqp":
             f = self.formulation
             hybrid = HybridSettings(tuple(f.sections), tuple(f.mode_weights), f.big_m_force,
