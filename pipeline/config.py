@@ -63,6 +63,9 @@ class QsNlpFormulation(Strict):
 
     kind: Literal["qs_nlp"]
     friction: Annotated[Union[CCFriction, STCFriction], Field(discriminator="kind")]
+    integrator: Literal["euler", "rk4"] = Field(
+        "euler", description="dynamics over a step: explicit Euler as (9b), or RK4 with the "
+                             "input held")
 
     @property
     def problem_kind(self) -> str:

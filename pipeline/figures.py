@@ -60,7 +60,10 @@ def fig3(line_yaml: str, eight_yaml: str) -> list[Path]:
         axes[row, 0].boxplot(times, tick_labels=labels, showfliers=True)
         axes[row, 0].set_yscale("log")
         axes[row, 0].set_ylabel("compute time per step (ms)")
-        axes[row, 0].set_title(f"{name}: compute time ({sum(len(per[c]) for c in labels)} episodes)")
+        counts = sorted({len(per[c]) for c in labels})
+        each = "/".join(str(k) for k in counts)
+        axes[row, 0].set_title(f"{name}: compute time, every step ({each} episode"
+                               f"{'s' if counts[-1] > 1 else ''} per controller)")
         axes[row, 1].boxplot([1e3 * e for e in errors], tick_labels=labels)
         axes[row, 1].set_ylabel("tracking error (mm)" + (", mean per episode" if per_episode
                                                          else ", every step"))

@@ -6,6 +6,7 @@ import numpy as np
 
 from formulations.pusher_slider.model import (SliderParams, dynamics, pusher_velocity_world,
                                               square_pressure_radius)
+from formulations.pusher_slider.nlp import discrete_step
 
 P = SliderParams()
 
@@ -67,3 +68,15 @@ def test_pusher_velocity_sticking_equals_contact_point_velocity():
     x2 = x + h * np.array(dynamics(x, u, P, np))
     p1, p2 = np.array(pusher_position_world(x, P, np)), np.array(pusher_position_world(x2, P, np))
     np.testing.assert_allclose((p2 - p1) / h, [vx, vy], rtol=1e-5, atol=1e-9)
+
+
+def test_rk4_step_follows_the_model_where_euler_drifts_on_a_turn():
+    p = SliderParams()
+    x0, u = np.array([0.0, 0.0, 0.3, 0.01]), np.array([0.3, 0.06, 0.0])  # a sticking turn
+    xs, us = ca.SX.sym("x", 4), ca.SX.sym("u", 3)
+    step = {k: ca.Function(k, [xs, us], [discrete_step(xs, us, p, 0.3, k)]) for k in ("euler", "rk4")}
+    fine = x0.copy()
+    for _ in range(3000):  # the model's ODE, integrated finely with the input held for 0.3 s
+        fine = fine + 1e-4 * np.array(dynamics(fine, u, p, np))
+    err = {k: np.linalg.norm(np.asarray(f(x0, u)).ravel()[:2] - fine[:2]) for k, f in step.items()}
+    assert err["rk4"] < 1e-5 < 1e-4 < err["euler"]

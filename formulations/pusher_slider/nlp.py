@@ -3,7 +3,8 @@
 Decision variables per knot k = 0..N-1: state x_k = [x, y, theta, py], normal force fn_k,
 tangential components ft_plus_k, ft_minus_k >= 0 (ft = ft_plus - ft_minus), face velocity
 dpy_k, and the friction model's slack / auxiliary variables; then x_N. Dynamics by explicit
-Euler x_{k+1} = x_k + h f(x_k, u_k). Variables and constraints are added stage by stage.
+Euler x_{k+1} = x_k + h f(x_k, u_k) as (9b), or by one RK4 step with u_k held over the step.
+Variables and constraints are added stage by stage.
 """
 from __future__ import annotations
 
@@ -36,17 +37,36 @@ class TrackingWeights:
     r: tuple[float, float, float]
 
 
+INTEGRATORS = ("euler", "rk4")
+
+
+def discrete_step(x, u, params: SliderParams, h: float, integrator: str):
+    """The state after h seconds (s) from x under input u held constant (CasADi symbols)."""
+    def f(z):
+        return ca.vertcat(*dynamics(z, u, params, ca))
+    if integrator == "euler":
+        return x + h * f(x)
+    if integrator != "rk4":
+        raise ValueError(f"unknown integrator {integrator!r}; known: {', '.join(INTEGRATORS)}")
+    k1 = f(x)
+    k2 = f(x + 0.5 * h * k1)
+    k3 = f(x + 0.5 * h * k2)
+    k4 = f(x + h * k3)
+    return x + h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
+
+
 def build_pushing_nlp(params: SliderParams, limits: PushingLimits, weights: TrackingWeights,
                       friction: FrictionModel, h: float, x_init: np.ndarray,
-                      x_ref: np.ndarray, guess: dict[str, np.ndarray] | None = None) -> NlpProblem:
-    """NLP tracking `x_ref` (shape (4, N+1)) from `x_init` with step h (s).
+                      x_ref: np.ndarray, guess: dict[str, np.ndarray] | None = None,
+                      integrator: str = "euler") -> NlpProblem:
+    """NLP tracking `x_ref` (shape (4, N+1)) from `x_init` with step h (s) and `integrator`.
 
     `guess` may give 'x' (4, N+1) and 'u' (3, N) as the initial point; by default the slider and
     pusher are static at x_init with zero inputs (the trivial static guess of section 3.4).
     The symbolic problem is built once per structure and reused with new values.
     """
     n = x_ref.shape[1] - 1
-    base = _symbolic_nlp(params, limits, weights, friction, h, n)
+    base = _symbolic_nlp(params, limits, weights, friction, h, n, integrator)
     x_guess = np.repeat(np.asarray(x_init, float)[:, None], n + 1, axis=1)
     u_guess = np.zeros((3, n))
     if guess is not None:
@@ -59,7 +79,7 @@ def build_pushing_nlp(params: SliderParams, limits: PushingLimits, weights: Trac
 
 @lru_cache(maxsize=32)
 def _symbolic_nlp(params: SliderParams, limits: PushingLimits, weights: TrackingWeights,
-                  friction: FrictionModel, h: float, n: int) -> NlpProblem:
+                  friction: FrictionModel, h: float, n: int, integrator: str) -> NlpProblem:
     mu = params.mu_pusher
     q, q_n, r = (np.diag(w) for w in (weights.q, weights.q_n, weights.r))
     x_lb = np.array([-np.inf, -np.inf, -np.inf, -limits.py_max])
@@ -80,13 +100,13 @@ def _symbolic_nlp(params: SliderParams, limits: PushingLimits, weights: Tracking
         e_k = x_k - ref[:, k]
         b.cost += ca.bilin(q, e_k, e_k) + ca.bilin(r, u_k, u_k)
         x_next = b.var("x", 4, lb=x_lb, ub=x_ub)
-        b.gap(x_next - (x_k + h * ca.vertcat(*dynamics(x_k, u_k, params, ca))))
+        b.gap(x_next - discrete_step(x_k, u_k, params, h, integrator))
         b.end_stage()
         x_k = x_next
     e_n = x_k - ref[:, n]
     b.cost += ca.bilin(q_n, e_n, e_n)
-    key = repr((params, limits, weights, friction, h, n))
-    return b.build(structure_key=key, meta={"n": n, "h": h})
+    key = repr((params, limits, weights, friction, h, n, integrator))
+    return b.build(structure_key=key, meta={"n": n, "h": h, "integrator": integrator})
 
 
 def inputs_of(sol: dict[str, np.ndarray]) -> np.ndarray:

@@ -79,7 +79,7 @@ class Controller:
             guess = None if self.warm else self._nominal_guess(x, x_ref, t)
             problem = build_pushing_nlp(self.params, self.limits, self.weights,
                                         friction_model(self.formulation.friction), self.h, x,
-                                        x_ref, guess)
+                                        x_ref, guess, self.formulation.integrator)
             if self.warm:  # the last solution, primal and dual, moved one stage on
                 problem = problem.started_from(*self.warm, shift=True)
                 first = problem.var_index["x"][0][0]

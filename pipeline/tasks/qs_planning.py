@@ -110,7 +110,8 @@ def run(condition, sample: dict, time_limit_s: float) -> TrialOutcome:
 
     cfg = condition.solver
     problem, res = solve_plan(
-        lambda model: build_pushing_nlp(params, limits, weights, model, h, x_init, x_ref),
+        lambda model: build_pushing_nlp(params, limits, weights, model, h, x_init, x_ref,
+                                        integrator=condition.formulation.integrator),
         condition.formulation.friction, get_solver(cfg.name), settings_of(cfg), time_limit_s)
     sol = problem.decode(res.solution)
     x_plan, u_plan = sol["x"], inputs_of(sol)
