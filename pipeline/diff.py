@@ -13,15 +13,17 @@ COMPARED = ("trials", "success_rate", "time_median_s", "time_sgm_all_s", "iterat
 
 
 def diff_tables(exp: Experiment, fresh_dir: Path, reference_dir: Path) -> str:
-    """A Markdown table of fresh vs reference statistics per condition."""
+    """A Markdown table of fresh vs reference statistics per condition: the generic ones and the
+    means of the experiment's task metrics (tracking errors, mode agreement, ...)."""
     fresh = condition_table(load_table(fresh_dir), exp).set_index("condition")
     ref = condition_table(load_table(reference_dir), exp).set_index("condition")
+    compared = list(COMPARED) + [f"{m}_mean" for m in exp.report.metrics]
     lines = [f"fresh: {fresh_dir}  vs  reference: {reference_dir}", "",
-             "| condition | " + " | ".join(f"{c} (fresh / ref)" for c in COMPARED) + " |",
-             "|---|" + "---|" * len(COMPARED)]
+             "| condition | " + " | ".join(f"{c} (fresh / ref)" for c in compared) + " |",
+             "|---|" + "---|" * len(compared)]
     for name in dict.fromkeys(list(ref.index) + list(fresh.index)):
         cells = []
-        for c in COMPARED:
+        for c in compared:
             f = fresh[c].get(name, float("nan")) if name in fresh.index else float("nan")
             r = ref[c].get(name, float("nan")) if name in ref.index else float("nan")
             cells.append(f"{f:.4g} / {r:.4g}" if not (pd.isna(f) and pd.isna(r)) else "-")
