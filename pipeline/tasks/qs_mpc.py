@@ -2,15 +2,15 @@
 
 Every control period the controller (formulation + solver) is solved from the measured state
 over a horizon of N steps of h along the reference (held at its end), warm-started from its
-previous solution shifted by one step. Its first input (fn, ft, dpy) is mapped through the
-motion model to a world-frame pusher velocity held over the period on the exact plant. A
+previous solution, primal and dual, moved one stage on. Its first input (fn, ft, dpy) is
+mapped through the motion model to a world-frame pusher velocity held over the period on the
+plant the YAML names (the exact motion-cone plant or MuJoCo). A
 failed solve is counted and the previous plan's next input is applied (zero velocity if there
 is none). The NLP controllers see only the reference states; the MIQP controller is linearised
 about the reference states with nominal inputs (the reference's sticking inputs if
 `initial_control` is feasible, zeros if trivial), as Hogan & Rodriguez's baseline.
 """
 from __future__ import annotations
-
 
 import numpy as np
 
