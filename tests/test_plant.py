@@ -58,3 +58,12 @@ def test_pusher_sliding_past_the_face_end_leaves_the_slider():
     assert modes[-1] == SEPARATE
     np.testing.assert_allclose(x1[:3], plant.step(x, 0.0, np.array([0.001, 0.1]), 0.06)[0][:3],
                                atol=1e-3)  # the slider stops moving once the pusher is past
+
+
+def test_a_push_on_the_cone_edge_sticks_instead_of_finding_no_mode():
+    # regression: |ft| exceeded mu fn by one rounding error, and the sliding mode it then
+    # tried had dpy = +3e-18 of the wrong sign, so no mode was consistent (8 MIQP episodes of
+    # fig3_line_h003 crashed with ArithmeticError)
+    sol = solve_contact((0.05588309678552299, -0.023854975687416326), 0.010458804100526463,
+                        SliderParams())
+    assert sol.mode == STICK and sol.dpy == 0.0

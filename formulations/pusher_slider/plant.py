@@ -15,6 +15,7 @@ import numpy as np
 from formulations.pusher_slider.model import SliderParams
 
 STICK, SLIDE_LEFT, SLIDE_RIGHT, SEPARATE = 0, 1, 2, 3
+CONE_EDGE_TOL = 1e-9  # relative: a force on the cone's edge up to rounding still sticks
 
 
 @dataclass(frozen=True)
@@ -51,7 +52,7 @@ def solve_contact(v_body, py: float, p: SliderParams) -> ContactSolution:
     det = k11 * k22 - k12 * k12
     fn, ft = (k22 * vx - k12 * vy) / det, (k11 * vy - k12 * vx) / det
     mu = p.mu_pusher
-    if fn > 0.0 and abs(ft) <= mu * fn:
+    if fn > 0.0 and abs(ft) <= mu * fn * (1.0 + CONE_EDGE_TOL):  # the cone's edge sticks
         return ContactSolution(STICK, fn, ft, 0.0)
     for sign, mode in ((1.0, SLIDE_LEFT), (-1.0, SLIDE_RIGHT)):
         kx, ky = k11 + sign * mu * k12, k12 + sign * mu * k22  # K @ (1, sign mu)
