@@ -5,7 +5,7 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 EXPERIMENTS := experiments/qs_planning.yaml experiments/fig3_line.yaml experiments/fig3_eight.yaml \
-               experiments/fig3_eight_rk4.yaml experiments/fig3_line_mujoco.yaml \
+               experiments/fig3_eight_tracking.yaml experiments/fig3_line_mujoco.yaml \
                experiments/fig3_eight_mujoco.yaml
 EXP ?= qs_planning
 RUN_FLAGS ?=
@@ -35,7 +35,7 @@ qs-planning: setup                ## quasi-static planning table (paper sections
 fig3: setup                       ## Fig. 3: line (100 perturbed starts) and eight, NLP-STC vs NLP-CC vs MIQP
 	$(PY) -m pipeline run experiments/fig3_line.yaml $(RUN_FLAGS)
 	$(PY) -m pipeline run experiments/fig3_eight.yaml $(RUN_FLAGS)
-	$(PY) -m pipeline run experiments/fig3_eight_rk4.yaml $(RUN_FLAGS)
+	$(PY) -m pipeline run experiments/fig3_eight_tracking.yaml $(RUN_FLAGS)
 	$(PY) -m pipeline.figures fig3 experiments/fig3_line.yaml experiments/fig3_eight.yaml
 
 fig3-h003: setup                  ## Fig. 3 with h = 0.03 s (Hogan & Rodriguez's step); tables only

@@ -80,6 +80,23 @@ def test_grid_expands_with_named_conditions(tmp_path):
     assert [c.name for c in exp.select("*-ipopt")] == ["stc-0.01-ipopt", "stc-0.001-ipopt"]
 
 
+def test_check_prints_the_keys_that_tell_conditions_apart(tmp_path, capsys):
+    from pipeline.cli import main
+    text = BASE.split("conditions:")[0] + textwrap.dedent("""\
+        grids:
+          - name: "stc-N{task.horizon.n}"
+            base:
+              formulation: {kind: qs_nlp, friction: {kind: stc, form: smooth, slack_weight: 1000}}
+              solver: {name: ipopt}
+            axes:
+              task.horizon.n: [20, 35]
+        """)
+    assert main(["check", str(write(tmp_path, text))]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert "task.horizon.n=20" in lines[1] and "task.horizon.n=35" in lines[2]
+    assert "task.horizon.h" not in lines[1]  # equal in every condition
+
+
 def test_unavailable_solver_stops_run_before_any_trial(tmp_path, monkeypatch):
     # the optional extra behind snopt (pydrake) made unimportable, as on a machine without it
     monkeypatch.setitem(sys.modules, "pydrake", None)

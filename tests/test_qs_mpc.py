@@ -11,7 +11,7 @@ from pipeline.config import load_experiment
 from pipeline.recording import read_series
 from pipeline.runner import run_experiment
 from pipeline.store import load_table
-from pipeline.tasks.qs_mpc import Controller
+from pipeline.tasks.qs_mpc import Controller, predicted_positions
 
 P = SliderParams()
 
@@ -73,6 +73,25 @@ def test_episode_records_the_predicted_horizon_and_solver_figures(episodes):
     _, solver = series["/series/solver"]
     np.testing.assert_allclose(solver[:, 0], 1e3 * traj["solve_time_s"])
     np.testing.assert_array_equal(solver[:, 1], traj["iterations"])
+
+
+def test_predicted_positions_interpolate_between_knots():
+    horizons = np.zeros((2, 4, 4))
+    horizons[:, 0, :] = [0.0, 0.3, 0.6, 0.9]  # x = t along the knots, h = 0.3 s
+    horizons[1, 1, :] = 1.0
+    ahead = predicted_positions(horizons, 0.3, 0.1)
+    np.testing.assert_allclose(ahead, [[0.1, 0.1], [0.0, 1.0]])
+    np.testing.assert_allclose(predicted_positions(horizons, 0.3, 0.3)[0], [0.3, 0.3])
+
+
+def test_episode_compares_the_plan_with_plant_and_reference(episodes):
+    row = episodes.loc["nlp_stc"]
+    traj = np.load(episodes.attrs["out"] / row.trajectory_file)
+    # on the exact plant the NLP's one-step prediction (sticking pushes) is nearly exact,
+    # while what it aims for is off the reference by its own trade-off
+    one_step = np.hypot(*(traj["x_horizon"][:, :2, 1].T - traj["x_rollout"][:2, 1:]))
+    assert row.prediction_error_mean_m == pytest.approx(one_step.mean())
+    assert row.prediction_error_mean_m < 2e-3 < row.plan_error_mean_m
 
 
 def test_controller_solves_from_a_measured_state_past_the_face_bound():

@@ -99,6 +99,15 @@ class Controller:
         return plan[1][:, 0], res, plan[0]
 
 
+def predicted_positions(horizons: np.ndarray, h: float, dt: float) -> np.ndarray:
+    """Slider position (2, steps) that each control step's plan predicts one control period
+    `dt` (s) ahead, interpolated linearly between its knots h (s) apart; world frame, m."""
+    j = dt / h
+    lo = int(np.floor(j))
+    w = j - lo
+    return ((1 - w) * horizons[:, :2, lo] + w * horizons[:, :2, min(lo + 1, horizons.shape[2] - 1)]).T
+
+
 def run(condition, sample: dict, time_limit_s: float) -> TrialOutcome:
     task = condition.task
     params = SliderParams(**task.slider.model_dump())
@@ -161,6 +170,9 @@ def run(condition, sample: dict, time_limit_s: float) -> TrialOutcome:
               (off_face_s <= s.max_off_face_s,
                f"pusher off the face for {off_face_s:.2f} s > {s.max_off_face_s} s")]
     reasons = [msg for ok, msg in checks if not ok]
+    ahead = predicted_positions(np.array(rec["horizon"]), h, dt)
+    prediction_err = np.hypot(*(ahead - x_all[:2, 1:]))  # model against plant
+    plan_err = np.hypot(*(ahead - ref_all[:2, 1:]))  # what the plan aims for
     solve_s = np.array(rec["solve_s"])
     plan_modes, plant_modes = np.array(rec["mode_plan"]), np.array(rec["mode_plant"])
     metrics = {
@@ -174,6 +186,8 @@ def run(condition, sample: dict, time_limit_s: float) -> TrialOutcome:
         "solve_fail_count": int(np.sum(~np.array(rec["ok"]))),
         "tracking_error_mean_m": float(err.mean()), "tracking_error_max_m": float(err.max()),
         "final_error_m": final_err, "orientation_error_mean_rad": float(ang.mean()),
+        "prediction_error_mean_m": float(np.nanmean(prediction_err)),
+        "plan_error_mean_m": float(np.nanmean(plan_err)),
         "mode_agreement": float(np.mean(plan_modes == plant_modes)),
         "control_steps": len(solve_s), "off_face_s": off_face_s,
         "build_time_s": float(np.sum(rec["build_s"])),
