@@ -203,17 +203,19 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--goals", type=int, default=10)
     ap.add_argument("--trials", type=int, default=10, help="trials per condition in part 2")
     ap.add_argument("--episodes", type=int, default=3, help="episodes per controller in part 4")
-    ap.add_argument("--only-mpc", action="store_true", help="run part 4 alone")
+    ap.add_argument("--parts", default="1,2,3,4", help="comma-separated parts to run, e.g. 2,3")
     args = ap.parse_args(argv)
+    parts = {int(p) for p in args.parts.split(",")}
     print(f"# Benchmarks on {cpu_model()}, {os.cpu_count()} cores, one thread per solve")
-    if args.only_mpc:
-        bench_mpc(args.episodes)
-        return 0
-    bench_solves(args.goals)
+    if 1 in parts:
+        bench_solves(args.goals)
     with tempfile.TemporaryDirectory() as tmp:
-        bench_pipeline(args.trials, Path(tmp) / "pipeline")
-        bench_cached_rerun(Path(tmp) / "cached")
-    bench_mpc(args.episodes)
+        if 2 in parts:
+            bench_pipeline(args.trials, Path(tmp) / "pipeline")
+        if 3 in parts:
+            bench_cached_rerun(Path(tmp) / "cached")
+    if 4 in parts:
+        bench_mpc(args.episodes)
     return 0
 
 

@@ -442,7 +442,8 @@ def _format_loc(loc: tuple, conditions: list) -> str:
 
 def _read_raw(path: Path, seen: tuple[Path, ...] = ()) -> dict:
     """The file's mapping; with `extends: OTHER.yaml` (relative to the file) it is deep-merged
-    over OTHER's (a variant names only what differs; lists such as conditions are replaced)."""
+    over OTHER's (a variant names only what differs; lists are replaced, and a variant that
+    names `conditions` or `grids` replaces the base's whole set of both)."""
     try:
         raw = yaml.safe_load(path.read_text())
     except FileNotFoundError:
@@ -459,7 +460,11 @@ def _read_raw(path: Path, seen: tuple[Path, ...] = ()) -> dict:
     base_path = (path.parent / str(parent)).resolve()
     if base_path in seen:
         raise ConfigError([f"{path}: extends: {parent} makes a cycle"])
-    return _deep_merge(_read_raw(base_path, seen + (path.resolve(),)), raw)
+    base = _read_raw(base_path, seen + (path.resolve(),))
+    if "conditions" in raw or "grids" in raw:
+        base.pop("conditions", None)
+        base.pop("grids", None)
+    return _deep_merge(base, raw)
 
 
 def load_experiment(path: str | Path) -> Experiment:

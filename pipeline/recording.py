@@ -68,7 +68,7 @@ def record_trial(path: Path, recording_id: str, traj: dict[str, np.ndarray]) -> 
                        np.vstack([1e3 * traj["solve_time_s"], traj["iterations"],
                                   traj["constraint_violation"]]).astype(float)))
         series.append(("series/command", knots, ("vx", "vy"), traj["pusher_velocity_world"]))
-        strips = [h[:2].T for h in traj["x_horizon"]]
+        strips = np.ascontiguousarray(traj["x_horizon"][:, :2].transpose(0, 2, 1))  # (steps, N+1, 2)
         rec.send_columns("world/horizon", indexes=[knots],
                          columns=rr.LineStrips2D.columns(strips=strips).partition([1] * len(strips)))
     for entity, index, names, values in series:
@@ -80,7 +80,7 @@ def record_trial(path: Path, recording_id: str, traj: dict[str, np.ndarray]) -> 
     rec.log("world/path", rr.LineStrips2D([x[:2].T], colors=[[40, 110, 220]]), static=True)
     c, s = np.cos(x[2]), np.sin(x[2])
     tips = x[:2] + np.vstack([c * (-side / 2) - s * x[3], s * (-side / 2) + c * x[3]])
-    outlines = [footprint(x[:, k], side) for k in range(len(t))]
+    outlines = np.array([footprint(x[:, k], side) for k in range(len(t))])  # (T, 5, 2)
     rec.send_columns("world/slider", indexes=[times],
                      columns=rr.LineStrips2D.columns(strips=outlines).partition([1] * len(t)))
     rec.send_columns("world/pusher", indexes=[times],
@@ -112,3 +112,19 @@ def read_series(path: Path) -> dict[str, tuple[np.ndarray, np.ndarray]]:
         order = np.argsort(t, kind="stable")
         series[k] = (np.asarray(t)[order], np.asarray(v)[order])
     return series
+
+
+def read_strips(path: Path, entity: str) -> np.ndarray:
+    """The one line strip per time step of `entity` (e.g. "/world/slider"), in time order:
+    (T, points, 2) in m, world frame (stored as float32)."""
+    import rerun.chunk as rrc
+    rows = []
+    for chunk in rrc.RrdReader(str(path)).store().stream().to_chunks():
+        if chunk.entity_path != entity:
+            continue
+        batch = chunk.to_record_batch()
+        times = batch.column("time").cast("int64").to_numpy()
+        strips = batch.column("LineStrips2D:strips").to_pylist()
+        rows += [(t, np.array(s[0])) for t, s in zip(times, strips)]
+    rows.sort(key=lambda r: r[0])
+    return np.array([s for _, s in rows])

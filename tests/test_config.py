@@ -129,6 +129,31 @@ def test_variant_extends_a_base_file(tmp_path):
     assert any("cycle" in e for e in errors_of(loop))
 
 
+def test_variant_naming_conditions_replaces_the_base_grids_too(tmp_path):
+    # regression: a variant's `conditions` replaced the base's list but the base's grids still
+    # expanded, so the variant ran every grid condition of the base as well
+    grid = textwrap.dedent("""\
+        grids:
+          - name: "stc-N{task.horizon.n}"
+            base:
+              formulation: {kind: qs_nlp, friction: {kind: stc, form: smooth, slack_weight: 1000}}
+              solver: {name: ipopt}
+            axes:
+              task.horizon.n: [20, 35]
+        """)
+    write(tmp_path, BASE + grid, "base.yaml")
+    variant = write(tmp_path, """\
+        extends: base.yaml
+        conditions:
+          - name: only
+            formulation: {kind: qs_nlp, friction: {kind: cc, slack_weight: 100}}
+            solver: {name: ipopt}
+        """, "variant.yaml")
+    assert [c.name for c in load_experiment(variant).conditions] == ["only"]
+    inherit = write(tmp_path, "extends: base.yaml\nname: v2\n", "v2.yaml")
+    assert "stc-N35" in [c.name for c in load_experiment(inherit).conditions]
+
+
 def test_variant_switching_a_tagged_section_replaces_it_whole(tmp_path):
     # regression: merging key by key kept the motion-cone plant's substep_s in a MuJoCo plant
     text = (DATA / "mpc_small.yaml").read_text().replace(

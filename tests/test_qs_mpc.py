@@ -8,7 +8,7 @@ from conftest import DATA
 from formulations.pusher_slider.model import SliderParams, dynamics
 from formulations.pusher_slider.references import eight_pose, reference, sticking_inputs
 from pipeline.config import load_experiment
-from pipeline.recording import read_series
+from pipeline.recording import read_series, read_strips
 from pipeline.runner import run_experiment
 from pipeline.store import load_table
 from pipeline.tasks.qs_mpc import Controller, predicted_positions
@@ -67,6 +67,8 @@ def test_episode_records_the_predicted_horizon_and_solver_figures(episodes):
     assert horizon.shape == (row.control_steps, 4, 11)
     # each prediction starts at the state measured at its step
     np.testing.assert_allclose(horizon[:, :, 0], traj["x_rollout"][:, :-1].T, atol=1e-6)
+    np.testing.assert_allclose(read_strips(out / row.recording, "/world/horizon"),
+                               horizon[:, :2].transpose(0, 2, 1), atol=1e-6)
     series = read_series(out / row.recording)
     _, command = series["/series/command"]
     np.testing.assert_allclose(command.T, traj["pusher_velocity_world"])

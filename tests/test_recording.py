@@ -3,7 +3,7 @@ import numpy as np
 
 from conftest import DATA
 from pipeline.config import load_experiment
-from pipeline.recording import read_series
+from pipeline.recording import footprint, read_series, read_strips
 from pipeline.runner import run_experiment
 from pipeline.store import load_table
 
@@ -24,6 +24,10 @@ def test_recording_matches_stored_trajectory(tmp_path):
     np.testing.assert_allclose(slip[:, 0], traj["u_plan"][2])
     _, mode = series["/series/mode"]
     np.testing.assert_array_equal(mode.T, np.vstack([traj["mode_plan"], traj["mode_plant"]]))
+    x = traj["x_rollout"]
+    outlines = [footprint(x[:, k], float(traj["slider_side_m"])) for k in range(x.shape[1])]
+    np.testing.assert_allclose(read_strips(tmp_path / row.recording, "/world/slider"), outlines,
+                               atol=1e-6)  # float32 in the file
     # the row agrees with the trajectory it came from
     final = traj["x_rollout"][:2, -1]
     goal = np.array([row.goal_x, row.goal_y])
