@@ -9,6 +9,7 @@ EXPERIMENTS := experiments/qs_planning.yaml experiments/fig3_line.yaml experimen
                experiments/fig3_eight_mujoco.yaml
 EXP ?= qs_planning
 RUN_FLAGS ?=
+BENCH_FLAGS ?=
 
 .PHONY: setup test test-all qs-planning fig3 fig3-h003 fig3-mujoco fig4 reproduce report bench view check clean
 
@@ -62,7 +63,7 @@ report: setup                     ## rebuild results/REPORT.md from stored rows
 	$(PY) -m pipeline.summary $(EXPERIMENTS)
 
 bench: setup                      ## speed figures, side by side in one run
-	$(PY) -m pipeline.bench
+	$(PY) -m pipeline.bench $(BENCH_FLAGS)
 
 view: setup                       ## open the recordings of one experiment: make view EXP=qs_planning
 	$(VENV)/bin/rerun results/$(EXP)/*.rrd

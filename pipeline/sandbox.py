@@ -4,7 +4,8 @@ The parent (a thread of the local executor, or a Dask task) sends a TrialSpec; t
 redirects its stdout/stderr (where solvers print) to the trial's log file, runs the trial and
 sends the row back. A trial that raises becomes a failed row with the traceback; one whose
 child dies (segfault, kill) or runs past its limit becomes a failed row with the reason and
-the log so far, and the child is replaced for the next trial.
+the log so far, and the child is replaced for the next trial. A child whose parent dies
+(the run killed with SIGKILL or SIGTERM) ends within half a second, mid-trial.
 
 Run as `python -m pipeline.sandbox`: requests arrive on stdin, replies leave on the original
 stdout; both are length-prefixed pickles.
@@ -27,6 +28,7 @@ from pipeline.trial import TrialSpec, failed_row
 THREAD_VARS = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS",
                "VECLIB_MAXIMUM_THREADS", "NUMEXPR_NUM_THREADS")
 LOG_TAIL_CHARS = 4000
+PARENT_VAR = "STC_CIP_SANDBOX_PARENT"  # the pid the child must outlive no longer than 0.5 s
 
 
 def _send(fd: int, obj) -> None:
@@ -85,6 +87,7 @@ class Sandbox:
         env = dict(os.environ, **{v: "1" for v in THREAD_VARS})
         root = str(Path(__file__).resolve().parent.parent)
         env["PYTHONPATH"] = root + os.pathsep + env.get("PYTHONPATH", "")
+        env[PARENT_VAR] = str(os.getpid())
         self.proc = subprocess.Popen([sys.executable, "-m", "pipeline.sandbox"], cwd=root,
                                      stdin=subprocess.PIPE, stdout=subprocess.PIPE, env=env)
 
@@ -123,11 +126,22 @@ class Sandbox:
                           time.monotonic() - t0, log_tail(log) + "\n" + payload)
 
 
+def _exit_with_parent(parent: int, poll_s: float = 0.5) -> None:
+    """End this process once its parent is gone (killed runs must not leave trials running)."""
+    while os.getppid() == parent:
+        time.sleep(poll_s)
+    os._exit(1)
+
+
 def _serve() -> None:
     """Child loop: read (spec, log path, executor, worker), run, reply."""
     import ctypes
+    import threading
 
     from pipeline.trial import run_trial
+    # the parent's pid as it started us: it may already be gone by the time we get here
+    parent = int(os.environ.get(PARENT_VAR, os.getppid()))
+    threading.Thread(target=_exit_with_parent, args=(parent,), daemon=True).start()
     libc = ctypes.CDLL(None)
     reply_fd = os.dup(1)
     os.dup2(2, 1)  # nothing printed outside a trial may reach the reply channel

@@ -17,6 +17,10 @@ SHOWN = ("condition", "trials", "success_rate", "time_avg_s", "time_min_s", "tim
          "time_median_s", "time_sgm_all_s", "iterations_median")
 
 
+# the figures `make reproduce` draws, by the experiments whose rows they are drawn from
+FIGURES_FROM = {"fig3_line": ("fig3.png",), "fig3_eight": ("fig3.png", "fig4a.png")}
+
+
 def _cell(v) -> str:
     if isinstance(v, (float, np.floating)):
         return "" if np.isnan(v) else f"{v:.4g}"
@@ -34,8 +38,7 @@ def section(yaml_path: str) -> list[str]:
     table = condition_table(load_table(out_dir), exp)
     paper_cols = [c for c in table.columns if c.startswith("paper_")]
     cols = list(SHOWN) + [f"{m}_mean" for m in exp.report.metrics] + paper_cols
-    figures = [f for f in ("fig3.png", "fig4a.png") if exp.name.startswith("fig3") and
-               (RESULTS / f).exists()]
+    figures = [f for f in FIGURES_FROM.get(exp.name, ()) if (RESULTS / f).exists()]
     lines += [f"Full table with statistics and provenance: [{md.relative_to(RESULTS)}]"
               f"({md.relative_to(RESULTS)}) (also `.csv`, `.tex`)." +
               "".join(f" Figure: [{f}]({f})." for f in figures), "",

@@ -1,9 +1,14 @@
 """Executors: failures become rows, the run goes on; Dask and local agree; seeded pairing."""
+import subprocess
+import sys
+import time
+from pathlib import Path
+
 import numpy as np
 import pandas as pd
 import pytest
 
-from conftest import DATA
+from conftest import DATA, ROOT
 from pipeline.config import load_experiment
 from pipeline.runner import run_experiment
 from pipeline.sampling import trial_rng
@@ -30,6 +35,47 @@ def test_raise_crash_and_timeout_become_failed_rows(tmp_path):
     assert (by["hangs"].status == "timeout").all()
     assert by["hangs"].failure_reason.str.contains("time limit of 2.0 s").all()
     assert not df.loc[df.condition != "ok", "success"].any()
+
+
+def _children(pid: int) -> list[int]:
+    out = []
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        try:
+            fields = stat.read_text().rsplit(")", 1)[1].split()
+        except OSError:
+            continue
+        if int(fields[1]) == pid:
+            out.append(int(stat.parent.name))
+    return out
+
+
+def test_killed_run_leaves_no_trial_running(tmp_path):
+    # regression: a run killed by a signal left its sandbox children computing their trials
+    variant = tmp_path / "probe_long.yaml"
+    variant.write_text(f"extends: {DATA / 'probe.yaml'}\ntime_limit_s: 120\n")
+    script = (f"from pipeline.config import load_experiment\n"
+              f"from pipeline.runner import run_experiment\n"
+              f"exp = load_experiment({str(variant)!r})\n"
+              f"run_experiment(exp, {str(tmp_path)!r}, only='hangs', trials=1, quiet=True)\n")
+    parent = subprocess.Popen([sys.executable, "-c", script], cwd=ROOT)
+    deadline = time.monotonic() + 30
+    while not (kids := _children(parent.pid)) and time.monotonic() < deadline:
+        time.sleep(0.1)
+    assert kids, "the run started no sandbox"
+    parent.kill()
+    parent.wait()
+    deadline = time.monotonic() + 5
+    while any(Path(f"/proc/{k}").exists() and "Z" not in _state(k) for k in kids) \
+            and time.monotonic() < deadline:
+        time.sleep(0.1)
+    assert not [k for k in kids if Path(f"/proc/{k}").exists() and "Z" not in _state(k)]
+
+
+def _state(pid: int) -> str:
+    try:
+        return Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
+    except OSError:
+        return "Z"
 
 
 def test_seeded_pairing_same_sample_for_every_condition_and_alone():
