@@ -1,10 +1,13 @@
-"""Cache and resume: finished trials survive kill -9; a changed source file invalidates keys."""
+"""Cache and resume: finished trials survive kill -9; a changed source file invalidates keys;
+rows with different columns consolidate into one table."""
 import os
 import shutil
 import signal
 import subprocess
 import sys
 import time
+
+import numpy as np
 
 from conftest import DATA, ROOT
 from pipeline.config import load_experiment
@@ -62,3 +65,16 @@ def test_changed_source_file_changes_trial_key(tmp_path):
         f.write("\n# a change\n")
     assert key_in(tree, params) != before
     assert key_in(tree, {"experiment": "x", "trial": 1}) != key_in(tree, params)
+
+
+def test_consolidated_table_keeps_rows_with_different_columns(tmp_path):
+    store = Store(tmp_path)
+    store.put("a", {"condition": "c", "trial": 1, "success": True, "iterations": 12,
+                    "tracking_error_mean_m": 0.004, "failure_reason": ""})
+    store.put("b", {"condition": "c", "trial": 0, "success": False, "iterations": -1,
+                    "failure_reason": "ran past its time limit"})  # a failed row: fewer columns
+    store.consolidate(["a", "b", "missing"])
+    df = load_table(tmp_path)
+    assert list(df.trial) == [0, 1] and df.iterations.dtype.kind == "i"
+    assert np.isnan(df.tracking_error_mean_m[0]) and df.tracking_error_mean_m[1] == 0.004
+    assert list(df.success) == [False, True]
