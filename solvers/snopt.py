@@ -2,11 +2,17 @@
 
 The CasADi NLP is handed to a Drake MathematicalProgram as one vector cost and one vector
 constraint whose values and Jacobians (with their sparsity pattern) come from CasADi functions; Drake passes
-AutoDiffXd arrays, which are answered with InitializeAutoDiff(value, gradient).
+AutoDiffXd arrays, which are answered with InitializeAutoDiff(value, gradient). Drake's result
+has no iteration count: SNOPT writes its print file to a scratch directory, the major
+iterations are read from its summary, and the file goes to stdout (the trial's solver log).
 """
 from __future__ import annotations
 
+import re
+import sys
+import tempfile
 import time
+from pathlib import Path
 
 import casadi as ca
 import numpy as np
@@ -42,10 +48,16 @@ def _functions(problem: NlpProblem):
     return _CACHE[problem.structure_key]
 
 
+def major_iterations(print_file: str) -> int:
+    """SNOPT's major iteration count from its print file's summary (-1 if it has none)."""
+    found = re.findall(r"No\. of major iterations\s+(\d+)", print_file)
+    return int(found[-1]) if found else -1
+
+
 def solve(problem: NlpProblem, settings: SolverSettings,
           time_limit_s: float | None = None) -> SolveResult:
     from pydrake.autodiffutils import ExtractGradient, ExtractValue, InitializeAutoDiff
-    from pydrake.solvers import MathematicalProgram, SnoptSolver, SolverOptions
+    from pydrake.solvers import CommonSolverOption, MathematicalProgram, SnoptSolver, SolverOptions
 
     t_build = time.perf_counter()
     f_fun, g_fun, pattern = _functions(problem)
@@ -87,9 +99,14 @@ def solve(problem: NlpProblem, settings: SolverSettings,
     for k, v in native.items():
         opts.SetOption(sid, k, v)
     build_s = time.perf_counter() - t_build
-    t0 = time.perf_counter()
-    res = SnoptSolver().Solve(prog, problem.w0, opts)
-    wall = time.perf_counter() - t0
+    with tempfile.TemporaryDirectory(prefix="stc_cip_snopt_") as tmp:
+        print_path = Path(tmp) / "snopt.out"
+        opts.SetOption(CommonSolverOption.kPrintFileName, str(print_path))
+        t0 = time.perf_counter()
+        res = SnoptSolver().Solve(prog, problem.w0, opts)
+        wall = time.perf_counter() - t0
+        log = print_path.read_text(errors="replace") if print_path.exists() else ""
+    sys.stdout.write(log)
     wsol = np.asarray(res.GetSolution(w)).ravel()
     gv, _ = g_fun(wsol, p_val)
     gv = np.asarray(gv).ravel()
@@ -98,7 +115,7 @@ def solve(problem: NlpProblem, settings: SolverSettings,
     details = res.get_solver_details()
     return SolveResult(
         success=bool(res.is_success()), status=f"{res.get_solution_result().name} (info {details.info})",
-        iterations=-1, wall_time_s=wall, solver_time_s=float(details.solve_time),
+        iterations=major_iterations(log), wall_time_s=wall, solver_time_s=float(details.solve_time),
         objective=float(res.get_optimal_cost()), constraint_violation=violation, solution=wsol,
         extras={"build_time_s": build_s, "snopt_info": int(details.info)})
 
