@@ -41,6 +41,16 @@ conditions:
     formulation: {<<: *stc, integrator: rk4}
     solver: *ipopt_warm
     task: {<<: *r_tenth, plant: {kind: mujoco}}
+  # the exact plant with MuJoCo's measured limit surface (c = 0.057 m; the model keeps
+  # 0.034 m): is that mismatch what flips the order on MuJoCo?
+  - name: nlp_stc_euler_period0.3_c0.057
+    formulation: *stc
+    solver: *ipopt_warm
+    task: {plant: {kind: motion_cone, substep_s: 0.005, limit_surface_c_m: 0.057}}
+  - name: nlp_stc_rk4_period0.3_r0.1_c0.057
+    formulation: {<<: *stc, integrator: rk4}
+    solver: *ipopt_warm
+    task: {<<: *r_tenth, plant: {kind: motion_cone, substep_s: 0.005, limit_surface_c_m: 0.057}}
 grids:
   - name: "nlp_stc_{formulation.integrator}_period{task.control_period_s}"
     base:

@@ -233,6 +233,9 @@ class MotionConePlantConfig(Strict):
 
     kind: Literal["motion_cone"]
     substep_s: float = Field(0.005, gt=0)
+    limit_surface_c_m: float | None = Field(
+        None, gt=0, description="the plant's limit-surface ratio c (m), for a plant that "
+        "differs from the controller's model; default: the model's (uniform pressure)")
 
 
 class MujocoPlantConfig(Strict):

@@ -39,6 +39,7 @@ class SliderParams:
     mass: float = 1.05          # kg
     mu_ground: float = 0.35     # slider-table friction coefficient
     mu_pusher: float = 0.3      # pusher-slider friction coefficient
+    c_m: float | None = None    # m, limit-surface ratio m_max / f_max; None: uniform pressure
 
     @cached_property
     def f_max(self) -> float:
@@ -47,8 +48,8 @@ class SliderParams:
 
     @cached_property
     def c(self) -> float:
-        """Limit-surface ratio m_max / f_max, m."""
-        return square_pressure_radius(self.side)
+        """Limit-surface ratio m_max / f_max, m (uniform pressure unless c_m is given)."""
+        return square_pressure_radius(self.side) if self.c_m is None else self.c_m
 
     @cached_property
     def m_max(self) -> float:

@@ -7,6 +7,8 @@ sticking on the cone's edge is not called sliding for a slip of micrometres.
 """
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 
 from formulations.pusher_slider.model import SliderParams
@@ -52,6 +54,8 @@ class MotionConePlant:
 def make_plant(cfg, params: SliderParams, x0: np.ndarray, slip_threshold: float):
     """The plant an episode's YAML names (`plant.kind`), started at x0 = [x, y, theta, py]."""
     if cfg.kind == "motion_cone":
+        if cfg.limit_surface_c_m is not None:
+            params = replace(params, c_m=cfg.limit_surface_c_m)
         return MotionConePlant(params, cfg.substep_s, x0, slip_threshold)
     from formulations.pusher_slider.mujoco_plant import MujocoPlantParams, MujocoPushingPlant
     return MujocoPushingPlant(params, MujocoPlantParams(**cfg.model_dump(exclude={"kind"})), x0)
