@@ -46,7 +46,14 @@ EXPERIMENT = ROOT / "experiments" / "qs_planning.yaml"
 MPC_EXPERIMENT = ROOT / "experiments" / "fig3_line.yaml"
 QUIET = {"ipopt": {"print_level": 0}, "fatrop": {"print_level": 0},
          "sqp": {"print_iteration": False, "print_header": False, "print_status": False},
-         "snopt": {}}
+         "snopt": {}, "gurobi": {"OutputFlag": 0}, "scip": {}, "daqp": {}}
+
+
+def quieted(cond):
+    """The condition with its solver's console log off (a log printed inside the timed call
+    would be timed with it)."""
+    options = {**cond.solver.options, **QUIET[cond.solver.name]}
+    return cond.model_copy(update={"solver": cond.solver.model_copy(update={"options": options})})
 
 
 def solve_times(cond, goals: list[dict], jit: bool = False) -> dict:
@@ -180,6 +187,7 @@ def bench_mpc(n_episodes: int) -> None:
             print(f"| {cond.name} | {cond.solver.name} | unavailable: "
                   f"{unavailable_reason(cond.solver.name)} |")
             continue
+        cond = quieted(cond)
         qs_mpc.run(cond, samples[0], 600.0)  # build (and JIT-compile) outside the timing
         steps, fails, err, modes = [], 0, [], []
         for sample in samples:
