@@ -41,6 +41,24 @@ conditions:
     formulation: {<<: *stc, integrator: rk4}
     solver: *ipopt_warm
     task: {<<: *r_tenth, plant: {kind: mujoco}}
+  # the paper's controller on MuJoCo with one plant parameter changed at a time: which of
+  # MuJoCo's differences from the exact plant makes it track better there?
+  - name: nlp_stc_euler_period0.3_mujoco_pusher1mm
+    formulation: *stc
+    solver: *ipopt_warm
+    task: {plant: {kind: mujoco, pusher_radius_m: 0.001}}
+  - name: nlp_stc_euler_period0.3_mujoco_gain5000
+    formulation: *stc
+    solver: *ipopt_warm
+    task: {plant: {kind: mujoco, pusher_gain: 5000.0}}
+  - name: nlp_stc_euler_period0.3_mujoco_stiff
+    formulation: *stc
+    solver: *ipopt_warm
+    task: {plant: {kind: mujoco, solref: [0.002, 1.0]}}
+  - name: nlp_stc_euler_period0.3_mujoco_grid9
+    formulation: *stc
+    solver: *ipopt_warm
+    task: {plant: {kind: mujoco, support_grid: 9}}
   # the exact plant with MuJoCo's measured limit surface (c = 0.057 m; the model keeps
   # 0.034 m): is that mismatch what flips the order on MuJoCo?
   - name: nlp_stc_euler_period0.3_c0.057
