@@ -1,5 +1,12 @@
+import os
 import sys
 
 from pipeline.cli import main
 
-sys.exit(main())
+try:
+    code = main()
+    sys.stdout.flush()  # a buffered stdout meets the closed pipe here, not at exit
+except BrokenPipeError:  # the output went into a reader that stopped early (e.g. `| head`)
+    os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())  # nothing left to flush
+    sys.exit(1)
+sys.exit(code)

@@ -169,3 +169,12 @@ def test_variant_switching_a_tagged_section_replaces_it_whole(tmp_path):
     same_kind = write(tmp_path, "extends: base.yaml\ntask:\n  plant: {substep_s: 0.002}\n", "v2.yaml")
     plant = load_experiment(same_kind).conditions[0].task.plant
     assert plant.kind == "motion_cone" and plant.substep_s == 0.002
+
+
+def test_check_piped_into_a_reader_that_stops_prints_no_traceback():
+    # regression: `python -m pipeline check FILE | head -1` ended in a BrokenPipeError traceback
+    import subprocess
+    # `true` exits without reading, long before the CLI has imported and prints its first line
+    cmd = f"{sys.executable} -m pipeline check {ROOT / 'experiments' / 'qs_planning.yaml'} | true"
+    out = subprocess.run(["bash", "-c", cmd], cwd=ROOT, capture_output=True, text=True)
+    assert "Traceback" not in out.stderr and "BrokenPipe" not in out.stderr, out.stderr
