@@ -25,6 +25,7 @@ import subprocess
 import sys
 import tempfile
 import time
+from dataclasses import replace
 from pathlib import Path
 
 for _v in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
@@ -62,9 +63,7 @@ def solve_times(cond, goals: list[dict], jit: bool = False) -> dict:
     params = SliderParams(**t.slider.model_dump())
     limits = PushingLimits(**t.limits.model_dump())
     weights = TrackingWeights(**t.weights.model_dump())
-    settings = qs_planning.settings_of(cond.solver)
-    settings = type(settings)(tol=settings.tol, max_iter=settings.max_iter, jit=jit,
-                              options={**settings.options, **QUIET[cond.solver.name]})
+    settings = replace(qs_planning.settings_of(quieted(cond).solver), jit=jit)
     backend = get_solver(cond.solver.name)
     times, iters, ok = [], [], 0
     for i, g in enumerate(goals):

@@ -24,18 +24,19 @@ def out_dir_of(exp: Experiment, out: str | None) -> Path:
 
 def cmd_check(exp: Experiment, args) -> int:
     from pipeline.runner import trial_indices, unavailable_conditions
+    from pipeline.trial import flatten
     conds = exp.select(args.only)
     n = len(trial_indices(exp, args.trials, args.trial))
     unavailable = unavailable_conditions(conds)
     print(f"{exp.name}: {len(conds)} conditions x {n} trials = {len(conds) * n} trials "
           f"(seed {exp.seed}, time limit {exp.time_limit_s} s)")
-    varying = _varying_keys(conds)
-    for c in conds:
+    flats = [flatten(c.model_dump(include={"formulation", "task"})) for c in conds]
+    varying = _varying_keys(flats)
+    for c, flat in zip(conds, flats):
         solver = f"{c.solver.name} (tol {c.solver.tol:g})" if c.solver else "-"
         note = f"   UNAVAILABLE: {unavailable[c.name]}" if c.name in unavailable else ""
         friction = getattr(c.formulation, "friction", None)
         desc = c.formulation.kind + (f" friction={friction.model_dump()}" if friction else "")
-        flat = _flatten(c.model_dump(include={"formulation", "task"}))
         rest = ", ".join(f"{k}={flat[k]}" for k in varying
                          if k in flat and k != "formulation.kind"
                          and not k.startswith("formulation.friction"))
@@ -43,21 +44,8 @@ def cmd_check(exp: Experiment, args) -> int:
     return 0
 
 
-def _flatten(tree: dict, prefix: str = "") -> dict:
-    """Nested mapping -> {dotted key: leaf value}."""
-    out = {}
-    for k, v in tree.items():
-        if isinstance(v, dict):
-            out.update(_flatten(v, f"{prefix}{k}."))
-        else:
-            out[f"{prefix}{k}"] = v
-    return out
-
-
-def _varying_keys(conds) -> list[str]:
-    """Dotted formulation and task keys whose values differ between the conditions that have
-    them."""
-    flats = [_flatten(c.model_dump(include={"formulation", "task"})) for c in conds]
+def _varying_keys(flats: list[dict]) -> list[str]:
+    """Dotted keys whose values differ between the flattened conditions that have them."""
     keys = sorted(set().union(*flats)) if flats else []
     return [k for k in keys if len({repr(f[k]) for f in flats if k in f}) > 1]
 

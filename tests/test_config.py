@@ -9,6 +9,15 @@ from pipeline.config import ConfigError, load_experiment
 from pipeline.runner import UnavailableSolvers, run_experiment
 
 BASE = (DATA / "qs_small.yaml").read_text()
+HORIZON_GRID = textwrap.dedent("""\
+    grids:
+      - name: "stc-N{task.horizon.n}"
+        base:
+          formulation: {kind: qs_nlp, friction: {kind: stc, form: smooth, slack_weight: 1000}}
+          solver: {name: ipopt}
+        axes:
+          task.horizon.n: [20, 35]
+    """)  # two conditions that differ only in a task key
 
 
 def write(tmp_path, text, name="exp.yaml"):
@@ -82,15 +91,7 @@ def test_grid_expands_with_named_conditions(tmp_path):
 
 def test_check_prints_the_keys_that_tell_conditions_apart(tmp_path, capsys):
     from pipeline.cli import main
-    text = BASE.split("conditions:")[0] + textwrap.dedent("""\
-        grids:
-          - name: "stc-N{task.horizon.n}"
-            base:
-              formulation: {kind: qs_nlp, friction: {kind: stc, form: smooth, slack_weight: 1000}}
-              solver: {name: ipopt}
-            axes:
-              task.horizon.n: [20, 35]
-        """)
+    text = BASE.split("conditions:")[0] + HORIZON_GRID
     assert main(["check", str(write(tmp_path, text))]) == 0
     lines = capsys.readouterr().out.splitlines()
     assert "task.horizon.n=20" in lines[1] and "task.horizon.n=35" in lines[2]
@@ -132,16 +133,7 @@ def test_variant_extends_a_base_file(tmp_path):
 def test_variant_naming_conditions_replaces_the_base_grids_too(tmp_path):
     # regression: a variant's `conditions` replaced the base's list but the base's grids still
     # expanded, so the variant ran every grid condition of the base as well
-    grid = textwrap.dedent("""\
-        grids:
-          - name: "stc-N{task.horizon.n}"
-            base:
-              formulation: {kind: qs_nlp, friction: {kind: stc, form: smooth, slack_weight: 1000}}
-              solver: {name: ipopt}
-            axes:
-              task.horizon.n: [20, 35]
-        """)
-    write(tmp_path, BASE + grid, "base.yaml")
+    write(tmp_path, BASE + HORIZON_GRID, "base.yaml")
     variant = write(tmp_path, """\
         extends: base.yaml
         conditions:
