@@ -19,6 +19,17 @@ anchors:
     max_iter: 1000
     options: {warm_start_init_point: "yes", mu_init: 1.0e-4, warm_start_bound_push: 1.0e-6,
               warm_start_mult_bound_push: 1.0e-6, print_level: 0}
+  # real-time iterations (the speed scheme of the field, as in acados): a fixed 2 SQP iterations
+  # per control step from the shifted last solution, Gauss-Newton Hessian (the cost's), QPs by
+  # HPIPM (stage structure detected), JIT-compiled functions
+  sqp_rti: &sqp_rti
+    name: sqp
+    max_iter: 2
+    real_time_iteration: true
+    hessian: gauss_newton
+    jit: true
+    options: {qpsol: hpipm, qpsol_options: {hpipm: {mode: speed_abs}}, print_iteration: false,
+              print_header: false, print_status: false}
   stc: &stc {kind: qs_nlp, friction: {kind: stc, form: smooth, eps: 0.01, slack_weight: 1000}}
   hybrid: &hybrid {kind: qs_miqp, sections: [1, 5, 5, 5, 5, 5, 5, 4],
                    mode_weights: [0, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1],
@@ -42,9 +53,9 @@ task:
 
 conditions:
   # declared up front: nlp_stc is the paper's controller; nlp_stc_fatrop is the same NLP on
-  # the structure-exploiting solver with JIT-compiled functions (the speed scheme, reported
-  # side by side); the MIQP runs on Gurobi (pip licence, condensed form) and on DAQP (open,
-  # full form), one formulation
+  # the structure-exploiting solver with JIT-compiled functions, nlp_stc_rti the same NLP by
+  # real-time iterations (the two speed schemes, reported side by side); the MIQP runs on
+  # Gurobi (pip licence, condensed form) and on DAQP (open, full form), one formulation
   - name: nlp_stc
     formulation: *stc
     solver: *ipopt_warm
@@ -52,6 +63,9 @@ conditions:
     formulation: *stc
     solver: {name: fatrop, tol: 1.0e-4, max_iter: 200, jit: true,
              options: {mu_init: 1.0e-3, print_level: 0}}
+  - name: nlp_stc_rti
+    formulation: *stc
+    solver: *sqp_rti
   - name: nlp_cc
     formulation: {kind: qs_nlp, friction: {kind: cc, slack_weight: 1000}}
     solver: *ipopt_warm

@@ -58,6 +58,16 @@ conditions:
   - name: stc_squared-ipopt
     formulation: {kind: qs_nlp, friction: {kind: stc, form: squared, eps: 0.1, slack_weight: 1000}}
     solver: *ipopt
+  # sqpmethod with the cost's Hessian (Gauss-Newton: the constraints' curvature dropped, so the
+  # QPs stay convex) and HPIPM, which detects the stage structure; the OSQP rows below keep
+  # the issue's sqpmethod + OSQP with an eigen-clipped exact Hessian
+  - name: stc_smooth-sqp_gn_hpipm
+    formulation: {kind: qs_nlp, friction: {kind: stc, form: smooth, eps: 0.01, slack_weight: 1000}}
+    solver: &sqp_gn_hpipm {name: sqp, tol: 1.0e-6, max_iter: 200, hessian: gauss_newton,
+                           options: {qpsol: hpipm}}
+  - name: cc-sqp_gn_hpipm
+    formulation: {kind: qs_nlp, friction: {kind: cc, slack_weight: 1000}}
+    solver: *sqp_gn_hpipm
 
 grids:
   # The best STC form (declared here: the smooth same-sign trigger with a penalised slack) and

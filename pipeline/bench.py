@@ -156,8 +156,9 @@ def bench_cached_rerun(out_root: Path) -> None:
 
 
 def mpc_controllers(exp) -> list:
-    """The YAML's controllers, and the declared NLP-STC one without warm-start options and
-    with JIT, named apart."""
+    """The YAML's controllers; the declared NLP-STC one also without warm-start options and
+    with JIT, and the real-time-iteration one also with a single iteration per step, named
+    apart."""
     out = []
     for cond in exp.conditions:
         out.append(cond)
@@ -168,6 +169,10 @@ def mpc_controllers(exp) -> list:
                 "solver": cond.solver.model_copy(update={"options": quiet})}))
             out.append(cond.model_copy(update={
                 "name": "nlp_stc + JIT", "solver": cond.solver.model_copy(update={"jit": True})}))
+        if cond.solver.real_time_iteration and cond.solver.max_iter > 1:
+            out.append(cond.model_copy(update={
+                "name": f"{cond.name}, 1 iteration per step",
+                "solver": cond.solver.model_copy(update={"max_iter": 1})}))
     return out
 
 

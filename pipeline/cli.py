@@ -33,15 +33,24 @@ def cmd_check(exp: Experiment, args) -> int:
     flats = [flatten(c.model_dump(include={"formulation", "task"})) for c in conds]
     varying = _varying_keys(flats)
     for c, flat in zip(conds, flats):
-        solver = f"{c.solver.name} (tol {c.solver.tol:g})" if c.solver else "-"
+        solver = _solver_summary(c.solver) if c.solver else "-"
         note = f"   UNAVAILABLE: {unavailable[c.name]}" if c.name in unavailable else ""
         friction = getattr(c.formulation, "friction", None)
         desc = c.formulation.kind + (f" friction={friction.model_dump()}" if friction else "")
         rest = ", ".join(f"{k}={flat[k]}" for k in varying
                          if k in flat and k != "formulation.kind"
                          and not k.startswith("formulation.friction"))
-        print(f"  {c.name:<26} solver={solver:<20} {desc}{'  ' + rest if rest else ''}{note}")
+        print(f"  {c.name:<26} solver={solver:<24} {desc}{'  ' + rest if rest else ''}{note}")
     return 0
+
+
+def _solver_summary(cfg) -> str:
+    """The solver's name, how it stops (its tolerance, or a fixed number of real-time
+    iterations) and a Hessian other than the exact one."""
+    hessian = ", Gauss-Newton" if cfg.hessian == "gauss_newton" else ""
+    if cfg.real_time_iteration:
+        return f"{cfg.name} ({cfg.max_iter} real-time iterations{hessian})"
+    return f"{cfg.name} (tol {cfg.tol:g}{hessian})"
 
 
 def _varying_keys(flats: list[dict]) -> list[str]:

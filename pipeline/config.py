@@ -115,8 +115,10 @@ class SolverConfig(Strict):
     """A registered solver by `name`, with termination settings stated per solver.
 
     `tol` maps to each NLP solver's own tolerance options (see solvers.casadi_nlp), `mip_gap`
-    to the relative MIP gap, `jit` compiles the problem's functions (CasADi solvers), `options`
-    are passed to the solver natively.
+    to the relative MIP gap, `jit` compiles the problem's functions (CasADi solvers),
+    `hessian` picks the SQP solver's Hessian, `real_time_iteration` lets the SQP solver stop
+    at `max_iter` and return its last iterate as a success (a fixed number of iterations per
+    control step), `options` are passed to the solver natively.
     """
 
     name: str
@@ -124,6 +126,10 @@ class SolverConfig(Strict):
     max_iter: int = Field(1000, gt=0)
     mip_gap: float = Field(1e-4, ge=0)
     jit: bool = False
+    hessian: Literal["exact", "gauss_newton"] = Field(
+        "exact", description="sqp only: 'gauss_newton' uses the cost's Hessian alone")
+    real_time_iteration: bool = Field(
+        False, description="sqp only: stopping at max_iter is a success (last iterate used)")
     options: dict[str, Any] = {}
 
     @field_validator("name")
@@ -132,6 +138,17 @@ class SolverConfig(Strict):
         if v not in known_solvers():
             raise ValueError(f"unknown solver {v!r}; known solvers: {', '.join(known_solvers())}")
         return v
+
+    @model_validator(mode="after")
+    def _hessian_supported(self):
+        if self.name != "sqp":
+            if self.hessian != "exact":
+                raise ValueError(f"hessian {self.hessian!r} is supported by solver 'sqp' only, "
+                                 f"not {self.name!r}")
+            if self.real_time_iteration:
+                raise ValueError(f"real_time_iteration is supported by solver 'sqp' only, "
+                                 f"not {self.name!r}")
+        return self
 
 
 # ----------------------------------------------------------------------------- tasks

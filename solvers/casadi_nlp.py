@@ -1,5 +1,6 @@
 """NLP backends through CasADi: `ipopt` (MUMPS), `fatrop` (structure detection), `sqp`
-(sqpmethod with OSQP for the QP subproblems).
+(sqpmethod; QP subproblems by OSQP, or by another CasADi QP plugin named in the native option
+`qpsol`, e.g. HPIPM, which detects the OCP's stage structure; exact or Gauss-Newton Hessian).
 
 Every backend gets the same NlpProblem and initial guess. The YAML states per solver the
 termination tolerance `tol` (mapped to each solver's own option names below), `max_iter` and
@@ -71,16 +72,34 @@ def _fatrop_options(tol: float, max_iter: int, native: dict, time_limit_s: float
                       "equality": problem.equality, "print_time": False, "record_time": True}
 
 
+_QP_OPTIONS = {  # per QP solver of sqpmethod, as functions of the NLP tolerance
+    "osqp": lambda tol: {"osqp": {"verbose": False, "eps_abs": tol * 1e-2, "eps_rel": tol * 1e-2,
+                                  "max_iter": 4000}},
+    "hpipm": lambda tol: {"hpipm": {"mode": "robust"}},  # OCP structure detected by CasADi
+}
+
+
 def _sqp_options(tol: float, max_iter: int, native: dict, time_limit_s: float | None,
                  problem: NlpProblem) -> tuple[str, dict]:
-    opts = {"qpsol": "osqp", "convexify_strategy": "eigen-clip", "convexify_margin": 1e-6,
+    qpsol = native.pop("qpsol", "osqp")
+    qp = _QP_OPTIONS.get(qpsol, lambda _: {})(tol)
+    qp.update(native.pop("qpsol_options", {}))
+    opts = {"qpsol": qpsol, "convexify_strategy": "eigen-clip", "convexify_margin": 1e-6,
             "tol_pr": tol, "tol_du": tol, "max_iter": max_iter,
-            "qpsol_options": {"osqp": {"verbose": False, "eps_abs": tol * 1e-2,
-                                       "eps_rel": tol * 1e-2, "max_iter": 4000},
-                              "error_on_fail": False},
+            "qpsol_options": {**qp, "error_on_fail": False},
             "error_on_fail": False, "print_time": False, "record_time": True}
     opts.update(native)
     return "sqpmethod", opts
+
+
+def gauss_newton_hessian(problem: NlpProblem) -> ca.Function:
+    """The Hessian of the Lagrangian with the constraints' curvature dropped: lam_f times the
+    cost's Hessian (for the least-squares tracking cost this is its Gauss-Newton Hessian, and it
+    is positive semi-definite, so the QP stays convex without convexification)."""
+    lam_f = ca.SX.sym("lam_f")
+    lam_g = ca.SX.sym("lam_g", problem.g.shape[0])
+    hess = ca.hessian(problem.f, problem.w)[0]
+    return ca.Function("nlp_hess_l", [problem.w, problem.p, lam_f, lam_g], [lam_f * hess])
 
 
 _OPTION_MAPS = {"ipopt": _ipopt_options, "fatrop": _fatrop_options, "sqp": _sqp_options}
@@ -96,14 +115,20 @@ def bound_violation(values: np.ndarray, lb: np.ndarray, ub: np.ndarray) -> float
 def _make_solve(name: str):
     def solve(problem: NlpProblem, settings: SolverSettings,
               time_limit_s: float | None = None) -> SolveResult:
+        if name != "sqp" and (settings.hessian != "exact" or settings.real_time_iteration):
+            raise ValueError(f"{name}: the Gauss-Newton Hessian and real-time iterations are "
+                             "supported by 'sqp' only")
         plugin, opts = _OPTION_MAPS[name](settings.tol, settings.max_iter, dict(settings.options),
                                           time_limit_s, problem)
         if settings.jit:
             opts.update(JIT_OPTIONS)
-        key = (name, repr(sorted(opts.items(), key=str)), problem.structure_key)
+        key = (name, settings.hessian, repr(sorted(opts.items(), key=str)), problem.structure_key)
         build_s = 0.0
         if key not in _CACHE:
             t0 = time.perf_counter()
+            if settings.hessian == "gauss_newton":
+                opts.pop("convexify_strategy", None)
+                opts.update(hess_lag=gauss_newton_hessian(problem))
             nlp = {"x": problem.w, "p": problem.p, "f": problem.f, "g": problem.g}
             with _working_directory(_jit_directory() if settings.jit else None):
                 _CACHE[key] = ca.nlpsol(f"{name}_solver", plugin, nlp, opts)
@@ -134,8 +159,12 @@ def _make_solve(name: str):
         if isinstance(it, dict) and it.get("inf_du"):
             extras["final_inf_pr"] = float(it["inf_pr"][-1])
             extras["final_inf_du"] = float(it["inf_du"][-1])
+        success = bool(stats.get("success", False))
+        if settings.real_time_iteration and not success and \
+                stats.get("unified_return_status") == "SOLVER_RET_LIMITED" and np.all(np.isfinite(w)):
+            success, status = True, f"{status} (accepted: real-time iteration)"
         return SolveResult(
-            success=bool(stats.get("success", False)),
+            success=success,
             status=status,
             iterations=int(stats.get("iter_count", -1)),
             wall_time_s=wall,

@@ -31,11 +31,16 @@ class SolveResult:
 @dataclass(frozen=True)
 class SolverSettings:
     """Settings every backend reads: NLP tolerance and iteration limit, relative MIP gap,
-    whether to JIT-compile the problem's functions (CasADi backends, gcc -O3), and native
-    options passed to the solver unchanged."""
+    whether to JIT-compile the problem's functions (CasADi backends, gcc -O3), the Hessian the
+    SQP backend uses ('exact', or 'gauss_newton': the cost's Hessian alone, constraint
+    curvature dropped), whether a solve stopped by `max_iter` counts as a success with its last
+    iterate (`real_time_iteration`: the SQP backend run for a fixed number of iterations per
+    control step), and native options passed to the solver unchanged."""
 
     tol: float = 1e-6
     max_iter: int = 1000
     mip_gap: float = 1e-4
     jit: bool = False
+    hessian: str = "exact"
+    real_time_iteration: bool = False
     options: dict = field(default_factory=dict)

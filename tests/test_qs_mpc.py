@@ -49,7 +49,7 @@ def episodes(tmp_path_factory):
     return table
 
 
-@pytest.mark.parametrize("controller", ["nlp_stc", "miqp"])
+@pytest.mark.parametrize("controller", ["nlp_stc", "nlp_stc_rti", "miqp"])
 def test_controllers_track_the_line_in_closed_loop(episodes, controller):
     row = episodes.loc[controller]
     assert row.success, row.failure_reason

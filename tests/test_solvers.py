@@ -1,4 +1,7 @@
-"""Solver backends: JIT builds keep the working directory clean; SNOPT counts iterations."""
+"""Solver backends: JIT builds keep the working directory clean; SNOPT counts iterations;
+the SQP backend with a Gauss-Newton Hessian and HPIPM converges, and runs real-time iterations."""
+
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -29,3 +32,48 @@ def test_snopt_reports_its_major_iterations():
     res = get_solver("snopt").solve(b.build("snopt-test"), SolverSettings())
     assert res.success and np.hypot(*res.solution) == pytest.approx(1.0, abs=1e-6)
     assert 1 <= res.iterations < 50
+
+
+def _planning_problem():
+    from formulations.friction import FrictionModel
+    from formulations.pusher_slider.model import SliderParams
+    from formulations.pusher_slider.nlp import PushingLimits, TrackingWeights, build_pushing_nlp
+    weights = TrackingWeights((30, 30, 1, 0), (6000, 6000, 200, 0), (0.5, 0.5, 0.005))
+    goal = np.array([0.15, 0.02, 0.1, 0.0])
+    return build_pushing_nlp(SliderParams(), PushingLimits(), weights,
+                             FrictionModel("stc", "smooth", 1e-2, 1000.0), 0.1, np.zeros(4),
+                             np.linspace(np.zeros(4), goal, 21).T)
+
+
+SQP_HPIPM = {"qpsol": "hpipm", "print_iteration": False, "print_header": False,
+             "print_status": False}
+
+
+def test_sqp_with_gauss_newton_and_hpipm_reaches_the_ipopt_optimum():
+    # regression: sqpmethod with OSQP and an eigen-clipped exact Hessian failed on every
+    # planning problem; with the cost's Hessian and HPIPM it converges from the static guess
+    prob = _planning_problem()
+    ipopt = get_solver("ipopt").solve(prob, SolverSettings(options={"print_level": 0}))
+    sqp = get_solver("sqp").solve(prob, SolverSettings(max_iter=100, hessian="gauss_newton",
+                                                       options=SQP_HPIPM))
+    assert ipopt.success and sqp.success, sqp.status
+    assert sqp.objective == pytest.approx(ipopt.objective, rel=1e-3)
+    assert sqp.constraint_violation < 1e-6
+
+
+def test_real_time_iteration_accepts_the_iteration_limit():
+    prob = _planning_problem()
+    settings = SolverSettings(max_iter=1, hessian="gauss_newton", options=SQP_HPIPM)
+    plain = get_solver("sqp").solve(prob, settings)
+    rti = get_solver("sqp").solve(prob, replace(settings, real_time_iteration=True))
+    assert not plain.success and plain.iterations == 1
+    assert rti.success and "accepted: real-time iteration" in rti.status
+    np.testing.assert_allclose(rti.solution, plain.solution)
+
+
+def test_gauss_newton_and_real_time_iteration_are_sqp_only():
+    prob = _planning_problem()
+    for settings in (SolverSettings(hessian="gauss_newton"),
+                     SolverSettings(real_time_iteration=True)):
+        with pytest.raises(ValueError, match="'sqp' only"):
+            get_solver("ipopt").solve(prob, settings)

@@ -65,6 +65,7 @@ def solve_plan(build, friction_cfg, backend, settings: SolverSettings,
 def settings_of(cfg) -> SolverSettings:
     """Solver settings of a condition's solver config."""
     return SolverSettings(tol=cfg.tol, max_iter=cfg.max_iter, mip_gap=cfg.mip_gap, jit=cfg.jit,
+                          hessian=cfg.hessian, real_time_iteration=cfg.real_time_iteration,
                           options=dict(cfg.options))
 
 

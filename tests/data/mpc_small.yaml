@@ -15,6 +15,11 @@ conditions:
   - name: nlp_stc
     formulation: {kind: qs_nlp, friction: {kind: stc, form: smooth, eps: 0.01, slack_weight: 1000}}
     solver: {name: ipopt}
+  - name: nlp_stc_rti
+    formulation: {kind: qs_nlp, friction: {kind: stc, form: smooth, eps: 0.01, slack_weight: 1000}}
+    solver: {name: sqp, max_iter: 2, real_time_iteration: true, hessian: gauss_newton,
+             options: {qpsol: hpipm, print_iteration: false, print_header: false,
+                       print_status: false}}
   - name: miqp
     formulation: {kind: qs_miqp, sections: [1, 3, 3, 3], mode_weights: [0, 0.1, 0.1, 0.1],
                   condensed: true}
