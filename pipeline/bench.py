@@ -20,6 +20,8 @@ Nothing is asserted.
 from __future__ import annotations
 
 import argparse
+import contextlib
+import io
 import os
 import subprocess
 import sys
@@ -72,9 +74,11 @@ def solve_times(cond, goals: list[dict], jit: bool = False) -> dict:
 
         def build(model):
             return build_pushing_nlp(params, limits, weights, model, t.horizon.h, np.zeros(4), ref)
-        if i == 0:  # build (and JIT-compile) the solver outside the timing
-            qs_planning.solve_plan(build, cond.formulation.friction, backend, settings, 60)
-        _, res = qs_planning.solve_plan(build, cond.formulation.friction, backend, settings, 60)
+        # SNOPT's print file is echoed to Python's stdout after each solve (for the trial log)
+        with contextlib.redirect_stdout(io.StringIO()):
+            if i == 0:  # build (and JIT-compile) the solver outside the timing
+                qs_planning.solve_plan(build, cond.formulation.friction, backend, settings, 60)
+            _, res = qs_planning.solve_plan(build, cond.formulation.friction, backend, settings, 60)
         times.append(res.wall_time_s)
         iters.append(res.iterations)
         ok += bool(res.success)
