@@ -61,6 +61,10 @@ conditions:
     task: {plant: {kind: mujoco, support_grid: 9}}
   # the exact plant with MuJoCo's measured limit surface (c = 0.057 m; the model keeps
   # 0.034 m): is that mismatch what flips the order on MuJoCo?
+  - name: nlp_stc_euler_period0.3_mujoco_pyramidal
+    formulation: *stc
+    solver: *ipopt_warm
+    task: {plant: {kind: mujoco, cone: pyramidal}}
   - name: nlp_stc_euler_period0.3_c0.057
     formulation: *stc
     solver: *ipopt_warm
