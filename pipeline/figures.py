@@ -62,20 +62,27 @@ def fig3(line_yaml: str, eight_yaml: str) -> list[Path]:
         axes[row, 0].set_ylabel("compute time per step (ms)")
         counts = sorted({len(per[c]) for c in labels})
         each = "/".join(str(k) for k in counts)
-        axes[row, 0].set_title(f"{name}: compute time, every step ({each} episode"
-                               f"{'s' if counts[-1] > 1 else ''} per controller)")
+        axes[row, 0].set_title(f"{name}: time per step ({each} episode"
+                               f"{'s' if counts[-1] > 1 else ''} each)")
         axes[row, 1].boxplot([1e3 * e for e in errors], tick_labels=labels)
         axes[row, 1].set_ylabel("tracking error (mm)" + (", mean per episode" if per_episode
                                                          else ", every step"))
         axes[row, 1].set_title(f"{name}: tracking error")
+        for ax in axes[row]:  # controller names are long: slant them so they do not overlap
+            ax.tick_params(axis="x", labelrotation=30)
+            plt.setp(ax.get_xticklabels(), ha="right", rotation_mode="anchor")
     fig.tight_layout()
     return _save(fig, "fig3")
 
 
 def fig4(eight_yaml: str) -> list[Path]:
     name, per = episodes(eight_yaml)
-    fig, axes = plt.subplots(1, len(per), figsize=(4 * len(per), 4), squeeze=False)
-    for ax, (cond, trajs) in zip(axes[0], per.items()):
+    cols = min(len(per), 3)
+    rows = -(-len(per) // cols)
+    fig, axes = plt.subplots(rows, cols, figsize=(3.2 * cols, 5.2 * rows), squeeze=False)
+    for ax in axes.flat[len(per):]:
+        ax.set_visible(False)
+    for ax, (cond, trajs) in zip(axes.flat, per.items()):
         if trajs:
             t = trajs[0]
             ax.plot(*t["x_ref"][:2], color="0.2", lw=1.0, label="reference")
