@@ -69,6 +69,15 @@ conditions:
     formulation: {kind: qs_nlp, friction: {kind: cc, slack_weight: 1000}}
     solver: *sqp_gn_hpipm
 
+  # Fatrop has no NLP scaling of its own: these rows give it IPOPT's gradient-based objective
+  # scaling (the objective times min(1, 100 / max |grad f(w0)|)); the grid's rows have none
+  - name: stc_smooth-fatrop_scaled
+    formulation: {kind: qs_nlp, friction: {kind: stc, form: smooth, eps: 0.01, slack_weight: 1000}}
+    solver: &fatrop_scaled {name: fatrop, tol: 1.0e-4, max_iter: 1000, objective_scaling: gradient}
+  - name: cc-fatrop_scaled
+    formulation: {kind: qs_nlp, friction: {kind: cc, slack_weight: 1000}}
+    solver: *fatrop_scaled
+
 grids:
   # The best STC form (declared here: the smooth same-sign trigger with a penalised slack) and
   # CC with every other NLP solver. Tolerances per solver: IPOPT's tol bounds its *scaled* NLP

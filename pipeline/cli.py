@@ -46,8 +46,9 @@ def cmd_check(exp: Experiment, args) -> int:
 
 def _solver_summary(cfg) -> str:
     """The solver's name, how it stops (its tolerance, or a fixed number of real-time
-    iterations) and a Hessian other than the exact one."""
-    hessian = ", Gauss-Newton" if cfg.hessian == "gauss_newton" else ""
+    iterations), a Hessian other than the exact one and a scaled objective."""
+    hessian = (", Gauss-Newton" if cfg.hessian == "gauss_newton" else "") + \
+        (", objective scaled" if cfg.objective_scaling != "none" else "")
     if cfg.real_time_iteration:
         return f"{cfg.name} ({cfg.max_iter} real-time iterations{hessian})"
     return f"{cfg.name} (tol {cfg.tol:g}{hessian})"

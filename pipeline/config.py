@@ -118,7 +118,8 @@ class SolverConfig(Strict):
     to the relative MIP gap, `jit` compiles the problem's functions (CasADi solvers),
     `hessian` picks the SQP solver's Hessian, `real_time_iteration` lets the SQP solver stop
     at `max_iter` and return its last iterate as a success (a fixed number of iterations per
-    control step), `options` are passed to the solver natively.
+    control step), `objective_scaling` scales the objective for solvers without NLP scaling,
+    `options` are passed to the solver natively.
     """
 
     name: str
@@ -130,6 +131,9 @@ class SolverConfig(Strict):
         "exact", description="sqp only: 'gauss_newton' uses the cost's Hessian alone")
     real_time_iteration: bool = Field(
         False, description="sqp only: stopping at max_iter is a success (last iterate used)")
+    objective_scaling: Literal["none", "gradient"] = Field(
+        "none", description="fatrop and sqp: 'gradient' scales the objective by IPOPT's "
+        "gradient-based rule, which those solvers lack")
     options: dict[str, Any] = {}
 
     @field_validator("name")
@@ -148,6 +152,9 @@ class SolverConfig(Strict):
             if self.real_time_iteration:
                 raise ValueError(f"real_time_iteration is supported by solver 'sqp' only, "
                                  f"not {self.name!r}")
+        if self.objective_scaling != "none" and self.name not in ("fatrop", "sqp"):
+            raise ValueError(f"objective_scaling is for solvers without their own ('fatrop', "
+                             f"'sqp'), not {self.name!r}")
         return self
 
 

@@ -112,33 +112,57 @@ def bound_violation(values: np.ndarray, lb: np.ndarray, ub: np.ndarray) -> float
     return float(max(np.max(lb - values), np.max(values - ub), 0.0))
 
 
+MAX_GRADIENT = 100.0  # IPOPT's nlp_scaling_max_gradient
+_GRADIENTS: dict[str, ca.Function] = {}
+
+
+def objective_scale(problem: NlpProblem, scaling: str) -> float:
+    """The factor the objective is multiplied by before the solve: 1 for 'none'; for
+    'gradient', IPOPT's gradient-based rule, min(1, 100 / max |grad f(w0)|), for solvers
+    without NLP scaling of their own (Fatrop). The solution does not change, the dual
+    infeasibility the solver's tolerance is checked against does."""
+    if scaling == "none":
+        return 1.0
+    if problem.structure_key not in _GRADIENTS:
+        _GRADIENTS[problem.structure_key] = ca.Function(
+            "grad_f", [problem.w, problem.p], [ca.gradient(problem.f, problem.w)])
+    grad = np.asarray(_GRADIENTS[problem.structure_key](problem.w0, problem.p_value)).ravel()
+    return float(min(1.0, MAX_GRADIENT / max(np.max(np.abs(grad)), 1e-12)))
+
+
 def _make_solve(name: str):
     def solve(problem: NlpProblem, settings: SolverSettings,
               time_limit_s: float | None = None) -> SolveResult:
         if name != "sqp" and (settings.hessian != "exact" or settings.real_time_iteration):
             raise ValueError(f"{name}: the Gauss-Newton Hessian and real-time iterations are "
                              "supported by 'sqp' only")
+        if name == "ipopt" and settings.objective_scaling != "none":
+            raise ValueError("ipopt scales the objective itself (nlp_scaling_method)")
         plugin, opts = _OPTION_MAPS[name](settings.tol, settings.max_iter, dict(settings.options),
                                           time_limit_s, problem)
         if settings.jit:
             opts.update(JIT_OPTIONS)
-        key = (name, settings.hessian, repr(sorted(opts.items(), key=str)), problem.structure_key)
+        key = (name, settings.hessian, settings.objective_scaling,
+               repr(sorted(opts.items(), key=str)), problem.structure_key)
         build_s = 0.0
         if key not in _CACHE:
             t0 = time.perf_counter()
             if settings.hessian == "gauss_newton":
                 opts.pop("convexify_strategy", None)
                 opts.update(hess_lag=gauss_newton_hessian(problem))
-            nlp = {"x": problem.w, "p": problem.p, "f": problem.f, "g": problem.g}
+            scale = ca.SX.sym("objective_scale")  # a parameter: one build serves every scale
+            nlp = {"x": problem.w, "p": ca.vertcat(problem.p, scale), "f": scale * problem.f,
+                   "g": problem.g}
             with _working_directory(_jit_directory() if settings.jit else None):
                 _CACHE[key] = ca.nlpsol(f"{name}_solver", plugin, nlp, opts)
             build_s = time.perf_counter() - t0
         solver = _CACHE[key]
-        args = {"x0": problem.w0, "p": problem.p_value, "lbx": problem.lbw, "ubx": problem.ubw,
-                "lbg": problem.lbg, "ubg": problem.ubg}
-        if problem.lam_x0 is not None:
-            args.update(lam_x0=problem.lam_x0, lam_g0=problem.lam_g0)
         t0 = time.perf_counter()
+        scale = objective_scale(problem, settings.objective_scaling)
+        args = {"x0": problem.w0, "p": np.r_[problem.p_value, scale], "lbx": problem.lbw,
+                "ubx": problem.ubw, "lbg": problem.lbg, "ubg": problem.ubg}
+        if problem.lam_x0 is not None:  # multipliers of the scaled problem
+            args.update(lam_x0=scale * problem.lam_x0, lam_g0=scale * problem.lam_g0)
         sol = solver(**args)
         wall = time.perf_counter() - t0
         try:
@@ -169,12 +193,12 @@ def _make_solve(name: str):
             iterations=int(stats.get("iter_count", -1)),
             wall_time_s=wall,
             solver_time_s=float(stats.get("t_wall_total", wall)),
-            objective=float(sol["f"]),
+            objective=float(sol["f"]) / scale,
             constraint_violation=violation,
             solution=w,
-            extras=extras,
-            lam_x=np.asarray(sol["lam_x"]).ravel(),
-            lam_g=np.asarray(sol["lam_g"]).ravel())
+            extras={**extras, "objective_scale": scale},
+            lam_x=np.asarray(sol["lam_x"]).ravel() / scale,
+            lam_g=np.asarray(sol["lam_g"]).ravel() / scale)
     return solve
 
 

@@ -35,7 +35,9 @@ class SolverSettings:
     SQP backend uses ('exact', or 'gauss_newton': the cost's Hessian alone, constraint
     curvature dropped), whether a solve stopped by `max_iter` counts as a success with its last
     iterate (`real_time_iteration`: the SQP backend run for a fixed number of iterations per
-    control step), and native options passed to the solver unchanged."""
+    control step), the objective scaling a solver without its own gets ('none', or 'gradient':
+    IPOPT's gradient-based rule, see solvers.casadi_nlp.objective_scale), and native options
+    passed to the solver unchanged."""
 
     tol: float = 1e-6
     max_iter: int = 1000
@@ -43,4 +45,5 @@ class SolverSettings:
     jit: bool = False
     hessian: str = "exact"
     real_time_iteration: bool = False
+    objective_scaling: str = "none"
     options: dict = field(default_factory=dict)

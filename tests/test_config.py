@@ -172,9 +172,12 @@ def test_check_piped_into_a_reader_that_stops_prints_no_traceback():
     assert "Traceback" not in out.stderr and "BrokenPipe" not in out.stderr, out.stderr
 
 
-@pytest.mark.parametrize("key", ["hessian: gauss_newton", "real_time_iteration: true"])
-def test_sqp_only_settings_are_refused_for_other_solvers(tmp_path, key):
+@pytest.mark.parametrize("key, message", [
+    ("hessian: gauss_newton", "supported by solver 'sqp' only"),
+    ("real_time_iteration: true", "supported by solver 'sqp' only"),
+    ("objective_scaling: gradient", "for solvers without their own ('fatrop', 'sqp')")])
+def test_solver_specific_settings_are_refused_for_other_solvers(tmp_path, key, message):
     p = write(tmp_path, BASE.replace("solver: {name: ipopt}\n  - name: cc",
                                      "solver: {name: ipopt, " + key + "}\n  - name: cc"))
-    assert any("supported by solver 'sqp' only" in e and "conditions.0(stc_smooth-ipopt)" in e
+    assert any(message in e and "conditions.0(stc_smooth-ipopt)" in e
                for e in errors_of(p)), errors_of(p)

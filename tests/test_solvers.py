@@ -1,5 +1,6 @@
 """Solver backends: JIT builds keep the working directory clean; SNOPT counts iterations;
-the SQP backend with a Gauss-Newton Hessian and HPIPM converges, and runs real-time iterations."""
+the SQP backend with a Gauss-Newton Hessian and HPIPM converges, and runs real-time iterations;
+Fatrop with IPOPT's objective scaling converges where it stalled."""
 
 from dataclasses import replace
 
@@ -34,15 +35,14 @@ def test_snopt_reports_its_major_iterations():
     assert 1 <= res.iterations < 50
 
 
-def _planning_problem():
+def _planning_problem(goal=(0.15, 0.02, 0.1), n=20):
     from formulations.friction import FrictionModel
     from formulations.pusher_slider.model import SliderParams
     from formulations.pusher_slider.nlp import PushingLimits, TrackingWeights, build_pushing_nlp
     weights = TrackingWeights((30, 30, 1, 0), (6000, 6000, 200, 0), (0.5, 0.5, 0.005))
-    goal = np.array([0.15, 0.02, 0.1, 0.0])
     return build_pushing_nlp(SliderParams(), PushingLimits(), weights,
                              FrictionModel("stc", "smooth", 1e-2, 1000.0), 0.1, np.zeros(4),
-                             np.linspace(np.zeros(4), goal, 21).T)
+                             np.linspace(np.zeros(4), [*goal, 0.0], n + 1).T)
 
 
 SQP_HPIPM = {"qpsol": "hpipm", "print_iteration": False, "print_header": False,
@@ -77,3 +77,34 @@ def test_gauss_newton_and_real_time_iteration_are_sqp_only():
                      SolverSettings(real_time_iteration=True)):
         with pytest.raises(ValueError, match="'sqp' only"):
             get_solver("ipopt").solve(prob, settings)
+
+
+def test_objective_scale_follows_ipopts_gradient_rule():
+    from solvers.casadi_nlp import objective_scale
+    b = NlpBuilder()
+    x = b.var("x", 2, init=0.0)
+    b.cost += 1000 * x[0] + 5 * x[1] ** 2
+    prob = b.build("scale-test")
+    assert objective_scale(prob, "none") == 1.0
+    assert objective_scale(prob, "gradient") == pytest.approx(0.1)  # 100 / max |grad| = 100 / 1000
+
+
+def test_fatrop_with_objective_scaling_converges_where_unscaled_stalls():
+    # regression: Fatrop has no NLP scaling; on this sliding plan (N = 35, slack weight 1000)
+    # it stalled at its iteration limit, IPOPT (which scales the objective) did not
+    prob = _planning_problem(goal=(0.1768, 0.045, -0.2135), n=35)
+    ipopt = get_solver("ipopt").solve(prob, SolverSettings(options={"print_level": 0}))
+    fatrop = SolverSettings(tol=1e-4, max_iter=500, options={"print_level": 0})
+    stalled = get_solver("fatrop").solve(prob, fatrop)
+    scaled = get_solver("fatrop").solve(prob, replace(fatrop, objective_scaling="gradient"))
+    assert ipopt.success and not stalled.success and stalled.iterations > 400
+    assert scaled.success and scaled.extras["objective_scale"] < 1
+    # the objective and multipliers come back in the problem's own units
+    assert scaled.objective == pytest.approx(ipopt.objective, rel=0.02)
+    lam = np.abs(ipopt.lam_g).max()
+    assert np.abs(scaled.lam_g).max() == pytest.approx(lam, rel=0.1)
+
+
+def test_ipopt_refuses_a_second_objective_scaling():
+    with pytest.raises(ValueError, match="scales the objective itself"):
+        get_solver("ipopt").solve(_planning_problem(), SolverSettings(objective_scaling="gradient"))

@@ -66,7 +66,7 @@ def settings_of(cfg) -> SolverSettings:
     """Solver settings of a condition's solver config."""
     return SolverSettings(tol=cfg.tol, max_iter=cfg.max_iter, mip_gap=cfg.mip_gap, jit=cfg.jit,
                           hessian=cfg.hessian, real_time_iteration=cfg.real_time_iteration,
-                          options=dict(cfg.options))
+                          objective_scaling=cfg.objective_scaling, options=dict(cfg.options))
 
 
 def plan_modes(u: np.ndarray, slip_threshold: float) -> np.ndarray:
