@@ -60,9 +60,9 @@ conditions:
   - name: nlp_stc
     formulation: *stc
     solver: *ipopt_warm
-  - name: nlp_stc_fatrop      # Fatrop stalls at tol 1e-6 (unscaled dual infeasibility ~1e-5);
-    formulation: *stc         # it has no NLP scaling, so it gets IPOPT's objective scaling
-    solver: {name: fatrop, tol: 1.0e-4, max_iter: 200, jit: true, objective_scaling: gradient,
+  - name: nlp_stc_fatrop      # Fatrop stalls at tol 1e-6 (unscaled dual infeasibility ~1e-5)
+    formulation: *stc
+    solver: {name: fatrop, tol: 1.0e-4, max_iter: 200, jit: true,
              options: {mu_init: 1.0e-3, print_level: 0}}
   - name: nlp_stc_rti
     formulation: *stc
