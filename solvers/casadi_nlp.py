@@ -142,6 +142,7 @@ def _make_solve(name: str):
                                           time_limit_s, problem)
         if settings.jit:
             opts.update(JIT_OPTIONS)
+        opts.setdefault("calc_lam_p", False)  # the parameters' multipliers: unused, not free
         key = (name, settings.hessian, settings.objective_scaling,
                repr(sorted(opts.items(), key=str)), problem.structure_key)
         build_s = 0.0
