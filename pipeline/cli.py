@@ -47,11 +47,11 @@ def cmd_check(exp: Experiment, args) -> int:
 def _solver_summary(cfg) -> str:
     """The solver's name, how it stops (its tolerance, or a fixed number of real-time
     iterations), a Hessian other than the exact one and a scaled objective."""
-    hessian = (", Gauss-Newton" if cfg.hessian == "gauss_newton" else "") + \
+    notes = (", Gauss-Newton" if cfg.hessian == "gauss_newton" else "") + \
         (", objective scaled" if cfg.objective_scaling != "none" else "")
     if cfg.real_time_iteration:
-        return f"{cfg.name} ({cfg.max_iter} real-time iterations{hessian})"
-    return f"{cfg.name} (tol {cfg.tol:g}{hessian})"
+        return f"{cfg.name} ({cfg.max_iter} real-time iterations{notes})"
+    return f"{cfg.name} (tol {cfg.tol:g}{notes})"
 
 
 def _varying_keys(flats: list[dict]) -> list[str]:

@@ -18,7 +18,7 @@ import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
 from formulations.pusher_slider.mujoco_plant import MujocoPlantParams as _MJ
-from solvers.registry import get_backend, known_solvers
+from solvers.registry import check_optional_settings, get_backend, known_solvers
 
 
 class Strict(BaseModel):
@@ -144,17 +144,8 @@ class SolverConfig(Strict):
         return v
 
     @model_validator(mode="after")
-    def _hessian_supported(self):
-        if self.name != "sqp":
-            if self.hessian != "exact":
-                raise ValueError(f"hessian {self.hessian!r} is supported by solver 'sqp' only, "
-                                 f"not {self.name!r}")
-            if self.real_time_iteration:
-                raise ValueError(f"real_time_iteration is supported by solver 'sqp' only, "
-                                 f"not {self.name!r}")
-        if self.objective_scaling != "none" and self.name not in ("fatrop", "sqp"):
-            raise ValueError(f"objective_scaling is for solvers without their own ('fatrop', "
-                             f"'sqp'), not {self.name!r}")
+    def _optional_settings_supported(self):
+        check_optional_settings(self.name, self)
         return self
 
 

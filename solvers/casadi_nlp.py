@@ -20,7 +20,7 @@ import casadi as ca
 import numpy as np
 
 from formulations.nlp_builder import NlpProblem
-from solvers.registry import SolverBackend, register
+from solvers.registry import SolverBackend, check_optional_settings, register
 from solvers.result import SolverSettings, SolveResult
 
 _CACHE: dict[tuple, ca.Function] = {}
@@ -133,11 +133,7 @@ def objective_scale(problem: NlpProblem, scaling: str) -> float:
 def _make_solve(name: str):
     def solve(problem: NlpProblem, settings: SolverSettings,
               time_limit_s: float | None = None) -> SolveResult:
-        if name != "sqp" and (settings.hessian != "exact" or settings.real_time_iteration):
-            raise ValueError(f"{name}: the Gauss-Newton Hessian and real-time iterations are "
-                             "supported by 'sqp' only")
-        if name == "ipopt" and settings.objective_scaling != "none":
-            raise ValueError("ipopt scales the objective itself (nlp_scaling_method)")
+        check_optional_settings(name, settings)
         plugin, opts = _OPTION_MAPS[name](settings.tol, settings.max_iter, dict(settings.options),
                                           time_limit_s, problem)
         if settings.jit:
@@ -203,6 +199,10 @@ def _make_solve(name: str):
     return solve
 
 
-for _name, _plugin in (("ipopt", "ipopt"), ("fatrop", "fatrop"), ("sqp", "sqpmethod")):
+for _name, _plugin, _optional in (
+        ("ipopt", "ipopt", ()),  # ipopt scales the objective itself (nlp_scaling_method)
+        ("fatrop", "fatrop", ("objective_scaling",)),
+        ("sqp", "sqpmethod", ("hessian", "real_time_iteration", "objective_scaling"))):
     register(SolverBackend(name=_name, problem_kind="nlp", solve=_make_solve(_name),
-                           availability=lambda p=_plugin: _plugin_reason(p)))
+                           availability=lambda p=_plugin: _plugin_reason(p),
+                           optional_settings=frozenset(_optional)))

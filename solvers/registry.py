@@ -9,6 +9,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Callable
 
+from solvers.result import optional_settings_used
+
 
 class UnknownSolver(KeyError):
     """The name is not a registered solver."""
@@ -26,6 +28,7 @@ class SolverBackend:
     problem_kind: str
     solve: Callable
     availability: Callable[[], str | None]  # None if available, else the reason it is not
+    optional_settings: frozenset[str] = frozenset()  # of solvers.result.OPTIONAL_SETTINGS
 
 
 _REGISTRY: dict[str, SolverBackend] = {}
@@ -59,6 +62,26 @@ def get_solver(name: str) -> SolverBackend:
     if reason is not None:
         raise SolverUnavailable(f"solver {name!r} is unavailable here: {reason}")
     return backend
+
+
+_REFUSALS = {  # why a backend without the setting refuses it; default: who supports it
+    "objective_scaling": "objective_scaling is for solvers without their own ({users}); "
+                         "{name!r} scales the objective itself or solves no NLP",
+}
+
+
+def check_optional_settings(name: str, settings) -> None:
+    """Raise ValueError if `settings` (SolverSettings or a solver config) uses an optional
+    setting that backend `name` does not support, naming the backends that do."""
+    backend = get_backend(name)
+    for key in optional_settings_used(settings):
+        if key not in backend.optional_settings:
+            users = ", ".join(repr(n) for n, b in sorted(_REGISTRY.items())
+                              if key in b.optional_settings)
+            template = _REFUSALS.get(key, "{key} {value!r} is supported by solver {users} only, "
+                                          "not {name!r}")
+            raise ValueError(template.format(key=key, value=getattr(settings, key), users=users,
+                                             name=name))
 
 
 def _load_backends() -> None:

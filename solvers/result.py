@@ -47,3 +47,13 @@ class SolverSettings:
     real_time_iteration: bool = False
     objective_scaling: str = "none"
     options: dict = field(default_factory=dict)
+
+
+# settings only some backends support (SolverBackend.optional_settings), with their defaults
+OPTIONAL_SETTINGS = {"hessian": "exact", "real_time_iteration": False, "objective_scaling": "none"}
+
+
+def optional_settings_used(settings) -> list[str]:
+    """The optional settings that `settings` (SolverSettings, or the YAML's solver config, which
+    has the same names) moves away from their defaults."""
+    return [k for k, default in OPTIONAL_SETTINGS.items() if getattr(settings, k) != default]
