@@ -22,15 +22,18 @@ anchors:
               warm_start_mult_bound_push: 1.0e-6, print_level: 0}
   # real-time iterations (the speed scheme of the field, as in acados): a fixed 2 SQP iterations
   # per control step from the shifted last solution, Gauss-Newton Hessian (the cost's), QPs by
-  # HPIPM (stage structure detected), JIT-compiled functions
+  # HPIPM (stage structure detected), JIT-compiled functions; the episode's first plan comes
+  # from the IPOPT controller's solve (initial_solver below)
   sqp_rti: &sqp_rti
     name: sqp
     max_iter: 2
     real_time_iteration: true
     hessian: gauss_newton
     jit: true
-    options: {qpsol: hpipm, qpsol_options: {hpipm: {mode: speed_abs}}, print_iteration: false,
-              print_header: false, print_status: false}
+    # HPIPM's residual tolerances 1e-6 (speed_abs: 1e-8): 9 QP iterations instead of 11
+    options: {qpsol: hpipm, print_iteration: false, print_header: false, print_status: false,
+              qpsol_options: {hpipm: {mode: speed_abs, res_g_max: 1.0e-6, res_b_max: 1.0e-6,
+                                      res_d_max: 1.0e-6, res_m_max: 1.0e-6}}}
   stc: &stc {kind: qs_nlp, friction: {kind: stc, form: smooth, eps: 0.01, slack_weight: 1000}}
   hybrid: &hybrid {kind: qs_miqp, sections: [1, 5, 5, 5, 5, 5, 5, 4],
                    mode_weights: [0, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1],
@@ -64,9 +67,10 @@ conditions:
     formulation: *stc
     solver: {name: fatrop, tol: 1.0e-4, max_iter: 200, jit: true,
              options: {mu_init: 1.0e-3, print_level: 0}}
-  - name: nlp_stc_rti
-    formulation: *stc
+  - name: nlp_stc_rti       # started from nlp_stc's converged first plan: from the nominal
+    formulation: *stc       # guess the iterations settle on worse KKT points (README)
     solver: *sqp_rti
+    initial_solver: *ipopt_warm
   - name: nlp_cc
     formulation: {kind: qs_nlp, friction: {kind: cc, slack_weight: 1000}}
     solver: *ipopt_warm

@@ -10,7 +10,9 @@
 4. Closed-loop MPC per control step (fig3_line): every controller of the YAML, plus the declared
    NLP-STC controller without its warm-start options and with JIT, on the same perturbed starts
    of the exact plant; tracking and mode agreement beside the times, since a fast scheme must
-   track as well as the converged IPOPT controller.
+   track as well as the converged IPOPT controller. A controller's initial solve (before the
+   first command) is timed apart from its control steps, and the controller is also run
+   without it.
 
 Targets (issue #2): best reliable STC form at a median <= 10 ms per solve; pipeline time under
 10% of the median trial time; cached re-run of 100 trials under 10 s. Issue #3: NLP-STC median
@@ -55,8 +57,10 @@ QUIET = {"ipopt": {"print_level": 0}, "fatrop": {"print_level": 0},
 def quieted(cond):
     """The condition with its solver's console log off (a log printed inside the timed call
     would be timed with it)."""
-    options = {**cond.solver.options, **QUIET[cond.solver.name]}
-    return cond.model_copy(update={"solver": cond.solver.model_copy(update={"options": options})})
+    def quiet(cfg):
+        return cfg and cfg.model_copy(update={"options": {**cfg.options, **QUIET[cfg.name]}})
+    return cond.model_copy(update={"solver": quiet(cond.solver),
+                                   "initial_solver": quiet(cond.initial_solver)})
 
 
 def solve_times(cond, goals: list[dict], jit: bool = False) -> dict:
@@ -161,8 +165,8 @@ def bench_cached_rerun(out_root: Path) -> None:
 
 def mpc_controllers(exp) -> list:
     """The YAML's controllers; the declared NLP-STC one also without warm-start options and
-    with JIT, and the real-time-iteration one also with a single iteration per step, named
-    apart."""
+    with JIT, and the real-time-iteration one also with a single iteration per step and
+    without its initial solve, named apart."""
     out = []
     for cond in exp.conditions:
         out.append(cond)
@@ -177,6 +181,9 @@ def mpc_controllers(exp) -> list:
             out.append(cond.model_copy(update={
                 "name": f"{cond.name}, 1 iteration per step",
                 "solver": cond.solver.model_copy(update={"max_iter": 1})}))
+        if cond.initial_solver:
+            out.append(cond.model_copy(update={"name": f"{cond.name}, no initial solve",
+                                               "initial_solver": None}))
     return out
 
 
@@ -187,8 +194,9 @@ def bench_mpc(n_episodes: int) -> None:
     print(f"\n## 4. MPC per control step ({exp.name}, {n_episodes} episodes each, exact plant, "
           "solver builds excluded)\n")
     print("| controller | solver | failed steps | median ms | p90 ms | p99 ms | max ms | "
-          "mean error mm | mode agreement | median vs target | median vs nlp_stc |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|")
+          "initial solve ms | mean error mm | mode agreement | median vs target | "
+          "median vs nlp_stc |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
     reference = None
     for cond in mpc_controllers(exp):
         if unavailable_reason(cond.solver.name):
@@ -197,20 +205,22 @@ def bench_mpc(n_episodes: int) -> None:
             continue
         cond = quieted(cond)
         qs_mpc.run(cond, samples[0], 600.0)  # build (and JIT-compile) outside the timing
-        steps, fails, err, modes = [], 0, [], []
+        steps, fails, err, modes, init = [], 0, [], [], []
         for sample in samples:
             out = qs_mpc.run(cond, sample, 600.0)
-            steps.append(out.trajectories["solve_time_s"])
+            steps.append(qs_mpc.control_step_times(out.trajectories))
             fails += out.metrics["solve_fail_count"]
             err.append(out.metrics["tracking_error_mean_m"])
             modes.append(out.metrics["mode_agreement"])
+            init.append(out.metrics["init_solve_time_s"])
         a = 1e3 * np.concatenate(steps)
         med = float(np.median(a))
         reference = med if cond.name == "nlp_stc" else reference
         target = 50.0 if cond.formulation.kind == "qs_miqp" else 2.0
+        first = f"{1e3 * np.median(init):.1f}" if cond.initial_solver else "-"
         print(f"| {cond.name} | {cond.solver.name} | {fails}/{a.size} | {med:.1f} | "
               f"{np.percentile(a, 90):.1f} | {np.percentile(a, 99):.1f} | {a.max():.1f} | "
-              f"{1e3 * np.mean(err):.1f} | {np.mean(modes):.2f} | {med / target:.1f}x "
+              f"{first} | {1e3 * np.mean(err):.1f} | {np.mean(modes):.2f} | {med / target:.1f}x "
               f"({target:g} ms) | {med / reference:.2f} |")
 
 

@@ -34,6 +34,8 @@ def cmd_check(exp: Experiment, args) -> int:
     varying = _varying_keys(flats)
     for c, flat in zip(conds, flats):
         solver = _solver_summary(c.solver) if c.solver else "-"
+        if c.initial_solver:
+            solver += f", first solve {_solver_summary(c.initial_solver)}"
         note = f"   UNAVAILABLE: {unavailable[c.name]}" if c.name in unavailable else ""
         friction = getattr(c.formulation, "friction", None)
         desc = c.formulation.kind + (f" friction={friction.model_dump()}" if friction else "")

@@ -318,9 +318,15 @@ TASK_FORMULATIONS = {"qs_planning": {"qs_nlp"}, "qs_mpc": {"qs_nlp", "qs_miqp"},
 
 # ----------------------------------------------------------------------------- experiment
 class Condition(Strict):
+    """One formulation + solver on one task. `initial_solver` (qs_mpc only) solves an
+    episode's first problem, the one with no previous solution to shift, before the first
+    command: a scheme that iterates only a little per step (real-time iterations) starts
+    from that solution; its time is stored apart from the control steps' times."""
+
     name: str = Field(pattern=r"^[A-Za-z0-9_.+-]+$")
     formulation: Formulation
     solver: SolverConfig | None = None
+    initial_solver: SolverConfig | None = None
     task: Task
 
     @model_validator(mode="after")
@@ -334,10 +340,14 @@ class Condition(Strict):
             return self
         if self.solver is None:
             raise ValueError(f"formulation {self.formulation.kind!r} needs a solver")
-        solver_kind = get_backend(self.solver.name).problem_kind
-        if solver_kind != kind:
-            raise ValueError(f"solver {self.solver.name!r} solves {solver_kind} problems but "
-                             f"formulation {self.formulation.kind!r} is a {kind}")
+        for key, solver in (("solver", self.solver), ("initial_solver", self.initial_solver)):
+            solver_kind = get_backend(solver.name).problem_kind if solver else kind
+            if solver_kind != kind:
+                raise ValueError(f"{key} {solver.name!r} solves {solver_kind} problems but "
+                                 f"formulation {self.formulation.kind!r} is a {kind}")
+        if self.initial_solver is not None and self.task.kind != "qs_mpc":
+            raise ValueError(f"initial_solver applies to qs_mpc tasks (episodes), not to "
+                             f"{self.task.kind!r}")
         return self
 
 

@@ -21,6 +21,7 @@ import numpy as np  # noqa: E402
 from pipeline.cli import RESULTS  # noqa: E402
 from pipeline.config import load_experiment  # noqa: E402
 from pipeline.store import load_table  # noqa: E402
+from pipeline.tasks.qs_mpc import control_step_times  # noqa: E402
 
 
 def episodes(yaml_path: str) -> tuple[str, dict[str, list[dict]]]:
@@ -52,7 +53,7 @@ def fig3(line_yaml: str, eight_yaml: str) -> list[Path]:
     for row, (yaml_path, per_episode) in enumerate(((line_yaml, True), (eight_yaml, False))):
         name, per = episodes(yaml_path)
         labels = list(per)
-        times = [np.concatenate([t["solve_time_s"] for t in per[c]]) * 1e3 if per[c] else [np.nan]
+        times = [np.concatenate([control_step_times(t) for t in per[c]]) * 1e3 if per[c] else [np.nan]
                  for c in labels]
         errors = [np.array([_tracking_errors(t).mean() for t in per[c]]) if per_episode else
                   np.concatenate([_tracking_errors(t) for t in per[c]]) if per[c] else [np.nan]

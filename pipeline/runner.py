@@ -32,12 +32,13 @@ class RunSummary:
 
 
 def unavailable_conditions(conditions: list[Condition]) -> dict[str, str]:
-    """Condition name -> why its solver cannot run here."""
+    """Condition name -> why its solver (or initial solver) cannot run here."""
     out = {}
     for c in conditions:
-        reason = unavailable_reason(c.solver.name) if c.solver else None
-        if reason:
-            out[c.name] = f"solver {c.solver.name!r}: {reason}"
+        for key, solver in (("solver", c.solver), ("initial_solver", c.initial_solver)):
+            reason = unavailable_reason(solver.name) if solver else None
+            if reason and c.name not in out:
+                out[c.name] = f"{key} {solver.name!r}: {reason}"
     return out
 
 

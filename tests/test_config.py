@@ -181,3 +181,16 @@ def test_solver_specific_settings_are_refused_for_other_solvers(tmp_path, key, m
                                      "solver: {name: ipopt, " + key + "}\n  - name: cc"))
     assert any(message in e and "conditions.0(stc_smooth-ipopt)" in e
                for e in errors_of(p)), errors_of(p)
+
+
+def test_initial_solver_is_refused_outside_episodes_and_for_another_problem_kind(tmp_path):
+    p = write(tmp_path, BASE.replace("solver: {name: ipopt}\n  - name: cc",
+                                     "solver: {name: ipopt}\n    initial_solver: {name: ipopt}"
+                                     "\n  - name: cc"))
+    assert any("initial_solver applies to qs_mpc" in e and "conditions.0(stc_smooth-ipopt)" in e
+               for e in errors_of(p)), errors_of(p)
+    mpc = (DATA / "mpc_small.yaml").read_text().replace(
+        "initial_solver: {name: ipopt,", "initial_solver: {name: scip,")
+    p = write(tmp_path, mpc, "mpc.yaml")
+    assert any("initial_solver 'scip' solves miqp problems" in e and "nlp_stc_rti_init" in e
+               for e in errors_of(p)), errors_of(p)

@@ -4,14 +4,16 @@ import math
 import numpy as np
 import pytest
 
-from conftest import DATA
+from conftest import DATA, ROOT
 from formulations.pusher_slider.model import SliderParams, dynamics
 from formulations.pusher_slider.references import eight_pose, reference, sticking_inputs
 from pipeline.config import load_experiment
 from pipeline.recording import read_series, read_strips
 from pipeline.runner import run_experiment
 from pipeline.store import load_table
-from pipeline.tasks.qs_mpc import Controller, predicted_positions
+from pipeline.sampling import trial_rng
+from pipeline.tasks import qs_mpc
+from pipeline.tasks.qs_mpc import Controller, control_step_times, predicted_positions
 
 P = SliderParams()
 
@@ -49,7 +51,7 @@ def episodes(tmp_path_factory):
     return table
 
 
-@pytest.mark.parametrize("controller", ["nlp_stc", "nlp_stc_rti", "miqp"])
+@pytest.mark.parametrize("controller", ["nlp_stc", "nlp_stc_rti", "nlp_stc_rti_init", "miqp"])
 def test_controllers_track_the_line_in_closed_loop(episodes, controller):
     row = episodes.loc[controller]
     assert row.success, row.failure_reason
@@ -107,6 +109,43 @@ def test_controller_solves_from_a_measured_state_past_the_face_bound():
     x_ref, u_ref = reference(task.reference, h * np.arange(n + 1), params)
     ctrl = Controller(cond, params, lambda t: u_ref[:, :n])
     x = x_ref[:, 0] + np.array([0.0, 0.0, 0.0, task.limits.py_max + 0.004])
-    u0, res, predicted = ctrl.solve(x, x_ref, 0.0, 60.0)
+    u0, res, predicted, _ = ctrl.solve(x, x_ref, 0.0, 60.0)
     assert res.success and u0 is not None
     assert predicted[3, 0] == pytest.approx(task.limits.py_max)
+
+
+def test_initial_solve_is_timed_apart_from_the_control_steps(episodes):
+    out = episodes.attrs["out"]
+    init = episodes.loc["nlp_stc_rti_init"]
+    traj = np.load(out / init.trajectory_file)
+    np.testing.assert_array_equal(traj["initial_solve"], [True] + [False] * 6)
+    assert traj["iterations"][0] > 2 and set(traj["iterations"][1:]) == {2}  # IPOPT, then RTI
+    steps = control_step_times(traj)
+    assert init.solve_time_median_s == pytest.approx(np.median(steps))
+    assert init.solve_time_max_s == pytest.approx(steps.max())
+    assert init.init_solve_time_s == pytest.approx(traj["solve_time_s"][0])
+    plain = episodes.loc["nlp_stc_rti"]
+    assert plain.init_solve_time_s == 0.0
+    assert not np.load(out / plain.trajectory_file)["initial_solve"].any()
+
+
+def test_rti_first_plan_is_the_ipopt_controllers_plan():
+    # from fig3_line's first perturbed start the Gauss-Newton SQP settles on a worse KKT point
+    # than IPOPT's (objective 2.06 against 1.91), and the real-time iterations tracked that
+    # plan's transient (9.0 against 8.6 mm mean error over 20 episodes); the initial solver
+    # gives them IPOPT's plan
+    exp = load_experiment(ROOT / "experiments" / "fig3_line.yaml")
+    cond = {c.name: c for c in exp.conditions}
+    task = cond["nlp_stc"].task
+    n, h = task.horizon.n, task.horizon.h
+    sample = qs_mpc.sample(task, trial_rng(exp.seed, 0))
+    x_ref, u_ref = reference(task.reference, h * np.arange(n + 1), P)
+    x = x_ref[:, 0] + np.array([sample[f"start_d{k}"] for k in ("x", "y", "theta", "py")])
+    first = {}
+    for name in ("nlp_stc", "nlp_stc_rti"):
+        step = Controller(cond[name], P, lambda t: u_ref[:, :n]).solve(x, x_ref, 0.0, 60.0)
+        assert step.result.success
+        first[name] = step
+    assert first["nlp_stc_rti"].initial and not first["nlp_stc"].initial
+    assert first["nlp_stc_rti"].result.objective == pytest.approx(
+        first["nlp_stc"].result.objective, rel=1e-9)

@@ -6,11 +6,15 @@ previous solution, primal and dual, moved one stage on. Its first input (fn, ft,
 mapped through the motion model to a world-frame pusher velocity held over the period on the
 plant the YAML names (the exact motion-cone plant or MuJoCo). A
 failed solve is counted and the previous plan's next input is applied (zero velocity if there
-is none). The NLP controllers see only the reference states; the MIQP controller is linearised
+is none). A controller with an `initial_solver` solves the first problem (no previous solution
+to shift) with it, before the first command; the control-step statistics leave that solve
+out and `init_solve_time_s` reports it. The NLP controllers see only the reference states; the MIQP controller is linearised
 about the reference states with nominal inputs (the reference's sticking inputs if
 `initial_control` is feasible, zeros if trivial), as Hogan & Rodriguez's baseline.
 """
 from __future__ import annotations
+
+from typing import NamedTuple
 
 import numpy as np
 
@@ -37,8 +41,24 @@ def shifted(a: np.ndarray) -> np.ndarray:
     return np.concatenate([a[:, 1:], a[:, -1:]], axis=1)
 
 
+class ControlStep(NamedTuple):
+    """One solve: the first input (3,) or None, the solver's result, the predicted horizon
+    states (4, N+1) or None, and whether the initial solver made it."""
+
+    u0: np.ndarray | None
+    result: object
+    horizon: np.ndarray | None
+    initial: bool
+
+
+def control_step_times(trajectories: dict) -> np.ndarray:
+    """Solve wall times (s) of an episode's control steps, the initial solve left out."""
+    return trajectories["solve_time_s"][~trajectories["initial_solve"]]
+
+
 class Controller:
-    """One formulation + solver, re-solved every control period with its last plan shifted."""
+    """One formulation + solver, re-solved every control period with its last plan shifted;
+    the episode's first problem by the condition's initial solver, if it names one."""
 
     def __init__(self, condition, params: SliderParams, u_nominal):
         task = condition.task
@@ -49,6 +69,8 @@ class Controller:
         self.formulation = condition.formulation
         self.backend = get_solver(condition.solver.name)
         self.settings = settings_of(condition.solver)
+        init = condition.initial_solver
+        self.initial = (get_solver(init.name), settings_of(init)) if init else None
         self.u_nominal = u_nominal  # t -> (3, N) nominal inputs over the horizon from t
         self.plan: tuple[np.ndarray, np.ndarray] | None = None  # states (4, N+1), inputs (3, N)
         self.warm: tuple | None = None  # NLP start for the next step: (w, lam_x, lam_g)
@@ -59,8 +81,8 @@ class Controller:
         states[:, 0] = x
         return {"x": states, "u": self.u_nominal(t)}
 
-    def solve(self, x: np.ndarray, x_ref: np.ndarray, t: float, time_limit_s: float):
-        """First input (3,), solve result and the predicted horizon states (4, N+1).
+    def solve(self, x: np.ndarray, x_ref: np.ndarray, t: float, time_limit_s: float) -> ControlStep:
+        """Solve from the measured state x along the reference states x_ref (4, N+1) at time t (s).
 
         A measured face coordinate past the model's bound |py| <= py_max (a round pusher at the
         face's end) is projected onto it: the NLP would be infeasible from there."""
@@ -75,6 +97,7 @@ class Controller:
             res = self.backend.solve(miqp, self.settings, time_limit_s)
             sol = miqp.decode(res.solution) if res.success else None
             plan = (sol["x"], sol["u"]) if sol else None
+            initial = False
         else:
             guess = None if self.warm else self._nominal_guess(x, x_ref, t)
             problem = build_pushing_nlp(self.params, self.limits, self.weights,
@@ -84,7 +107,9 @@ class Controller:
                 problem = problem.started_from(*self.warm, shift=True)
                 first = problem.var_index["x"][0][0]
                 problem.w0[first:first + 4] = x
-            res = self.backend.solve(problem, self.settings, time_limit_s)
+            initial = self.warm is None and self.initial is not None
+            backend, settings = self.initial if initial else (self.backend, self.settings)
+            res = backend.solve(problem, settings, time_limit_s)
             sol = problem.decode(res.solution)
             plan = (sol["x"], inputs_of(sol)) if res.success else None
             if res.success:
@@ -94,9 +119,9 @@ class Controller:
         if plan is None:  # fallback: the previous plan's next input, or stop
             u0 = shifted(self.plan[1])[:, 0] if self.plan is not None else None
             self.plan = (shifted(self.plan[0]), shifted(self.plan[1])) if self.plan else None
-            return u0, res, None
+            return ControlStep(u0, res, None, initial)
         self.plan = plan
-        return plan[1][:, 0], res, plan[0]
+        return ControlStep(plan[1][:, 0], res, plan[0], initial)
 
 
 def predicted_positions(horizons: np.ndarray, h: float, dt: float) -> np.ndarray:
@@ -126,14 +151,15 @@ def run(condition, sample: dict, time_limit_s: float) -> TrialOutcome:
     plant = make_plant(task.plant, params, x, thr)
     x = plant.state
     rec = {k: [] for k in ("x", "x_ref", "u", "mode_plan", "mode_plant", "solve_s", "iters",
-                           "viol", "ok", "build_s", "horizon", "gap", "limited", "v")}
+                           "viol", "ok", "build_s", "horizon", "gap", "limited", "v", "initial")}
     off_face_s, left_workspace = 0.0, False
     for k in range(steps):
         t = k * dt
         x_ref = reference(task.reference, t + h * np.arange(n + 1), params)[0]
         # the same limit every step: a solver is built once per option set (the sandbox
         # enforces the episode's own limit)
-        u0, res, predicted = ctrl.solve(x, x_ref, t, time_limit_s)
+        u0, res, predicted, initial = ctrl.solve(x, x_ref, t, time_limit_s)
+        rec["initial"].append(initial)
         rec["horizon"].append(np.full((4, n + 1), np.nan) if predicted is None else predicted)
         rec["gap"].append(res.extras.get("mip_gap", np.nan))
         rec["limited"].append(bool(res.extras.get("time_limited", False)))
@@ -173,16 +199,18 @@ def run(condition, sample: dict, time_limit_s: float) -> TrialOutcome:
     ahead = predicted_positions(np.array(rec["horizon"]), h, dt)
     prediction_err = np.hypot(*(ahead - x_all[:2, 1:]))  # model against plant
     plan_err = np.hypot(*(ahead - ref_all[:2, 1:]))  # what the plan aims for
-    solve_s = np.array(rec["solve_s"])
+    solve_s, initial = np.array(rec["solve_s"]), np.array(rec["initial"], dtype=bool)
+    step_s = solve_s[~initial] if np.any(~initial) else np.full(1, np.nan)
     plan_modes, plant_modes = np.array(rec["mode_plan"]), np.array(rec["mode_plant"])
     metrics = {
         "success": not reasons, "failure_reason": "; ".join(reasons),
         "status": "completed" if not left_workspace else "left workspace",
         "solver_time_s": float(solve_s.sum()), "iterations": int(np.sum(rec["iters"])),
         "objective": float("nan"), "constraint_violation": float(np.max(rec["viol"])),
-        "solve_time_median_s": float(np.median(solve_s)),
-        "solve_time_p90_s": float(np.percentile(solve_s, 90)),
-        "solve_time_max_s": float(solve_s.max()),
+        "solve_time_median_s": float(np.median(step_s)),
+        "solve_time_p90_s": float(np.percentile(step_s, 90)),
+        "solve_time_max_s": float(step_s.max()),
+        "init_solve_time_s": float(solve_s[initial].sum()),
         "solve_fail_count": int(np.sum(~np.array(rec["ok"]))),
         "tracking_error_mean_m": float(err.mean()), "tracking_error_max_m": float(err.max()),
         "final_error_m": final_err, "orientation_error_mean_rad": float(ang.mean()),
@@ -199,7 +227,8 @@ def run(condition, sample: dict, time_limit_s: float) -> TrialOutcome:
     u_all = np.array(rec["u"]).T
     trajectories = {"time_s": times, "x_ref": ref_all, "x_rollout": x_all, "u_plan": u_all,
                     "mode_plan": plan_modes, "mode_plant": plant_modes,
-                    "solve_time_s": solve_s, "slider_side_m": np.array(params.side),
+                    "solve_time_s": solve_s, "initial_solve": initial,
+                    "slider_side_m": np.array(params.side),
                     "x_horizon": np.array(rec["horizon"]), "iterations": np.array(rec["iters"]),
                     "pusher_velocity_world": np.array(rec["v"]).T,
                     "constraint_violation": np.array(rec["viol"], dtype=float)}

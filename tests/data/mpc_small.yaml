@@ -20,6 +20,12 @@ conditions:
     solver: {name: sqp, max_iter: 2, real_time_iteration: true, hessian: gauss_newton,
              options: {qpsol: hpipm, print_iteration: false, print_header: false,
                        print_status: false}}
+  - name: nlp_stc_rti_init    # the same, its first plan converged by IPOPT
+    formulation: {kind: qs_nlp, friction: {kind: stc, form: smooth, eps: 0.01, slack_weight: 1000}}
+    solver: {name: sqp, max_iter: 2, real_time_iteration: true, hessian: gauss_newton,
+             options: {qpsol: hpipm, print_iteration: false, print_header: false,
+                       print_status: false}}
+    initial_solver: {name: ipopt, options: {mu_init: 1.0e-4, print_level: 0}}
   - name: miqp
     formulation: {kind: qs_miqp, sections: [1, 3, 3, 3], mode_weights: [0, 0.1, 0.1, 0.1],
                   condensed: true}
