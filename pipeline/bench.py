@@ -12,7 +12,7 @@
    of the exact plant; tracking and mode agreement beside the times, since a fast scheme must
    track as well as the converged IPOPT controller. A controller's initial solve (before the
    first command) is timed apart from its control steps, and the controller is also run
-   without it.
+   without it. Episodes go round-robin over the controllers.
 
 Targets (issue #2): best reliable STC form at a median <= 10 ms per solve; pipeline time under
 10% of the median trial time; cached re-run of 100 trials under 10 s. Issue #3: NLP-STC median
@@ -41,7 +41,7 @@ from formulations.pusher_slider.model import SliderParams  # noqa: E402
 from formulations.pusher_slider.nlp import PushingLimits, TrackingWeights, build_pushing_nlp  # noqa: E402
 from pipeline.config import load_experiment  # noqa: E402
 from pipeline.provenance import ROOT, cpu_model  # noqa: E402
-from pipeline.runner import run_experiment  # noqa: E402
+from pipeline.runner import run_experiment, unavailable_conditions  # noqa: E402
 from pipeline.sampling import trial_rng  # noqa: E402
 from pipeline.store import load_table  # noqa: E402
 from pipeline.tasks import qs_mpc, qs_planning  # noqa: E402
@@ -197,30 +197,36 @@ def bench_mpc(n_episodes: int) -> None:
           "initial solve ms | mean error mm | mode agreement | median vs target | "
           "median vs nlp_stc |")
     print("|---|---|---|---|---|---|---|---|---|---|---|---|")
-    reference = None
+    controllers = []
     for cond in mpc_controllers(exp):
-        if unavailable_reason(cond.solver.name):
-            print(f"| {cond.name} | {cond.solver.name} | unavailable: "
-                  f"{unavailable_reason(cond.solver.name)} |")
+        reason = unavailable_conditions([cond]).get(cond.name)
+        if reason:
+            print(f"| {cond.name} | {cond.solver.name} | unavailable: {reason} |")
             continue
         cond = quieted(cond)
         qs_mpc.run(cond, samples[0], 600.0)  # build (and JIT-compile) outside the timing
-        steps, fails, err, modes, init = [], 0, [], [], []
-        for sample in samples:
-            out = qs_mpc.run(cond, sample, 600.0)
-            steps.append(qs_mpc.control_step_times(out.trajectories))
-            fails += out.metrics["solve_fail_count"]
-            err.append(out.metrics["tracking_error_mean_m"])
-            modes.append(out.metrics["mode_agreement"])
-            init.append(out.metrics["init_solve_time_s"])
-        a = 1e3 * np.concatenate(steps)
+        controllers.append(cond)
+    # episodes round-robin over the controllers, so that every controller meets the VM's
+    # slow and fast spells alike (run one after another, medians moved by up to 40%)
+    outs = {c.name: [] for c in controllers}
+    for sample in samples:
+        for cond in controllers:
+            outs[cond.name].append(qs_mpc.run(cond, sample, 600.0))
+    reference = None
+    for cond in controllers:
+        runs = outs[cond.name]
+        a = 1e3 * np.concatenate([qs_mpc.control_step_times(o.trajectories) for o in runs])
+        fails = sum(o.metrics["solve_fail_count"] for o in runs)
+        err = np.mean([o.metrics["tracking_error_mean_m"] for o in runs])
+        modes = np.mean([o.metrics["mode_agreement"] for o in runs])
         med = float(np.median(a))
         reference = med if cond.name == "nlp_stc" else reference
         target = 50.0 if cond.formulation.kind == "qs_miqp" else 2.0
-        first = f"{1e3 * np.median(init):.1f}" if cond.initial_solver else "-"
+        first = (f"{1e3 * np.median([o.metrics['init_solve_time_s'] for o in runs]):.1f}"
+                 if cond.initial_solver else "-")
         print(f"| {cond.name} | {cond.solver.name} | {fails}/{a.size} | {med:.1f} | "
               f"{np.percentile(a, 90):.1f} | {np.percentile(a, 99):.1f} | {a.max():.1f} | "
-              f"{first} | {1e3 * np.mean(err):.1f} | {np.mean(modes):.2f} | {med / target:.1f}x "
+              f"{first} | {1e3 * err:.1f} | {modes:.2f} | {med / target:.1f}x "
               f"({target:g} ms) | {med / reference:.2f} |")
 
 
