@@ -85,6 +85,8 @@ report:
   baseline: nlp_stc_euler_period0.3
   # prediction_error_mean_m: the plan's position one control period ahead against the plant's
   # (the model's error); plan_error_mean_m: the same prediction against the reference (what
-  # the optimiser aims for)
-  metrics: [tracking_error_mean_m, tracking_error_max_m, final_error_m, prediction_error_mean_m,
-            plan_error_mean_m, mode_agreement, solve_time_median_s, solve_time_p90_s]
+  # the optimiser aims for); cross_track_error_mean_m: the signed error across the path,
+  # positive inside the turn; along_track_error_mean_m: along it, positive ahead
+  metrics: [tracking_error_mean_m, tracking_error_max_m, final_error_m, cross_track_error_mean_m,
+            along_track_error_mean_m, prediction_error_mean_m, plan_error_mean_m, mode_agreement,
+            solve_time_median_s, solve_time_p90_s]

@@ -13,7 +13,8 @@ from pipeline.runner import run_experiment
 from pipeline.store import load_table
 from pipeline.sampling import trial_rng
 from pipeline.tasks import qs_mpc
-from pipeline.tasks.qs_mpc import Controller, control_step_times, predicted_positions
+from pipeline.tasks.qs_mpc import (Controller, control_step_times, predicted_positions,
+                                   track_errors)
 
 P = SliderParams()
 
@@ -149,3 +150,18 @@ def test_rti_first_plan_is_the_ipopt_controllers_plan():
     assert first["nlp_stc_rti"].initial and not first["nlp_stc"].initial
     assert first["nlp_stc_rti"].result.objective == pytest.approx(
         first["nlp_stc"].result.objective, rel=1e-9)
+
+
+@pytest.mark.parametrize("direction", [1.0, -1.0])
+def test_track_errors_are_signed_toward_the_turns_inside_and_ahead(direction):
+    # a circle of radius 0.15 m about the origin, counter-clockwise (+1) or clockwise (-1),
+    # heading along the travel; inside the circle is positive across, ahead positive along
+    r, phi = 0.15, 0.3 * np.linspace(0.0, 2.0, 41)
+    ref = np.vstack([r * np.cos(phi), direction * r * np.sin(phi), direction * (phi + np.pi / 2)])
+    cross, along = track_errors(0.14 * ref[:2] / r, ref)
+    np.testing.assert_allclose(cross, 0.01, atol=1e-12)
+    np.testing.assert_allclose(along, 0.0, atol=1e-12)
+    d = 0.1  # rad ahead on the circle: along r sin d, and the chord cuts inside by r (1 - cos d)
+    cross, along = track_errors(np.vstack([r * np.cos(phi + d), direction * r * np.sin(phi + d)]), ref)
+    np.testing.assert_allclose(along, r * np.sin(d), atol=1e-12)
+    np.testing.assert_allclose(cross, r * (1 - np.cos(d)), atol=1e-12)

@@ -133,6 +133,18 @@ def predicted_positions(horizons: np.ndarray, h: float, dt: float) -> np.ndarray
     return ((1 - w) * horizons[:, :2, lo] + w * horizons[:, :2, min(lo + 1, horizons.shape[2] - 1)]).T
 
 
+def track_errors(position: np.ndarray, ref_pose: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Signed position errors (m) in the reference's path frame, per sample: across the path,
+    positive toward the inside of the reference's turn (to the left of travel where it runs
+    straight), and along it, positive ahead. position (2, T) and ref_pose (3+, T) in the world
+    frame, the reference's heading being its direction of travel, sampled uniformly in time."""
+    e = position - ref_pose[:2]
+    c, s = np.cos(ref_pose[2]), np.sin(ref_pose[2])
+    turn = np.sign(np.gradient(np.unwrap(ref_pose[2]))) if ref_pose.shape[1] > 1 else np.ones(1)
+    turn[turn == 0] = 1.0
+    return turn * (c * e[1] - s * e[0]), c * e[0] + s * e[1]
+
+
 def run(condition, sample: dict, time_limit_s: float) -> TrialOutcome:
     task = condition.task
     params = SliderParams(**task.slider.model_dump())
@@ -187,6 +199,7 @@ def run(condition, sample: dict, time_limit_s: float) -> TrialOutcome:
     x_all = np.array(rec["x"]).T
     ref_all = reference(task.reference, times, params)[0]
     err = np.hypot(*(x_all[:2] - ref_all[:2]))
+    cross, along = track_errors(x_all[:2], ref_all)
     ang = np.abs(np.arctan2(np.sin(x_all[2] - ref_all[2]), np.cos(x_all[2] - ref_all[2])))
     final_ref = reference(task.reference, np.array([duration(task.reference)]), params)[0][:, 0]
     final_err = float(np.hypot(*(x[:2] - final_ref[:2])))
@@ -213,6 +226,8 @@ def run(condition, sample: dict, time_limit_s: float) -> TrialOutcome:
         "init_solve_time_s": float(solve_s[initial].sum()),
         "solve_fail_count": int(np.sum(~np.array(rec["ok"]))),
         "tracking_error_mean_m": float(err.mean()), "tracking_error_max_m": float(err.max()),
+        "cross_track_error_mean_m": float(cross.mean()),
+        "along_track_error_mean_m": float(along.mean()),
         "final_error_m": final_err, "orientation_error_mean_rad": float(ang.mean()),
         "prediction_error_mean_m": float(np.nanmean(prediction_err)),
         "plan_error_mean_m": float(np.nanmean(plan_err)),
