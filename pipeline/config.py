@@ -470,8 +470,9 @@ def _format_loc(loc: tuple, conditions: list) -> str:
 
 def _read_raw(path: Path, seen: tuple[Path, ...] = ()) -> dict:
     """The file's mapping; with `extends: OTHER.yaml` (relative to the file) it is deep-merged
-    over OTHER's (a variant names only what differs; lists are replaced, and a variant that
-    names `conditions` or `grids` replaces the base's whole set of both)."""
+    over OTHER's (a variant names only what differs; lists are replaced, a variant that
+    names `conditions` or `grids` replaces the base's whole set of both, and one that names
+    `condition_changes` changes the named conditions only)."""
     try:
         raw = yaml.safe_load(path.read_text())
     except FileNotFoundError:
@@ -495,6 +496,30 @@ def _read_raw(path: Path, seen: tuple[Path, ...] = ()) -> dict:
     return _deep_merge(base, raw)
 
 
+def _apply_condition_changes(conditions: list, changes: Any, where: str,
+                             errors: list[str]) -> list:
+    """The conditions with `changes` (condition name -> partial condition mapping, as a variant
+    names them) deep-merged into the named ones."""
+    if changes is None:
+        return conditions
+    if not isinstance(changes, dict):
+        errors.append(f"{where}: expected a mapping of condition names to partial conditions")
+        return conditions
+    names = [c.get("name") for c in conditions if isinstance(c, dict)]
+    out = list(conditions)
+    for name, patch in changes.items():
+        if name not in names:
+            errors.append(f"{where}.{name}: no condition named {name!r}; conditions: "
+                          f"{', '.join(map(str, names))}")
+        elif not isinstance(patch, dict) or "name" in patch:
+            errors.append(f"{where}.{name}: expected a partial condition mapping without "
+                          f"'name' (got {repr(patch)[:80]})")
+        else:
+            i = names.index(name)
+            out[i] = _deep_merge(out[i], patch)
+    return out
+
+
 def load_experiment(path: str | Path) -> Experiment:
     """Read, expand and validate one experiment YAML; raise ConfigError listing every error."""
     path = Path(path)
@@ -506,6 +531,8 @@ def load_experiment(path: str | Path) -> Experiment:
     conditions = list(raw.pop("conditions", None) or [])
     for gi, grid in enumerate(raw.pop("grids", None) or []):
         conditions += _expand_grid(grid, f"{path}: grids.{gi}", errors)
+    conditions = _apply_condition_changes(conditions, raw.pop("condition_changes", None),
+                                          f"{path}: condition_changes", errors)
     resolved = []
     for cond in conditions:
         if not isinstance(cond, dict):

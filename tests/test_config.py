@@ -194,3 +194,28 @@ def test_initial_solver_is_refused_outside_episodes_and_for_another_problem_kind
     p = write(tmp_path, mpc, "mpc.yaml")
     assert any("initial_solver 'scip' solves miqp problems" in e and "nlp_stc_rti_init" in e
                for e in errors_of(p)), errors_of(p)
+
+
+def test_variant_changes_one_condition_of_its_base(tmp_path):
+    write(tmp_path, (DATA / "mpc_small.yaml").read_text(), "base.yaml")
+    variant = write(tmp_path, """\
+        extends: base.yaml
+        name: mpc_small_variant
+        condition_changes:
+          nlp_stc_rti:
+            solver: {max_iter: 4, options: {print_status: true}}
+            task: {horizon: {n: 8}}
+        """, "variant.yaml")
+    exp, ref = load_experiment(variant), load_experiment(tmp_path / "base.yaml")
+    got, base = ({c.name: c for c in e.conditions} for e in (exp, ref))
+    assert list(got) == list(base)
+    changed = got["nlp_stc_rti"]
+    assert changed.solver.max_iter == 4 and changed.solver.options["print_status"] is True
+    assert changed.solver.options["qpsol"] == "hpipm"  # the rest of the base's options kept
+    assert changed.solver.hessian == "gauss_newton" and changed.task.horizon.n == 8
+    assert changed.task.horizon.h == base["nlp_stc_rti"].task.horizon.h
+    assert all(got[n] == base[n] for n in base if n != "nlp_stc_rti")
+    wrong = write(tmp_path, "extends: base.yaml\ncondition_changes:\n  nlp_stc_rtx: {solver: {max_iter: 4}}\n",
+                  "wrong.yaml")
+    assert any("condition_changes.nlp_stc_rtx" in e and "no condition named" in e and
+               "nlp_stc_rti" in e for e in errors_of(wrong)), errors_of(wrong)
