@@ -8,9 +8,10 @@ plant the YAML names (the exact motion-cone plant or MuJoCo). A
 failed solve is counted and the previous plan's next input is applied (zero velocity if there
 is none). A controller with an `initial_solver` solves the first problem (no previous solution
 to shift) with it, before the first command; the control-step statistics leave that solve
-out and `init_solve_time_s` reports it. The NLP controllers see only the reference states; the MIQP controller is linearised
-about the reference states with nominal inputs (the reference's sticking inputs if
-`initial_control` is feasible, zeros if trivial), as Hogan & Rodriguez's baseline.
+out and `init_solve_time_s` reports it. The NLP controllers see only the reference states;
+the MIQP controller is linearised about the reference states with nominal inputs (the
+reference's sticking inputs if `initial_control` is feasible, zeros if trivial), as Hogan &
+Rodriguez's baseline.
 """
 from __future__ import annotations
 
