@@ -505,12 +505,12 @@ def _apply_condition_changes(conditions: list, changes: Any, where: str,
     if not isinstance(changes, dict):
         errors.append(f"{where}: expected a mapping of condition names to partial conditions")
         return conditions
-    names = [c.get("name") for c in conditions if isinstance(c, dict)]
+    names = [c.get("name") if isinstance(c, dict) else None for c in conditions]
     out = list(conditions)
     for name, patch in changes.items():
         if name not in names:
             errors.append(f"{where}.{name}: no condition named {name!r}; conditions: "
-                          f"{', '.join(map(str, names))}")
+                          f"{', '.join(str(n) for n in names if n is not None)}")
         elif not isinstance(patch, dict) or "name" in patch:
             errors.append(f"{where}.{name}: expected a partial condition mapping without "
                           f"'name' (got {repr(patch)[:80]})")

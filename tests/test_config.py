@@ -219,3 +219,15 @@ def test_variant_changes_one_condition_of_its_base(tmp_path):
                   "wrong.yaml")
     assert any("condition_changes.nlp_stc_rtx" in e and "no condition named" in e and
                "nlp_stc_rti" in e for e in errors_of(wrong)), errors_of(wrong)
+
+
+def test_condition_changes_reach_the_named_condition_past_a_malformed_one(tmp_path):
+    # regression: the changed condition was found by its position among the mapping entries
+    # only, so a malformed entry before it shifted the change onto the condition before
+    # (here IPOPT's nlp_stc, which refuses real-time iterations)
+    base = (DATA / "mpc_small.yaml").read_text().replace("conditions:\n", "conditions:\n  - oops\n")
+    p = write(tmp_path, base + "condition_changes:\n"
+                               "  nlp_stc_rti: {solver: {real_time_iteration: true, max_iter: 4}}\n")
+    errs = errors_of(p)
+    assert any("conditions.0" in e for e in errs), errs
+    assert not any("real_time_iteration" in e for e in errs), errs
