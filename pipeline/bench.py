@@ -57,10 +57,9 @@ QUIET = {"ipopt": {"print_level": 0}, "fatrop": {"print_level": 0},
 def quieted(cond):
     """The condition with its solver's console log off (a log printed inside the timed call
     would be timed with it)."""
-    def quiet(cfg):
-        return cfg and cfg.model_copy(update={"options": {**cfg.options, **QUIET[cfg.name]}})
-    return cond.model_copy(update={"solver": quiet(cond.solver),
-                                   "initial_solver": quiet(cond.initial_solver)})
+    return cond.model_copy(update={
+        key: cfg.model_copy(update={"options": {**cfg.options, **QUIET[cfg.name]}})
+        for key, cfg in cond.solver_configs().items()})
 
 
 def solve_times(cond, goals: list[dict], jit: bool = False) -> dict:

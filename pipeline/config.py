@@ -329,6 +329,11 @@ class Condition(Strict):
     initial_solver: SolverConfig | None = None
     task: Task
 
+    def solver_configs(self) -> dict[str, SolverConfig]:
+        """The solver configs the condition names, by key ('solver', 'initial_solver')."""
+        return {k: v for k, v in (("solver", self.solver), ("initial_solver", self.initial_solver))
+                if v is not None}
+
     @model_validator(mode="after")
     def _compatible(self):
         allowed = TASK_FORMULATIONS[self.task.kind]
@@ -340,8 +345,8 @@ class Condition(Strict):
             return self
         if self.solver is None:
             raise ValueError(f"formulation {self.formulation.kind!r} needs a solver")
-        for key, solver in (("solver", self.solver), ("initial_solver", self.initial_solver)):
-            solver_kind = get_backend(solver.name).problem_kind if solver else kind
+        for key, solver in self.solver_configs().items():
+            solver_kind = get_backend(solver.name).problem_kind
             if solver_kind != kind:
                 raise ValueError(f"{key} {solver.name!r} solves {solver_kind} problems but "
                                  f"formulation {self.formulation.kind!r} is a {kind}")

@@ -35,8 +35,8 @@ def unavailable_conditions(conditions: list[Condition]) -> dict[str, str]:
     """Condition name -> why its solver (or initial solver) cannot run here."""
     out = {}
     for c in conditions:
-        for key, solver in (("solver", c.solver), ("initial_solver", c.initial_solver)):
-            reason = unavailable_reason(solver.name) if solver else None
+        for key, solver in c.solver_configs().items():
+            reason = unavailable_reason(solver.name)
             if reason and c.name not in out:
                 out[c.name] = f"{key} {solver.name!r}: {reason}"
     return out

@@ -139,8 +139,7 @@ def _make_solve(name: str):
         if settings.jit:
             opts.update(JIT_OPTIONS)
         opts.setdefault("calc_lam_p", False)  # the parameters' multipliers: unused, not free
-        key = (name, settings.hessian, settings.objective_scaling,
-               repr(sorted(opts.items(), key=str)), problem.structure_key)
+        key = (name, settings.hessian, repr(sorted(opts.items(), key=str)), problem.structure_key)
         build_s = 0.0
         if key not in _CACHE:
             t0 = time.perf_counter()
