@@ -18,6 +18,7 @@ import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
 from formulations.pusher_slider.mujoco_plant import MujocoPlantParams as _MJ
+from pipeline.data_files import BASE_DIR, DataFile
 from solvers.registry import check_optional_settings, get_backend, known_solvers
 
 
@@ -243,6 +244,15 @@ class EpisodeSuccess(Strict):
     slip_threshold: float = Field(1e-3, gt=0, description="m/s, |dpy| above this is sliding")
 
 
+class PathReference(Strict):
+    """Waypoints from a CSV file (header x_m,y_m; world frame, m), followed at `speed_mps`
+    with the heading along the path; `file` is relative to the experiment file's folder."""
+
+    kind: Literal["path"]
+    file: DataFile
+    speed_mps: float = Field(gt=0)
+
+
 class MotionConePlantConfig(Strict):
     """The exact quasi-static motion-cone plant, integrated with RK4 substeps."""
 
@@ -288,7 +298,8 @@ class QsMpcTask(Strict):
     weights: WeightsConfig
     horizon: HorizonConfig = HorizonConfig()
     control_period_s: float | None = Field(None, gt=0, description="s; default: horizon.h")
-    reference: Annotated[Union[LineReference, EightReference], Field(discriminator="kind")]
+    reference: Annotated[Union[LineReference, EightReference, PathReference],
+                         Field(discriminator="kind")]
     perturbation: tuple[float, float, float, float] = Field(
         description="start drawn uniformly within +-[x m, y m, theta rad, py m] of the reference")
     initial_control: Literal["feasible", "trivial"] = Field(
@@ -549,7 +560,7 @@ def load_experiment(path: str | Path) -> Experiment:
         resolved.append(cond)
     raw["conditions"] = resolved
     try:
-        exp = Experiment.model_validate(raw)
+        exp = Experiment.model_validate(raw, context={BASE_DIR: path.resolve().parent})
     except ValidationError as exc:
         for e in exc.errors():
             loc = _format_loc(e["loc"], resolved)

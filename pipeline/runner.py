@@ -8,6 +8,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from pipeline.config import Condition, Experiment
+from pipeline.data_files import data_file_hashes
 from pipeline.executor import run_dask, run_local
 from pipeline.progress import Progress
 from pipeline.store import Store, trial_key
@@ -53,9 +54,10 @@ def build_specs(exp: Experiment, conditions: list[Condition], indices: list[int]
     specs = []
     for c in conditions:
         cdict = c.model_dump(mode="json")
+        files = data_file_hashes(c)  # a changed data file changes the key as code does
         for i in indices:
             params = {"experiment": exp.name, "condition": cdict, "trial": i, "seed": exp.seed,
-                      "time_limit_s": exp.time_limit_s}
+                      "time_limit_s": exp.time_limit_s, "data_files": files}
             specs.append(TrialSpec(experiment=exp.name, condition_name=c.name, condition=cdict,
                                    trial=i, seed=exp.seed, time_limit_s=exp.time_limit_s,
                                    key=trial_key(params), out_dir=str(out_dir)))

@@ -1,0 +1,82 @@
+"""The trial cache key covers every file under the code folders (any extension, tracked or not
+ignored) and the contents of every data file an experiment names; nothing else."""
+import re
+import shutil
+import subprocess
+import sys
+
+import pytest
+
+from conftest import ROOT
+from pipeline.provenance import code_files, code_folders
+
+PY = sys.executable
+
+
+@pytest.fixture
+def tree(tmp_path):
+    """A git work tree holding a copy of the project's tracked files (references left out)."""
+    tree = tmp_path / "tree"
+    listed = subprocess.run(["git", "ls-files", "-z"], cwd=ROOT, capture_output=True,
+                            check=True).stdout.decode().split("\0")
+    for rel in filter(None, listed):
+        if rel.startswith("results/reference/") or not (ROOT / rel).is_file():
+            continue
+        (tree / rel).parent.mkdir(parents=True, exist_ok=True)
+        shutil.copy2(ROOT / rel, tree / rel)
+    subprocess.run(["git", "init", "-q"], cwd=tree, check=True)
+    subprocess.run(["git", "add", "-A"], cwd=tree, check=True)
+    return tree
+
+
+def run(tree, exp: str) -> tuple[int, int]:
+    """(computed, cached) of `pipeline run` on `exp` inside the tree."""
+    out = subprocess.run([PY, "-m", "pipeline", "run", exp, "--workers", "1"], cwd=tree,
+                         capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr[-2000:]
+    m = re.search(r"(\d+) computed, (\d+) cached", out.stdout)
+    return int(m.group(1)), int(m.group(2))
+
+
+def test_code_folders_are_the_packages_pyproject_ships():
+    assert code_folders() == ["formulations", "pipeline", "solvers"]
+    files = {f.relative_to(ROOT).as_posix() for f in code_files()}
+    assert "pipeline/provenance.py" in files
+    assert not any("__pycache__" in f for f in files)
+
+
+def test_edited_data_file_or_code_asset_recomputes_and_unrelated_files_keep_the_cache(tree):
+    exp = "tests/data/path_small.yaml"
+    asset = tree / "formulations" / "pusher_slider" / "scene.json"  # not .py, untracked
+    asset.write_text('{"table_height_m": 0.0}\n')
+    assert run(tree, exp) == (1, 0)
+    assert run(tree, exp) == (0, 1)
+    waypoints = tree / "tests" / "data" / "paths" / "hook.csv"
+    waypoints.write_text(waypoints.read_text().replace("0.17,0.03", "0.17,0.02"))
+    assert run(tree, exp) == (1, 0), "an edited data file the experiment names"
+    asset.write_text('{"table_height_m": 0.01}\n')
+    assert run(tree, exp) == (1, 0), "an edited non-Python file in a code folder"
+    (tree / "docs").mkdir()
+    (tree / "docs" / "notes.md").write_text("nothing loads this\n")
+    (tree / "tests" / "data" / "paths" / "unused.csv").write_text("x_m,y_m\n0,0\n1,0\n")
+    (tree / "formulations" / "__pycache__").mkdir(exist_ok=True)
+    (tree / "formulations" / "__pycache__" / "junk.pyc").write_bytes(b"ignored by git")
+    assert run(tree, exp) == (0, 1), "files that nothing loads"
+
+
+def test_new_code_folder_in_pyproject_is_covered(tree):
+    (tree / "plants").mkdir()
+    (tree / "plants" / "__init__.py").write_text("")
+    pyproject = tree / "pyproject.toml"
+    pyproject.write_text(pyproject.read_text().replace(
+        'packages = ["pipeline", "formulations", "solvers"]',
+        'packages = ["pipeline", "formulations", "solvers", "plants"]'))
+    first = code_hash_in(tree)
+    (tree / "plants" / "rig.yaml").write_text("rate_hz: 30\n")
+    assert code_hash_in(tree) != first
+
+
+def code_hash_in(tree) -> str:
+    code = "from pipeline.provenance import code_hash; print(code_hash())"
+    return subprocess.run([PY, "-c", code], cwd=tree, capture_output=True, text=True,
+                          check=True).stdout.strip()

@@ -1,0 +1,49 @@
+"""Waypoint-path references: poses along the file's waypoints, turn rate, duration, errors."""
+import math
+
+import numpy as np
+import pytest
+
+from conftest import DATA
+from formulations.pusher_slider.model import SliderParams
+from formulations.pusher_slider.references import duration, path_pose, reference
+from pipeline.config import ConfigError, load_experiment
+
+HOOK = DATA / "paths" / "hook.csv"
+
+
+def test_path_pose_follows_the_waypoints_at_the_given_speed():
+    s = np.r_[0.0, 0.05, 0.10, 0.10 + math.hypot(0.04, 0.01)]
+    poses, omega = path_pose(s / 0.05, HOOK, 0.05)
+    assert np.allclose(poses[:2], [[0.0, 0.05, 0.10, 0.14], [0.0, 0.0, 0.0, 0.01]])
+    assert np.allclose(poses[2, :2], 0.0) and omega[0] == 0.0  # straight start
+    mid = 0.5 * (math.atan2(0.01, 0.04) + math.atan2(0.02, 0.03))
+    assert poses[2, 3] == pytest.approx(mid)
+    assert omega[2] > 0  # turning left
+
+
+def test_path_reference_duration_and_nominal_inputs():
+    exp = load_experiment(DATA / "path_small.yaml")
+    ref = exp.conditions[0].task.reference
+    length = 0.10 + math.hypot(0.04, 0.01) + math.hypot(0.03, 0.02)
+    assert duration(ref) == pytest.approx(length / 0.05)
+    x, u = reference(ref, np.array([0.0, duration(ref) + 1.0]), SliderParams())
+    assert np.allclose(x[:2, 1], [0.17, 0.03])
+    assert u[0, 0] > 0 and np.allclose(u[:, 1], 0.0)  # pushing while moving, at rest after
+
+
+def test_bad_waypoint_file_is_named(tmp_path):
+    bad = tmp_path / "bad.csv"
+    bad.write_text("x,y\n0,0\n1,0\n")
+    with pytest.raises(ValueError, match="bad.csv: expected a CSV header naming"):
+        path_pose(np.array([0.0]), bad, 0.1)
+
+
+def test_missing_data_file_is_a_config_error_naming_the_key(tmp_path):
+    text = (DATA / "path_small.yaml").read_text().replace("paths/hook.csv", "paths/none.csv")
+    exp_file = tmp_path / "exp.yaml"
+    exp_file.write_text(text)
+    with pytest.raises(ConfigError) as err:
+        load_experiment(exp_file)
+    assert "reference.path.file" in str(err.value) and "data file not found" in str(err.value)
+    assert str(tmp_path / "paths" / "none.csv") in str(err.value)
