@@ -91,9 +91,13 @@ def cmd_report(exp: Experiment, args) -> int:
 
 
 def cmd_diff(exp: Experiment, args) -> int:
-    from pipeline.diff import diff_tables
-    print(diff_tables(exp, out_dir_of(exp, args.out), REFERENCE / exp.name))
-    return 0
+    """Exit 0 when every selected reference trial agrees with the fresh run, 1 otherwise."""
+    from pipeline.diff import diff_dirs, format_diff
+    fresh = out_dir_of(exp, args.out)
+    ref = (Path(args.reference) if args.reference else REFERENCE) / exp.name
+    result = diff_dirs(exp.name, fresh, ref, trials=args.trials, only=args.only, rtol=args.rtol)
+    print(format_diff(result, fresh, ref))
+    return 0 if result.ok else 1
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -108,6 +112,10 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--address", help="tcp://HOST:PORT of an existing Dask scheduler")
     ap.add_argument("--out", help="results root (default: results/)")
     ap.add_argument("--force", action="store_true", help="recompute cached trials")
+    ap.add_argument("--reference", help="diff: reference results root (default: "
+                    "results/reference/)")
+    ap.add_argument("--rtol", type=float, default=1e-6,
+                    help="diff: relative tolerance of floating-point columns (default 1e-6)")
     ap.add_argument("--skip-unavailable", action="store_true",
                     help="run conditions whose solvers are available, report the rest skipped")
     args = ap.parse_args(argv)

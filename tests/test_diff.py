@@ -1,0 +1,68 @@
+"""`pipeline diff`: trial by trial against a reference, exit 1 naming what differs."""
+import pandas as pd
+import pytest
+
+from conftest import DATA
+from pipeline.cli import main
+from pipeline.config import load_experiment
+from pipeline.diff import diff_trials, values_differ
+from pipeline.runner import run_experiment
+from pipeline.store import TABLE
+
+
+@pytest.fixture(scope="module")
+def runs(tmp_path_factory):
+    """Two runs of the probe experiment (ok, raises, hangs): fresh and reference roots."""
+    root = tmp_path_factory.mktemp("diff")
+    exp = load_experiment(DATA / "probe.yaml")
+    for name in ("fresh", "ref"):
+        run_experiment(exp, root / name / "probe", only="[ohr]*", quiet=True)
+    return root
+
+
+def diff(runs, capsys, *extra) -> tuple[int, str]:
+    code = main(["diff", str(DATA / "probe.yaml"), "--out", str(runs / "fresh"),
+                 "--reference", str(runs / "ref"), *extra])
+    return code, capsys.readouterr().out
+
+
+def test_two_runs_agree_apart_from_times_and_timeouts(runs, capsys):
+    code, out = diff(runs, capsys)
+    assert code == 0, out
+    assert "compared 6 trials" in out and "0 differ" in out
+    assert "hangs trial 0: fresh timeout, reference timeout" in out  # listed apart
+
+
+def test_doctored_reference_row_fails_naming_trial_and_column(runs, capsys, tmp_path):
+    ref = pd.read_parquet(runs / "ref" / "probe" / TABLE)
+    doctored = tmp_path / "ref" / "probe"
+    doctored.mkdir(parents=True)
+    row = (ref.condition == "ok") & (ref.trial == 1)
+    ref.loc[row, "value"] *= 1 + 1e-5
+    ref.to_parquet(doctored / TABLE)
+    code = main(["diff", str(DATA / "probe.yaml"), "--out", str(runs / "fresh"),
+                 "--reference", str(tmp_path / "ref")])
+    out = capsys.readouterr().out
+    assert code == 1
+    assert "DIFFERS ok trial 1:" in out and "value: fresh" in out and "1 differ" in out
+    # the selection: trial 0 only, or another condition, agrees
+    assert main(["diff", str(DATA / "probe.yaml"), "--out", str(runs / "fresh"),
+                 "--reference", str(tmp_path / "ref"), "--trials", "1"]) == 0
+    assert main(["diff", str(DATA / "probe.yaml"), "--out", str(runs / "fresh"),
+                 "--reference", str(tmp_path / "ref"), "--only", "raises"]) == 0
+
+
+def test_missing_fresh_trials_fail_and_new_conditions_do_not(runs, capsys):
+    ref = pd.read_parquet(runs / "ref" / "probe" / TABLE)
+    fresh = ref[ref.trial < 2]
+    result = diff_trials("probe", fresh, ref)
+    assert not result.ok and ("ok", 2) in result.missing_fresh
+    assert diff_trials("probe", ref, fresh).ok  # a fresh trial the reference lacks: listed
+
+
+@pytest.mark.parametrize("a, b, differ", [
+    (1.0, 1.0 + 1e-7, False), (1.0, 1.0 + 1e-5, True), (float("nan"), float("nan"), False),
+    (float("nan"), 0.0, True), (True, True, False), (True, 1.0, True), ("a", "a", False),
+    (12, 12, False), (12, 13, True), (0.0, 1e-300, True), (None, float("nan"), False)])
+def test_cell_comparison(a, b, differ):
+    assert values_differ(a, b, 1e-6) is differ
