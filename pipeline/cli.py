@@ -9,17 +9,58 @@ from pathlib import Path
 from pipeline.config import ConfigError, Experiment, load_experiment
 from pipeline.executor import default_workers
 from pipeline.provenance import ROOT
+from pipeline.store import UnreadableResults
 
 RESULTS = ROOT / "results"
 REFERENCE = RESULTS / "reference"
 
 
+class UsageError(Exception):
+    """A command-line value that cannot be used: reported in one line, exit 2, nothing written."""
+
+
 def out_dir_of(exp: Experiment, out: str | None) -> Path:
     path = Path(out) / exp.name if out else RESULTS / exp.name
     if REFERENCE in path.resolve().parents or path.resolve() == REFERENCE:
-        raise SystemExit(f"error: {path} is inside {REFERENCE}, which holds read-only reference "
-                         "results; choose another --out")
+        raise UsageError(f"argument --out: {path} is inside {REFERENCE}, which holds read-only "
+                         "reference results (make reference EXP=... regenerates them); choose "
+                         "another --out")
     return path
+
+
+def positive_int(text: str) -> int:
+    return _int_at_least(text, 1)
+
+
+def index(text: str) -> int:
+    return _int_at_least(text, 0)
+
+
+def _int_at_least(text: str, low: int) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected an integer >= {low}, got {text!r}") from None
+    if value < low:
+        raise argparse.ArgumentTypeError(f"expected an integer >= {low}, got {value}")
+    return value
+
+
+def positive_float(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number > 0, got {text!r}") from None
+    if not value > 0:
+        raise argparse.ArgumentTypeError(f"expected a number > 0, got {text}")
+    return value
+
+
+def check_selection(exp: Experiment, args) -> None:
+    """The values that need the experiment: a pattern that matches no condition."""
+    if args.only is not None and not exp.select(args.only):
+        raise UsageError(f"argument --only: {args.only!r} matches no condition of {exp.name}; "
+                         f"conditions: {', '.join(c.name for c in exp.conditions)}")
 
 
 def cmd_check(exp: Experiment, args) -> int:
@@ -76,7 +117,10 @@ def cmd_run(exp: Experiment, args) -> int:
         return 2
     md, text = write_report(exp, summary.out_dir)
     print(text)
+    for path in summary.damaged:
+        print(f"damaged row file moved aside and its trial recomputed: {path}")
     print(f"{summary.computed} computed, {summary.cached} cached, {summary.failed} failed; "
+          f"{len(summary.damaged)} damaged rows recomputed; "
           f"skipped conditions: {len(summary.skipped)}; table: {md}; "
           f"{time.monotonic() - t0:.1f} s")
     return 0
@@ -101,26 +145,34 @@ def cmd_diff(exp: Experiment, args) -> int:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m pipeline", description=__doc__)
+    ap = OneLineParser(prog="python -m pipeline", description=__doc__)
     ap.add_argument("command", choices=["check", "run", "report", "diff"])
     ap.add_argument("file", help="experiment YAML")
-    ap.add_argument("--trials", type=int, help="run trials 0..K-1 instead of the YAML's count")
-    ap.add_argument("--trial", type=int, help="run only trial i")
+    ap.add_argument("--trials", type=positive_int,
+                    help="run (diff: compare) trials 0..K-1 instead of the YAML's count")
+    ap.add_argument("--trial", type=index, help="run only trial i")
     ap.add_argument("--only", help="shell-style pattern of condition names")
-    ap.add_argument("--workers", type=int, default=default_workers())
+    ap.add_argument("--workers", type=positive_int, default=default_workers())
     ap.add_argument("--executor", choices=["local", "dask"], default="local")
     ap.add_argument("--address", help="tcp://HOST:PORT of an existing Dask scheduler")
     ap.add_argument("--out", help="results root (default: results/)")
     ap.add_argument("--force", action="store_true", help="recompute cached trials")
     ap.add_argument("--reference", help="diff: reference results root (default: "
                     "results/reference/)")
-    ap.add_argument("--rtol", type=float, default=1e-6,
+    ap.add_argument("--rtol", type=positive_float, default=1e-6,
                     help="diff: relative tolerance of floating-point columns (default 1e-6)")
     ap.add_argument("--skip-unavailable", action="store_true",
                     help="run conditions whose solvers are available, report the rest skipped")
-    args = ap.parse_args(argv)
+    try:
+        args = ap.parse_args(argv)
+    except UsageError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
     if args.address and args.executor != "dask":
         args.executor = "dask"
+    if args.trials is not None and args.trial is not None:
+        print("error: arguments --trials and --trial: give one of them", file=sys.stderr)
+        return 2
     try:
         exp = load_experiment(args.file)
     except ConfigError as exc:
@@ -128,5 +180,19 @@ def main(argv: list[str] | None = None) -> int:
         for e in exc.errors:
             print(f"  {e}", file=sys.stderr)
         return 2
-    return {"check": cmd_check, "run": cmd_run, "report": cmd_report, "diff": cmd_diff}[
-        args.command](exp, args)
+    try:
+        check_selection(exp, args)
+        if args.command != "check":
+            out_dir_of(exp, args.out)
+        return {"check": cmd_check, "run": cmd_run, "report": cmd_report, "diff": cmd_diff}[
+            args.command](exp, args)
+    except (UsageError, UnreadableResults) as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+
+
+class OneLineParser(argparse.ArgumentParser):
+    """An argument parser whose errors are one line naming the flag (no usage block)."""
+
+    def error(self, message: str):
+        raise UsageError(f"{message} (python -m pipeline --help lists the flags)")

@@ -19,7 +19,7 @@ from pipeline.config import Experiment
 from pipeline.runner import SKIPPED_FILE
 from pipeline.stats import (mcnemar_exact, shifted_geometric_mean, wilcoxon_signed_rank,
                             wilson_interval)
-from pipeline.store import load_table
+from pipeline.store import UnreadableResults, load_table
 
 TIME = "solver_time_s"
 
@@ -128,7 +128,11 @@ def write_report(exp: Experiment, out_dir: Path) -> tuple[Path, str]:
     if df.empty:
         raise ValueError(f"{out_dir}: no stored rows to report")
     skipped_path = out_dir / SKIPPED_FILE
-    skipped = json.loads(skipped_path.read_text()) if skipped_path.exists() else {}
+    try:
+        skipped = json.loads(skipped_path.read_text()) if skipped_path.exists() else {}
+    except (OSError, ValueError) as exc:
+        raise UnreadableResults(f"{skipped_path} cannot be read ({exc}); python -m pipeline "
+                                "run EXPERIMENT.yaml rewrites it") from None
     table = condition_table(df, exp)
     table.to_csv(out_dir / "table.csv", index=False)
     table.to_latex(out_dir / "table.tex", index=False, float_format="%.4g", na_rep="")

@@ -30,6 +30,7 @@ class RunSummary:
     computed: int
     failed: int
     skipped: dict[str, str] = field(default_factory=dict)
+    damaged: list[Path] = field(default_factory=list)  # unreadable rows moved aside, recomputed
 
 
 def unavailable_conditions(conditions: list[Condition]) -> dict[str, str]:
@@ -72,6 +73,9 @@ def run_experiment(exp: Experiment, out_dir: Path, *, only: str | None = None,
     if not conditions:
         raise ValueError(f"no condition matches {only!r}; conditions: "
                          f"{', '.join(c.name for c in exp.conditions)}")
+    indices = trial_indices(exp, trials, trial)
+    if not indices:
+        raise ValueError(f"no trials selected (trials={trials!r}, trial={trial!r})")
     skipped = unavailable_conditions(conditions)
     if skipped and not skip_unavailable:
         lines = "\n".join(f"  {k}: {v}" for k, v in skipped.items())
@@ -82,7 +86,12 @@ def run_experiment(exp: Experiment, out_dir: Path, *, only: str | None = None,
     out_dir.mkdir(parents=True, exist_ok=True)
     (out_dir / SKIPPED_FILE).write_text(json.dumps(skipped, indent=2))
     store = Store(out_dir)
-    specs = build_specs(exp, conditions, trial_indices(exp, trials, trial), out_dir)
+    specs = build_specs(exp, conditions, indices, out_dir)
+    # the full matrix's rows are consolidated below: set aside every unreadable one first
+    full = build_specs(exp, [c for c in exp.conditions if c.name not in skipped],
+                       trial_indices(exp, None, None), out_dir)
+    keys = list(dict.fromkeys([s.key for s in full] + [s.key for s in specs]))
+    damaged = store.set_aside_damaged(keys)
     todo = [s for s in specs if force or not store.has(s.key)]
     progress = Progress(exp.name, len(specs), len(specs) - len(todo),
                         stream=io.StringIO() if quiet else sys.stderr)
@@ -96,8 +105,6 @@ def run_experiment(exp: Experiment, out_dir: Path, *, only: str | None = None,
             progress.update(bool(row["success"]))
     progress.close()
     # the table holds every stored trial of the YAML's full matrix, plus this run's extras
-    full = build_specs(exp, [c for c in exp.conditions if c.name not in skipped],
-                       trial_indices(exp, None, None), out_dir)
-    keys = list(dict.fromkeys([s.key for s in full] + [s.key for s in specs]))
     store.consolidate(keys)
-    return RunSummary(out_dir, len(specs), len(specs) - len(todo), len(todo), failed, skipped)
+    return RunSummary(out_dir, len(specs), len(specs) - len(todo), len(todo), failed, skipped,
+                      damaged)

@@ -4,12 +4,15 @@
 moment a trial finishes, so an interrupted run (Ctrl-C, kill -9) loses nothing that finished.
 `results/<experiment>/trials.parquet` is the consolidated table, rebuilt from the rows.
 A trial's key hashes its resolved parameters and the code hash (pipeline.provenance).
+A row file that cannot be read (truncated, overwritten) is moved aside to `rows/damaged/`
+by `set_aside_damaged`, so the run recomputes it.
 """
 from __future__ import annotations
 
 import hashlib
 import json
 import os
+import time
 from pathlib import Path
 
 import pandas as pd
@@ -19,6 +22,15 @@ import pyarrow.feather as feather
 from pipeline.provenance import code_hash
 
 TABLE = "trials.parquet"
+DAMAGED = "damaged"
+
+
+class UnreadableResults(RuntimeError):
+    """A results file that cannot be read; the message names it and the remedy."""
+
+
+class ResultsMissing(UnreadableResults):
+    """The experiment has not been run into this folder."""
 
 
 def trial_key(params: dict) -> str:
@@ -40,6 +52,25 @@ class Store:
     def has(self, key: str) -> bool:
         return self._path(key).exists()
 
+    def set_aside_damaged(self, keys: list[str]) -> list[Path]:
+        """Move the stored rows of `keys` that cannot be read to rows/damaged/ (stamped with
+        the time, never overwritten); return where they went."""
+        moved = []
+        for key in keys:
+            path = self._path(key)
+            if not path.exists():
+                continue
+            try:
+                table = feather.read_table(path)
+                if table.num_rows != 1:
+                    raise ValueError(f"{table.num_rows} rows")
+            except (OSError, ValueError, pa.ArrowException):
+                aside = self.rows_dir / DAMAGED / f"{key}.{time.strftime('%Y%m%dT%H%M%S')}.arrow"
+                aside.parent.mkdir(exist_ok=True)
+                os.replace(path, aside)
+                moved.append(aside)
+        return moved
+
     def put(self, key: str, row: dict) -> None:
         self.rows_dir.mkdir(parents=True, exist_ok=True)
         tmp = self.rows_dir / f".{key}.{os.getpid()}.tmp"
@@ -56,7 +87,7 @@ class Store:
             return pd.DataFrame()
         # one Arrow concatenation (columns missing from a row become nulls), then one
         # conversion: ten times faster than concatenating a DataFrame per row
-        tables = [feather.read_table(f) for f in files]
+        tables = [_read_row(f) for f in files]
         return pa.concat_tables(tables, promote_options="permissive").to_pandas()
 
     def consolidate(self, keys: list[str]) -> Path:
@@ -72,9 +103,23 @@ class Store:
         return path
 
 
+def _read_row(path: Path) -> pa.Table:
+    try:
+        return feather.read_table(path)
+    except (OSError, ValueError, pa.ArrowException) as exc:
+        raise UnreadableResults(f"{path} cannot be read ({exc}); run the experiment again: "
+                                "it moves the file aside and recomputes the trial") from None
+
+
 def load_table(root: Path) -> pd.DataFrame:
     """The consolidated table of an experiment directory."""
     path = Path(root) / TABLE
     if not path.exists():
-        raise FileNotFoundError(f"{path} does not exist: run the experiment first")
-    return pd.read_parquet(path)
+        raise ResultsMissing(f"{path} does not exist: run the experiment first "
+                                "(python -m pipeline run EXPERIMENT.yaml)")
+    try:
+        return pd.read_parquet(path)
+    except (OSError, ValueError, pa.ArrowException) as exc:
+        raise UnreadableResults(f"{path} cannot be read ({str(exc).splitlines()[0]}); "
+                                "python -m pipeline run EXPERIMENT.yaml rebuilds it from the "
+                                "stored rows") from None

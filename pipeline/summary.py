@@ -11,7 +11,7 @@ import numpy as np
 from pipeline.cli import RESULTS
 from pipeline.config import load_experiment
 from pipeline.report import condition_table, write_report
-from pipeline.store import load_table
+from pipeline.store import ResultsMissing, UnreadableResults, load_table
 
 SHOWN = ("condition", "trials", "success_rate", "time_avg_s", "time_min_s", "time_max_s",
          "time_median_s", "time_sgm_all_s", "iterations_median")
@@ -33,8 +33,11 @@ def section(yaml_path: str) -> list[str]:
     lines = [f"## {exp.name}", "", f"Definition: `{yaml_path}`. " + exp.description.strip(), ""]
     try:
         md, _ = write_report(exp, out_dir)
-    except FileNotFoundError:
+    except ResultsMissing:
         return lines + [f"Not run yet: `python -m pipeline run {yaml_path}`.", ""]
+    except UnreadableResults as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return lines + [f"Not reported: {exc}", ""]
     table = condition_table(load_table(out_dir), exp)
     paper_cols = [c for c in table.columns if c.startswith("paper_")]
     cols = list(SHOWN) + [f"{m}_mean" for m in exp.report.metrics] + paper_cols

@@ -1,0 +1,70 @@
+"""Bad command-line values and damaged results files: one line naming the flag or the file,
+exit 2, nothing written, no traceback."""
+import subprocess
+import sys
+
+import pytest
+
+from conftest import DATA, ROOT
+from pipeline.cli import main
+from pipeline.config import load_experiment
+from pipeline.runner import run_experiment
+from pipeline.store import TABLE, Store
+
+PROBE = str(DATA / "probe.yaml")
+
+
+@pytest.mark.parametrize("command, flags, named", [
+    ("run", ["--trials", "-1"], "argument --trials: expected an integer >= 1, got -1"),
+    ("run", ["--trials", "0"], "argument --trials: expected an integer >= 1, got 0"),
+    ("run", ["--trials", "many"], "argument --trials: expected an integer >= 1, got 'many'"),
+    ("run", ["--trial", "-2"], "argument --trial: expected an integer >= 0, got -2"),
+    ("run", ["--workers", "0"], "argument --workers: expected an integer >= 1, got 0"),
+    ("run", ["--workers", "-3"], "argument --workers: expected an integer >= 1, got -3"),
+    ("run", ["--trials", "2", "--trial", "1"], "arguments --trials and --trial"),
+    ("run", ["--only", "nothing*"], "argument --only: 'nothing*' matches no condition"),
+    ("check", ["--only", "nothing*"], "argument --only: 'nothing*' matches no condition"),
+    ("diff", ["--rtol", "0"], "argument --rtol: expected a number > 0, got 0"),
+    ("run", ["--out", str(ROOT / "results" / "reference")], "argument --out:"),
+])
+def test_bad_value_is_one_line_naming_the_flag_and_writes_nothing(tmp_path, capsys, command,
+                                                                  flags, named):
+    args = [command, PROBE, *flags] + ([] if "--out" in flags else ["--out", str(tmp_path)])
+    assert main(args) == 2
+    err = capsys.readouterr().err
+    assert named in err and len(err.strip().splitlines()) == 1, err
+    assert not any(tmp_path.iterdir())
+
+
+def test_damaged_row_is_named_moved_aside_and_recomputed(tmp_path, capsys):
+    exp = load_experiment(DATA / "probe.yaml")
+    run_experiment(exp, tmp_path / "probe", only="ok", quiet=True)
+    store = Store(tmp_path / "probe")
+    victim = sorted(store.rows_dir.glob("*.arrow"))[1]
+    victim.write_bytes(victim.read_bytes()[:100])  # truncated
+    assert main(["run", PROBE, "--only", "ok", "--out", str(tmp_path)]) == 0
+    out = capsys.readouterr().out
+    assert "1 computed, 2 cached" in out and "1 damaged rows recomputed" in out
+    aside = list((store.rows_dir / "damaged").glob("*.arrow"))
+    assert len(aside) == 1 and aside[0].name.startswith(victim.stem) and str(aside[0]) in out
+    assert victim.exists() and len(store.rows()) == 3
+
+
+def test_damaged_table_report_names_the_file_and_run_rebuilds_it(tmp_path):
+    exp = load_experiment(DATA / "probe.yaml")
+    run_experiment(exp, tmp_path / "probe", only="ok", quiet=True)
+    table = tmp_path / "probe" / TABLE
+    table.write_bytes(table.read_bytes()[:-200])
+    cmd = [sys.executable, "-m", "pipeline", "report", PROBE, "--out", str(tmp_path)]
+    out = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
+    assert out.returncode == 2 and "Traceback" not in out.stderr
+    assert f"{table} cannot be read" in out.stderr and "rebuilds it" in out.stderr
+    run = subprocess.run([sys.executable, "-m", "pipeline", "run", PROBE, "--only", "ok",
+                          "--out", str(tmp_path)], cwd=ROOT, capture_output=True, text=True)
+    assert run.returncode == 0 and "0 computed, 3 cached" in run.stdout
+    assert subprocess.run(cmd, cwd=ROOT, capture_output=True).returncode == 0
+
+
+def test_report_before_any_run_says_so(tmp_path, capsys):
+    assert main(["report", PROBE, "--out", str(tmp_path)]) == 2
+    assert "does not exist: run the experiment first" in capsys.readouterr().err
