@@ -11,7 +11,7 @@ EXP ?= qs_planning
 RUN_FLAGS ?=
 BENCH_FLAGS ?=
 
-.PHONY: setup test test-all qs-planning fig3 fig3-h003 fig3-mujoco fig4 reproduce report bench view check clean
+.PHONY: setup test test-all qs-planning fig3 fig3-h003 fig3-mujoco fig4 reproduce report reference bench view check clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -61,6 +61,10 @@ reproduce: setup                  ## every implemented table and figure, then re
 
 report: setup                     ## rebuild results/REPORT.md from stored rows
 	$(PY) -m pipeline.summary $(EXPERIMENTS)
+
+reference: setup                  ## regenerate results/reference/EXP from a fresh run: make reference EXP=fig3_line [ONLY='nlp_*']
+	$(PY) -m pipeline run experiments/$(EXP).yaml $(if $(ONLY),--only '$(ONLY)') $(RUN_FLAGS)
+	$(PY) -m pipeline.reference experiments/$(EXP).yaml $(if $(ONLY),--only '$(ONLY)')
 
 bench: setup                      ## speed figures, side by side in one run
 	$(PY) -m pipeline.bench $(BENCH_FLAGS)

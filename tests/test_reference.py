@@ -1,0 +1,61 @@
+"""Shipped references match their manifests; `pipeline.reference` regenerates one from a
+complete fresh run only, recording the commit and machine."""
+import json
+
+import pandas as pd
+import pytest
+
+from conftest import DATA, ROOT
+import pipeline.reference as reference
+from pipeline.config import load_experiment
+from pipeline.reference import MANIFEST, ReferenceRefused, file_hashes, regenerate
+from pipeline.runner import run_experiment
+from pipeline.store import load_table
+
+PROBE = DATA / "probe.yaml"
+SHIPPED = sorted(p for p in (ROOT / "results" / "reference").iterdir() if p.is_dir())
+
+
+@pytest.mark.parametrize("folder", SHIPPED, ids=[p.name for p in SHIPPED])
+def test_shipped_reference_matches_its_manifest(folder):
+    manifest = json.loads((folder / MANIFEST).read_text())
+    assert manifest["experiment"] == folder.name and manifest["history"]
+    assert file_hashes(folder) == manifest["files"], \
+        "results/reference/ changed outside make reference"
+
+
+@pytest.fixture
+def fresh(tmp_path):
+    exp = load_experiment(PROBE)
+    run_experiment(exp, tmp_path / "fresh" / "probe", only="[or]*", quiet=True)
+    return tmp_path / "fresh"
+
+
+def test_regenerates_with_manifest_and_merges_by_condition(fresh, tmp_path):
+    ref = tmp_path / "ref"
+    for only in ("ok", "raises"):
+        regenerate(PROBE, fresh, ref, only, allow_dirty=True)
+    table = load_table(ref / "probe")
+    assert sorted(set(table.condition)) == ["ok", "raises"] and len(table) == 6
+    manifest = json.loads((ref / "probe" / MANIFEST).read_text())
+    assert [h["conditions"] for h in manifest["history"]] == [["ok"], ["raises"]]
+    assert {"commit", "machine", "date", "code_hash"} <= set(manifest["history"][-1])
+    assert manifest["files"] == file_hashes(ref / "probe")
+    # the second regeneration of one condition reports what moved: nothing
+    out = regenerate(PROBE, fresh, ref, "ok", allow_dirty=True)
+    assert "0 differ" in out and len(load_table(ref / "probe")) == 6
+
+
+def test_refuses_an_incomplete_run(fresh, tmp_path):
+    rows = fresh / "probe" / "trials.parquet"
+    df = pd.read_parquet(rows)
+    df[df.trial < 2].to_parquet(rows)
+    with pytest.raises(ReferenceRefused, match="lacks 1 trials.*ok trial 2"):
+        regenerate(PROBE, fresh, tmp_path / "ref", "ok", allow_dirty=True)
+    assert not (tmp_path / "ref").exists()
+
+
+def test_refuses_uncommitted_code(fresh, tmp_path, monkeypatch):
+    monkeypatch.setattr(reference, "uncommitted", lambda paths: " M pipeline/trial.py")
+    with pytest.raises(ReferenceRefused, match="commit them first"):
+        regenerate(PROBE, fresh, tmp_path / "ref", "ok", allow_dirty=False)
