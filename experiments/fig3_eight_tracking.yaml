@@ -83,6 +83,9 @@ grids:
       task.control_period_s: [0.3, 0.1]
 report:
   baseline: nlp_stc_euler_period0.3
+  # fig3_eight's paper figure belongs to its nlp_stc condition, which this study does not have
+  # (found by the check that report.paper names conditions; it was never shown here)
+  paper: {nlp_stc: null}
   # prediction_error_mean_m: the plan's position one control period ahead against the plant's
   # (the model's error); plan_error_mean_m: the same prediction against the reference (what
   # the optimiser aims for); cross_track_error_mean_m: the signed error across the path,

@@ -68,7 +68,7 @@ def solve_times(cond, goals: list[dict], jit: bool = False) -> dict:
     params = SliderParams(**t.slider.model_dump())
     limits = PushingLimits(**t.limits.model_dump())
     weights = TrackingWeights(**t.weights.model_dump())
-    settings = replace(qs_planning.settings_of(quieted(cond).solver), jit=jit)
+    settings = replace(quieted(cond).solver.settings(), jit=jit)
     backend = get_solver(cond.solver.name)
     times, iters, ok = [], [], 0
     for i, g in enumerate(goals):

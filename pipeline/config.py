@@ -19,7 +19,9 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_valida
 
 from formulations.pusher_slider.mujoco_plant import MujocoPlantParams as _MJ
 from pipeline.data_files import BASE_DIR, DataFile
+from solvers.native_options import refusal
 from solvers.registry import check_optional_settings, get_backend, known_solvers
+from solvers.result import SolverSettings
 
 
 class Strict(BaseModel):
@@ -149,6 +151,10 @@ class SolverConfig(Strict):
         check_optional_settings(self.name, self)
         return self
 
+    def settings(self) -> SolverSettings:
+        """The settings every backend reads."""
+        return SolverSettings(**self.model_dump(exclude={"name"}))
+
 
 # ----------------------------------------------------------------------------- tasks
 class SliderConfig(Strict):
@@ -201,6 +207,13 @@ class PlanningSuccess(Strict):
     slip_threshold: float = Field(1e-3, gt=0, description="m/s, |dpy| above this is sliding")
 
 
+def check_contact_limit(task) -> None:
+    """The contact-point limit lies on the pushed face: py_max <= side / 2."""
+    if task.limits.py_max > 0.5 * task.slider.side:
+        raise ValueError(f"limits.py_max ({task.limits.py_max} m) exceeds half of slider.side "
+                         f"({task.slider.side} m): the contact point must lie on the face")
+
+
 class QsPlanningTask(Strict):
     """Plan a push from rest to a random goal with a static initial guess; judge the plan by
     rolling it out on the exact plant."""
@@ -214,6 +227,11 @@ class QsPlanningTask(Strict):
     success: PlanningSuccess
     plant_substep_s: float = Field(0.005, gt=0)
     record: bool = True
+
+    @model_validator(mode="after")
+    def _consistent(self):
+        check_contact_limit(self)
+        return self
 
 
 class LineReference(Strict):
@@ -313,6 +331,24 @@ class QsMpcTask(Strict):
     def period(self) -> float:
         return self.control_period_s or self.horizon.h
 
+    @model_validator(mode="after")
+    def _consistent(self):
+        check_contact_limit(self)
+        if self.perturbation[3] > self.limits.py_max:
+            raise ValueError(f"perturbation[3] ({self.perturbation[3]} m, the contact point's) "
+                             f"exceeds limits.py_max ({self.limits.py_max} m)")
+        if self.period > self.horizon.n * self.horizon.h:
+            raise ValueError(f"control_period_s ({self.period} s) is longer than the horizon "
+                             f"horizon.n * horizon.h ({self.horizon.n * self.horizon.h:g} s)")
+        if self.success.final_error_m > self.success.workspace_m:
+            raise ValueError(f"success.final_error_m ({self.success.final_error_m} m) exceeds "
+                             f"success.workspace_m ({self.success.workspace_m} m)")
+        if self.plant.kind == "mujoco" and self.plant.support_radius_m >= 0.5 * self.slider.side:
+            raise ValueError(f"plant.support_radius_m ({self.plant.support_radius_m} m) does not "
+                             f"fit under the box: it must be below half of slider.side "
+                             f"({self.slider.side} m)")
+        return self
+
 
 class ProbeTask(Strict):
     """Exercises the executor (raise, crash, hang) without solving anything."""
@@ -361,6 +397,11 @@ class Condition(Strict):
             if solver_kind != kind:
                 raise ValueError(f"{key} {solver.name!r} solves {solver_kind} problems but "
                                  f"formulation {self.formulation.kind!r} is a {kind}")
+        if self.formulation.kind == "qs_miqp" and \
+                sum(self.formulation.sections) != self.task.horizon.n:
+            raise ValueError(f"formulation.sections {self.formulation.sections} cover "
+                             f"{sum(self.formulation.sections)} steps but task.horizon.n is "
+                             f"{self.task.horizon.n}")
         if self.initial_solver is not None and self.task.kind != "qs_mpc":
             raise ValueError(f"initial_solver applies to qs_mpc tasks (episodes), not to "
                              f"{self.task.kind!r}")
@@ -395,6 +436,13 @@ class Experiment(Strict):
             raise ValueError(f"condition names must be unique; repeated: {', '.join(dup)}")
         if not names:
             raise ValueError("no conditions: give `conditions` or `grids`")
+        if self.report.baseline is not None and self.report.baseline not in names:
+            raise ValueError(f"report.baseline {self.report.baseline!r} names no condition; "
+                             f"conditions: {', '.join(names)}")
+        unknown = sorted(set(self.report.paper) - set(names))
+        if unknown:
+            raise ValueError(f"report.paper names {', '.join(map(repr, unknown))}, not among "
+                             f"the conditions: {', '.join(names)}")
         return self
 
     def condition(self, name: str) -> Condition:
@@ -417,9 +465,13 @@ class ConfigError(Exception):
 
 def _deep_merge(base: dict, override: dict) -> dict:
     """`override` on top of `base`, nested dicts merged key by key, except that a dict naming
-    another `kind` (another member of a tagged union) replaces the base's dict whole."""
+    another `kind` (another member of a tagged union) replaces the base's dict whole, and a
+    key set to null removes the base's key (its default applies)."""
     out = copy.deepcopy(base)
     for k, v in override.items():
+        if v is None:
+            out.pop(k, None)
+            continue
         merge = isinstance(v, dict) and isinstance(out.get(k), dict) \
             and v.get("kind", out[k].get("kind")) == out[k].get("kind")
         out[k] = _deep_merge(out[k], v) if merge else v
@@ -476,6 +528,8 @@ def _expand_grid(grid: Any, where: str, errors: list[str]) -> list[dict]:
 
 def _format_loc(loc: tuple, conditions: list) -> str:
     """Key path of a pydantic error; a condition is named by its `name` where it has one."""
+    if not loc:
+        return "(experiment)"
     parts = [str(p) for p in loc]
     if len(loc) >= 2 and loc[0] == "conditions" and isinstance(loc[1], int):
         cond = conditions[loc[1]] if loc[1] < len(conditions) else None
@@ -571,6 +625,23 @@ def load_experiment(path: str | Path) -> Experiment:
                 msg = f"{msg} (got {repr(e.get('input'))[:80]})"
             errors.append(f"{path}: {loc}: {msg}")
         exp = None
+    if exp is not None:
+        errors += _native_option_errors(exp, path, resolved)
     if errors:
         raise ConfigError(errors)
     return exp
+
+
+def _native_option_errors(exp: Experiment, path: Path, raw_conditions: list) -> list[str]:
+    """Each available solver's refusal of the native options a condition gives it."""
+    errors = []
+    for i, c in enumerate(exp.conditions):
+        for key, cfg in c.solver_configs().items():
+            backend = get_backend(cfg.name)
+            if not cfg.options or backend.availability() is not None:
+                continue
+            why = refusal(backend, cfg.settings())
+            if why:
+                loc = _format_loc(("conditions", i, key, "options"), raw_conditions)
+                errors.append(f"{path}: {loc}: {cfg.name} refuses these options: {why}")
+    return errors

@@ -20,6 +20,7 @@ import casadi as ca
 import numpy as np
 
 from formulations.nlp_builder import NlpProblem
+from solvers.native_options import nlp_refusal
 from solvers.registry import SolverBackend, check_optional_settings, register
 from solvers.result import SolverSettings, SolveResult
 
@@ -202,6 +203,8 @@ for _name, _plugin, _optional in (
         ("ipopt", "ipopt", ()),  # ipopt scales the objective itself (nlp_scaling_method)
         ("fatrop", "fatrop", ("objective_scaling",)),
         ("sqp", "sqpmethod", ("hessian", "real_time_iteration", "objective_scaling"))):
-    register(SolverBackend(name=_name, problem_kind="nlp", solve=_make_solve(_name),
+    _solve = _make_solve(_name)
+    register(SolverBackend(name=_name, problem_kind="nlp", solve=_solve,
                            availability=lambda p=_plugin: _plugin_reason(p),
-                           optional_settings=frozenset(_optional)))
+                           optional_settings=frozenset(_optional),
+                           check_options=lambda s, f=_solve: nlp_refusal(f, s)))

@@ -11,6 +11,7 @@ import time
 
 import numpy as np
 
+from solvers.native_options import gurobi_refusal, keyword_refusal, scip_refusal
 from solvers.registry import SolverBackend, register
 from solvers.result import SolverSettings, SolveResult
 
@@ -143,9 +144,15 @@ def solve_daqp(miqp, settings: SolverSettings, time_limit_s: float | None = None
                 "nodes": int(info.get("nodes", -1))})
 
 
+def _daqp_refusal(settings: SolverSettings) -> str | None:
+    import daqp
+    return keyword_refusal(daqp.solve, settings, {"hessian_regularisation"},
+                           set_by_backend={"blower", "sense"})
+
+
 register(SolverBackend(name="daqp", problem_kind="miqp", solve=solve_daqp,
-                       availability=_daqp_availability))
+                       availability=_daqp_availability, check_options=_daqp_refusal))
 register(SolverBackend(name="scip", problem_kind="miqp", solve=solve_scip,
-                       availability=_scip_availability))
+                       availability=_scip_availability, check_options=scip_refusal))
 register(SolverBackend(name="gurobi", problem_kind="miqp", solve=solve_gurobi,
-                       availability=_gurobi_availability))
+                       availability=_gurobi_availability, check_options=gurobi_refusal))

@@ -29,6 +29,9 @@ class SolverBackend:
     solve: Callable
     availability: Callable[[], str | None]  # None if available, else the reason it is not
     optional_settings: frozenset[str] = frozenset()  # of solvers.result.OPTIONAL_SETTINGS
+    # why the solver refuses a SolverSettings' native options (None if it takes them), checked
+    # against its own option list; None: the backend has no list to check against
+    check_options: Callable | None = None
 
 
 _REGISTRY: dict[str, SolverBackend] = {}

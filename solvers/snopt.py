@@ -19,6 +19,7 @@ import numpy as np
 
 from formulations.nlp_builder import NlpProblem
 from solvers.casadi_nlp import bound_violation
+from solvers.native_options import nlp_refusal
 from solvers.registry import SolverBackend, register
 from solvers.result import SolverSettings, SolveResult
 
@@ -120,4 +121,5 @@ def solve(problem: NlpProblem, settings: SolverSettings,
         extras={"build_time_s": build_s, "snopt_info": int(details.info)})
 
 
-register(SolverBackend(name="snopt", problem_kind="nlp", solve=solve, availability=_availability))
+register(SolverBackend(name="snopt", problem_kind="nlp", solve=solve, availability=_availability,
+                       check_options=lambda s: nlp_refusal(solve, s)))

@@ -140,6 +140,7 @@ def test_variant_naming_conditions_replaces_the_base_grids_too(tmp_path):
           - name: only
             formulation: {kind: qs_nlp, friction: {kind: cc, slack_weight: 100}}
             solver: {name: ipopt}
+        report: {baseline: null}    # the base's baseline is not among these conditions
         """, "variant.yaml")
     assert [c.name for c in load_experiment(variant).conditions] == ["only"]
     inherit = write(tmp_path, "extends: base.yaml\nname: v2\n", "v2.yaml")

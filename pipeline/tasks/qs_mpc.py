@@ -27,7 +27,7 @@ from formulations.pusher_slider.plant import SEPARATE
 from formulations.pusher_slider.references import duration, reference
 from pipeline.tasks.outcome import TrialOutcome
 from pipeline.tasks.pushing_execution import make_plant, slip_modes
-from pipeline.tasks.qs_planning import friction_model, settings_of
+from pipeline.tasks.qs_planning import friction_model
 from solvers.registry import get_solver
 
 
@@ -69,9 +69,9 @@ class Controller:
         self.n, self.h = task.horizon.n, task.horizon.h
         self.formulation = condition.formulation
         self.backend = get_solver(condition.solver.name)
-        self.settings = settings_of(condition.solver)
+        self.settings = condition.solver.settings()
         init = condition.initial_solver
-        self.initial = (get_solver(init.name), settings_of(init)) if init else None
+        self.initial = (get_solver(init.name), init.settings()) if init else None
         self.u_nominal = u_nominal  # t -> (3, N) nominal inputs over the horizon from t
         self.plan: tuple[np.ndarray, np.ndarray] | None = None  # states (4, N+1), inputs (3, N)
         self.warm: tuple | None = None  # NLP start for the next step: (w, lam_x, lam_g)

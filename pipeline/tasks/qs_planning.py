@@ -62,13 +62,6 @@ def solve_plan(build, friction_cfg, backend, settings: SolverSettings,
                                                         for r in results)})
 
 
-def settings_of(cfg) -> SolverSettings:
-    """Solver settings of a condition's solver config."""
-    return SolverSettings(tol=cfg.tol, max_iter=cfg.max_iter, mip_gap=cfg.mip_gap, jit=cfg.jit,
-                          hessian=cfg.hessian, real_time_iteration=cfg.real_time_iteration,
-                          objective_scaling=cfg.objective_scaling, options=dict(cfg.options))
-
-
 def plan_modes(u: np.ndarray, slip_threshold: float) -> np.ndarray:
     """Friction mode per knot implied by the plan's face velocity dpy (m/s)."""
     return slip_modes(u[2], slip_threshold)
@@ -113,7 +106,7 @@ def run(condition, sample: dict, time_limit_s: float) -> TrialOutcome:
     problem, res = solve_plan(
         lambda model: build_pushing_nlp(params, limits, weights, model, h, x_init, x_ref,
                                         integrator=condition.formulation.integrator),
-        condition.formulation.friction, get_solver(cfg.name), settings_of(cfg), time_limit_s)
+        condition.formulation.friction, get_solver(cfg.name), cfg.settings(), time_limit_s)
     sol = problem.decode(res.solution)
     x_plan, u_plan = sol["x"], inputs_of(sol)
 

@@ -1,0 +1,160 @@
+"""Native solver options checked against each solver's own option list before any trial runs.
+
+NLP solvers (IPOPT, Fatrop, CasADi's SQP and its QP solvers, SNOPT through Drake) read their
+options when they are built or first called, so the check solves a two-stage probe OCP with the
+condition's settings through the backend itself and reports what the solver refused. The MIQP
+solvers expose their lists directly: SCIP's parameter table, Gurobi's setParam, DAQP's
+keyword arguments.
+"""
+from __future__ import annotations
+
+import contextlib
+import ctypes
+import dataclasses
+import inspect
+import io
+import json
+import os
+import re
+import sys
+import tempfile
+from functools import lru_cache
+
+import numpy as np
+
+from solvers.result import SolverSettings
+
+REFUSAL = re.compile(r"No such|Unknown|not supported|Invalid|not recognized|not a valid|"
+                     r"Error setting|must be|Unable to set", re.IGNORECASE)
+
+
+@contextlib.contextmanager
+def captured_output():
+    """Collect what this process prints into a list of lines: at the file descriptors 1 and 2
+    (C libraries) and through sys.stdout / sys.stderr (CasADi prints through Python's)."""
+    lines: list[str] = []
+    sys.stdout.flush()
+    sys.stderr.flush()
+    saved = os.dup(1), os.dup(2)
+    text = io.StringIO()
+    with tempfile.TemporaryFile(mode="w+") as tmp:
+        os.dup2(tmp.fileno(), 1)
+        os.dup2(tmp.fileno(), 2)
+        try:
+            with contextlib.redirect_stdout(text), contextlib.redirect_stderr(text):
+                yield lines
+        finally:
+            ctypes.CDLL(None).fflush(None)
+            os.dup2(saved[0], 1)
+            os.dup2(saved[1], 2)
+            os.close(saved[0])
+            os.close(saved[1])
+            tmp.seek(0)
+            lines += tmp.read().splitlines() + text.getvalue().splitlines()
+
+
+def _reason(text: str) -> str:
+    """The line of a solver's error text that says what it refused, without source paths."""
+    lines = [ln.strip() for ln in text.splitlines() if ln.strip()]
+    hits = [ln for ln in lines if REFUSAL.search(ln)]
+    line = (hits or lines or ["(no message)"])[0]
+    return re.sub(r"^.*?\.(cpp|hpp|c|h):\d+:\s*", "", line)
+
+
+@lru_cache(maxsize=1)
+def probe_problem():
+    """A two-stage OCP (x_{k+1} = x_k + u_k, |u| <= 1, quadratic cost) for solvers to read
+    their options on."""
+    from formulations.nlp_builder import NlpBuilder
+    b = NlpBuilder()
+    x_init = b.param("x_init", np.ones(1))
+    x = b.var("x", 1)
+    b.equal(x - x_init, tag="initial_state")
+    for _ in range(2):
+        u = b.var("u", 1, lb=-1.0, ub=1.0)
+        b.cost += x ** 2 + u ** 2
+        x_next = b.var("x", 1)
+        b.gap(x_next - x - u)
+        b.end_stage()
+        x = x_next
+    b.cost += x ** 2
+    return b.build(structure_key="native-option-probe")
+
+
+def nlp_refusal(solve, settings: SolverSettings) -> str | None:
+    """Solve the probe with `settings` (no JIT) through a backend's `solve`; what it refused."""
+    settings = dataclasses.replace(settings, jit=False)
+    with captured_output() as out:
+        try:
+            solve(probe_problem(), settings, None)
+            error = None
+        except Exception as exc:  # the solver's own refusal, whatever its type
+            error = str(exc)
+    said = [ln for ln in out if REFUSAL.search(ln)]
+    if error is None and not said:
+        return None
+    return "; ".join(dict.fromkeys(([_reason(error)] if error else []) +
+                                   [_reason(ln) for ln in said[:2]]))
+
+
+def scip_refusal(settings: SolverSettings) -> str | None:
+    import pyscipopt
+    model = pyscipopt.Model()
+    model.hideOutput()
+    known = model.getParams()
+    for name, value in settings.options.items():
+        if name not in known:
+            return f"SCIP has no parameter {name!r} (its {len(known)} parameters: see " \
+                   "scip --help or Model.getParams())"
+        try:
+            model.setParam(name, value)
+        except (ValueError, TypeError, KeyError, LookupError) as exc:
+            return f"SCIP refuses {name} = {value!r}: {exc}"
+    return None
+
+
+def gurobi_refusal(settings: SolverSettings) -> str | None:
+    import gurobipy as gp
+    with gp.Env(params={"OutputFlag": 0}) as env, gp.Model(env=env) as model:
+        for name, value in settings.options.items():
+            try:
+                model.setParam(name, value)
+            except (gp.GurobiError, TypeError, ValueError) as exc:
+                return f"Gurobi refuses {name} = {value!r}: {exc}"
+    return None
+
+
+def keyword_refusal(function, settings: SolverSettings, own: set[str],
+                    set_by_backend: set[str]) -> str | None:
+    """Options passed as keyword arguments to `function`, apart from those the backend sets
+    itself, plus the backend's `own`."""
+    params = inspect.signature(function).parameters
+    known = {n for n, p in params.items()
+             if p.default is not inspect.Parameter.empty} - set_by_backend | own
+    unknown = sorted(set(settings.options) - known)
+    if unknown:
+        return f"unknown option {unknown[0]!r}; known: {', '.join(sorted(known))}"
+    return None
+
+
+_MEMO: dict[tuple[str, str], str | None] = {}
+
+
+def refusal(backend, settings: SolverSettings) -> str | None:
+    """Why `backend` refuses the native options of `settings` (None if it takes them);
+    remembered per backend and options for the process."""
+    if backend.check_options is None or not settings.options:
+        return None
+    key = (backend.name, json.dumps(dataclasses.asdict(settings), sort_keys=True, default=str))
+    if key not in _MEMO:
+        why = backend.check_options(settings)
+        _MEMO[key] = None if why is None else \
+            f"{why} (options given: {', '.join(_dotted_keys(settings.options))})"
+    return _MEMO[key]
+
+
+def _dotted_keys(options: dict, prefix: str = "") -> list[str]:
+    out = []
+    for k, v in options.items():
+        out += _dotted_keys(v, f"{prefix}{k}.") if isinstance(v, dict) and v else [prefix + k]
+    return out
