@@ -8,100 +8,10 @@ receding-horizon warm start.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field, replace
-from typing import Callable
-
 import casadi as ca
 import numpy as np
 
-
-@dataclass
-class NlpProblem:
-    """A CasADi NLP  min f(w; p)  s.t.  lbw <= w <= ubw,  lbg <= g(w; p) <= ubg, from guess w0.
-
-    `p` are parameters with values `p_value` (initial state, reference): problems that differ
-    only in them share `structure_key`, so a solver built once is reused. `equality[i]` tells
-    whether g_i is an equality (Fatrop needs it); `decode` maps a solution vector to named
-    numpy trajectories.
-    """
-
-    w: ca.SX
-    p: ca.SX
-    p_value: np.ndarray
-    structure_key: str
-    f: ca.SX
-    g: ca.SX
-    lbw: np.ndarray
-    ubw: np.ndarray
-    lbg: np.ndarray
-    ubg: np.ndarray
-    w0: np.ndarray
-    equality: list[bool]
-    decode: Callable[[np.ndarray], dict[str, np.ndarray]]
-    var_index: dict[str, list[tuple[int, int]]]
-    param_shapes: dict[str, tuple[int, int]]
-    row_groups: dict[str, list[np.ndarray]]
-    meta: dict = field(default_factory=dict)
-    lam_x0: np.ndarray | None = None
-    lam_g0: np.ndarray | None = None
-
-    def encode(self, values: dict[str, np.ndarray], base: np.ndarray | None = None) -> np.ndarray:
-        """A primal vector from named trajectories (as `decode` returns them); variables not
-        named keep their value in `base` (default: the initial guess)."""
-        w = (self.w0 if base is None else base).copy()
-        for name, arr in values.items():
-            cols = np.atleast_2d(np.asarray(arr, dtype=float))
-            for j, (i, n) in enumerate(self.var_index[name]):
-                w[i:i + n] = cols[:, j]
-        return w
-
-    def pack_params(self, values: dict[str, np.ndarray]) -> np.ndarray:
-        """The parameter vector from named values, in declaration order (column-major)."""
-        out = []
-        for name, shape in self.param_shapes.items():
-            v = np.asarray(values[name], dtype=float).reshape(shape, order="F")
-            out.append(v.ravel(order="F"))
-        return np.concatenate(out)
-
-    def with_values(self, params: dict[str, np.ndarray],
-                    guess: dict[str, np.ndarray] | None = None) -> "NlpProblem":
-        """The same NLP (same structure, so a built solver is reused) at other parameter values
-        and initial guess."""
-        return replace(self, p_value=self.pack_params(params),
-                       w0=self.encode(guess) if guess else self.w0)
-
-    def started_from(self, w: np.ndarray, lam_x: np.ndarray | None = None,
-                     lam_g: np.ndarray | None = None, shift: bool = False) -> "NlpProblem":
-        """The same problem started from a point of its own layout (primal and, if given,
-        multipliers), moved one stage on first if `shift` (a receding-horizon warm start)."""
-        if shift:
-            w = self.shift_variables(w)
-            if lam_x is not None:
-                lam_x, lam_g = self.shift_variables(lam_x), self.shift_constraints(lam_g)
-        return replace(self, w0=np.array(w, float), lam_x0=lam_x, lam_g0=lam_g)
-
-    def shift_variables(self, w: np.ndarray) -> np.ndarray:
-        """A vector in the variables' layout (a primal solution or lam_x) moved one stage on:
-        every repeated variable takes its next occurrence's value, the last one is repeated."""
-        return self.encode({name: _shift_columns(cols) for name, cols in self.decode(w).items()},
-                           base=np.asarray(w, float))
-
-    def shift_constraints(self, lam_g: np.ndarray) -> np.ndarray:
-        """Constraint multipliers moved one stage on: the rows of each tag in stage k take those
-        of the same tag in stage k + 1 (when that stage has as many); the rest are kept."""
-        out = np.array(lam_g, dtype=float)
-        for stages in self.row_groups.values():
-            for rows, nxt in zip(stages[:-1], stages[1:]):
-                if rows.size == nxt.size:
-                    out[rows] = lam_g[nxt]
-        return out
-
-
-def _shift_columns(cols: np.ndarray) -> np.ndarray:
-    cols = np.asarray(cols)
-    if cols.ndim == 0 or cols.shape[-1] < 2:
-        return cols
-    return np.concatenate([cols[..., 1:], cols[..., -1:]], axis=-1)
+from solvers.problems import NlpProblem
 
 
 class NlpBuilder:

@@ -29,7 +29,6 @@ import subprocess
 import sys
 import tempfile
 import time
-from dataclasses import replace
 from pathlib import Path
 
 for _v in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
@@ -68,7 +67,7 @@ def solve_times(cond, goals: list[dict], jit: bool = False) -> dict:
     params = SliderParams(**t.slider.model_dump())
     limits = PushingLimits(**t.limits.model_dump())
     weights = TrackingWeights(**t.weights.model_dump())
-    settings = replace(quieted(cond).solver.settings(), jit=jit)
+    settings = quieted(cond).solver.model_copy(update={"jit": jit})
     backend = get_solver(cond.solver.name)
     times, iters, ok = [], [], 0
     for i, g in enumerate(goals):

@@ -20,8 +20,8 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_valida
 from formulations.pusher_slider.mujoco_plant import MujocoPlantParams as _MJ
 from pipeline.data_files import BASE_DIR, DataFile
 from solvers.native_options import refusal
-from solvers.registry import check_optional_settings, get_backend, known_solvers
-from solvers.result import SolverSettings
+from solvers.registry import get_backend
+from solvers.settings import SolverConfig
 
 
 class Strict(BaseModel):
@@ -111,49 +111,6 @@ class ProbeFormulation(Strict):
 
 Formulation = Annotated[Union[QsNlpFormulation, QsMiqpFormulation, ProbeFormulation],
                         Field(discriminator="kind")]
-
-
-# ----------------------------------------------------------------------------- solvers
-class SolverConfig(Strict):
-    """A registered solver by `name`, with termination settings stated per solver.
-
-    `tol` maps to each NLP solver's own tolerance options (see solvers.casadi_nlp), `mip_gap`
-    to the relative MIP gap, `jit` compiles the problem's functions (CasADi solvers),
-    `hessian` picks the SQP solver's Hessian, `real_time_iteration` lets the SQP solver stop
-    at `max_iter` and return its last iterate as a success (a fixed number of iterations per
-    control step), `objective_scaling` scales the objective for solvers without NLP scaling,
-    `options` are passed to the solver natively.
-    """
-
-    name: str
-    tol: float = Field(1e-6, gt=0)
-    max_iter: int = Field(1000, gt=0)
-    mip_gap: float = Field(1e-4, ge=0)
-    jit: bool = False
-    hessian: Literal["exact", "gauss_newton"] = Field(
-        "exact", description="sqp only: 'gauss_newton' uses the cost's Hessian alone")
-    real_time_iteration: bool = Field(
-        False, description="sqp only: stopping at max_iter is a success (last iterate used)")
-    objective_scaling: Literal["none", "gradient"] = Field(
-        "none", description="fatrop and sqp: 'gradient' scales the objective by IPOPT's "
-        "gradient-based rule, which those solvers lack")
-    options: dict[str, Any] = {}
-
-    @field_validator("name")
-    @classmethod
-    def _known(cls, v: str) -> str:
-        if v not in known_solvers():
-            raise ValueError(f"unknown solver {v!r}; known solvers: {', '.join(known_solvers())}")
-        return v
-
-    @model_validator(mode="after")
-    def _optional_settings_supported(self):
-        check_optional_settings(self.name, self)
-        return self
-
-    def settings(self) -> SolverSettings:
-        """The settings every backend reads."""
-        return SolverSettings(**self.model_dump(exclude={"name"}))
 
 
 # ----------------------------------------------------------------------------- tasks
@@ -640,7 +597,7 @@ def _native_option_errors(exp: Experiment, path: Path, raw_conditions: list) -> 
             backend = get_backend(cfg.name)
             if not cfg.options or backend.availability() is not None:
                 continue
-            why = refusal(backend, cfg.settings())
+            why = refusal(backend, cfg)
             if why:
                 loc = _format_loc(("conditions", i, key, "options"), raw_conditions)
                 errors.append(f"{path}: {loc}: {cfg.name} refuses these options: {why}")

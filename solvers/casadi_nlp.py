@@ -19,10 +19,11 @@ from functools import lru_cache
 import casadi as ca
 import numpy as np
 
-from formulations.nlp_builder import NlpProblem
+from solvers.problems import NlpProblem
 from solvers.native_options import nlp_refusal
 from solvers.registry import SolverBackend, check_optional_settings, register
-from solvers.result import SolverSettings, SolveResult
+from solvers.result import SolveResult
+from solvers.settings import SolverSettings
 
 _CACHE: dict[tuple, ca.Function] = {}
 JIT_OPTIONS = {"jit": True, "compiler": "shell", "jit_cleanup": True,

@@ -13,7 +13,8 @@ import numpy as np
 
 from solvers.native_options import gurobi_refusal, keyword_refusal, scip_refusal
 from solvers.registry import SolverBackend, register
-from solvers.result import SolverSettings, SolveResult
+from solvers.result import SolveResult
+from solvers.settings import SolverSettings
 
 GUROBI_SIZE_LIMIT = (200, 2000)  # variables, linear constraints: the pip licence with quadratic terms
 

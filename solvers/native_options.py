@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import contextlib
 import ctypes
-import dataclasses
 import inspect
 import io
 import json
@@ -20,9 +19,11 @@ import sys
 import tempfile
 from functools import lru_cache
 
+import casadi as ca
 import numpy as np
 
-from solvers.result import SolverSettings
+from solvers.problems import NlpProblem
+from solvers.settings import SolverSettings
 
 REFUSAL = re.compile(r"No such|Unknown|not supported|Invalid|not recognized|not a valid|"
                      r"Error setting|must be|Unable to set", re.IGNORECASE)
@@ -62,28 +63,27 @@ def _reason(text: str) -> str:
 
 
 @lru_cache(maxsize=1)
-def probe_problem():
-    """A two-stage OCP (x_{k+1} = x_k + u_k, |u| <= 1, quadratic cost) for solvers to read
-    their options on."""
-    from formulations.nlp_builder import NlpBuilder
-    b = NlpBuilder()
-    x_init = b.param("x_init", np.ones(1))
-    x = b.var("x", 1)
-    b.equal(x - x_init, tag="initial_state")
-    for _ in range(2):
-        u = b.var("u", 1, lb=-1.0, ub=1.0)
-        b.cost += x ** 2 + u ** 2
-        x_next = b.var("x", 1)
-        b.gap(x_next - x - u)
-        b.end_stage()
-        x = x_next
-    b.cost += x ** 2
-    return b.build(structure_key="native-option-probe")
+def probe_problem() -> NlpProblem:
+    """A two-stage OCP, w = [x0, u0, x1, u1, x2] with x_{k+1} = x_k + u_k, x0 = p, |u| <= 1 and
+    a quadratic cost, laid out as Fatrop's structure detection expects (each stage's gap
+    constraint, then its path constraints), for solvers to read their options on."""
+    x0, u0, x1, u1, x2 = (ca.SX.sym(n) for n in ("x0", "u0", "x1", "u1", "x2"))
+    p = ca.SX.sym("x_init")
+    w = ca.vertcat(x0, u0, x1, u1, x2)
+    g = ca.vertcat(x1 - x0 - u0, x0 - p, x2 - x1 - u1)
+    inf = np.inf
+    return NlpProblem(
+        w=w, p=p, p_value=np.ones(1), structure_key="native-option-probe",
+        f=x0 ** 2 + u0 ** 2 + x1 ** 2 + u1 ** 2 + x2 ** 2, g=g,
+        lbw=np.array([-inf, -1.0, -inf, -1.0, -inf]), ubw=np.array([inf, 1.0, inf, 1.0, inf]),
+        lbg=np.zeros(3), ubg=np.zeros(3), w0=np.zeros(5), equality=[True] * 3,
+        decode=lambda v: {"w": np.asarray(v)}, var_index={"w": [(0, 5)]},
+        param_shapes={"x_init": (1, 1)}, row_groups={})
 
 
 def nlp_refusal(solve, settings: SolverSettings) -> str | None:
     """Solve the probe with `settings` (no JIT) through a backend's `solve`; what it refused."""
-    settings = dataclasses.replace(settings, jit=False)
+    settings = settings.model_copy(update={"jit": False})
     with captured_output() as out:
         try:
             solve(probe_problem(), settings, None)
@@ -145,7 +145,7 @@ def refusal(backend, settings: SolverSettings) -> str | None:
     remembered per backend and options for the process."""
     if backend.check_options is None or not settings.options:
         return None
-    key = (backend.name, json.dumps(dataclasses.asdict(settings), sort_keys=True, default=str))
+    key = (backend.name, json.dumps(settings.model_dump(), sort_keys=True, default=str))
     if key not in _MEMO:
         why = backend.check_options(settings)
         _MEMO[key] = None if why is None else \

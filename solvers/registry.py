@@ -9,7 +9,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Callable
 
-from solvers.result import optional_settings_used
+from solvers.settings import optional_settings_used
 
 
 class UnknownSolver(KeyError):

@@ -17,11 +17,12 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
-from formulations.nlp_builder import NlpProblem
+from solvers.problems import NlpProblem
 from solvers.casadi_nlp import bound_violation
 from solvers.native_options import nlp_refusal
 from solvers.registry import SolverBackend, register
-from solvers.result import SolverSettings, SolveResult
+from solvers.result import SolveResult
+from solvers.settings import SolverSettings
 
 _CACHE: dict[str, tuple] = {}
 

@@ -93,6 +93,9 @@ def test_misspelt_native_option_is_refused_by_the_solvers_own_list(tmp_path, sol
 
 @pytest.mark.parametrize("solver, miqp", [
     ({"name": "ipopt", "options": {"mu_init": 1e-4, "print_level": 0}}, False),
+    ({"name": "fatrop", "options": {"mu_init": 1e-4, "print_level": 0}}, False),
+    ({"name": "sqp", "max_iter": 2, "real_time_iteration": True, "hessian": "gauss_newton",
+      "options": {"qpsol": "hpipm", "qpsol_options": {"hpipm": {"mode": "speed_abs"}}}}, False),
     ({"name": "snopt", "options": {"Major feasibility tolerance": 1e-6}}, False),
     ({"name": "scip", "options": {"limits/gap": 0.1}}, True),
     ({"name": "gurobi", "options": {"MIPGap": 0.1}}, True),

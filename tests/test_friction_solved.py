@@ -14,7 +14,7 @@ from formulations.pusher_slider.nlp import PushingLimits, TrackingWeights, build
 from formulations.pusher_slider.plant import STICK, ExactPlant
 from pipeline.tasks.qs_planning import friction_violation, plan_modes, rollout
 from solvers.registry import get_solver
-from solvers.result import SolverSettings
+from solvers.settings import SolverSettings
 
 P, LIM = SliderParams(), PushingLimits()
 W = TrackingWeights(q=(30, 30, 1, 300), q_n=(6000, 6000, 200, 3000), r=(0.5, 0.5, 0.005))

@@ -7,7 +7,7 @@ from formulations.pusher_slider.miqp import HybridSettings, build_hybrid_miqp, c
 from formulations.pusher_slider.model import SliderParams, dynamics
 from formulations.pusher_slider.nlp import PushingLimits, TrackingWeights
 from solvers.registry import get_solver, unavailable_reason
-from solvers.result import SolverSettings
+from solvers.settings import SolverSettings
 
 P, LIM = SliderParams(), PushingLimits()
 N, H = 35, 0.1

@@ -2,14 +2,13 @@
 the SQP backend with a Gauss-Newton Hessian and HPIPM converges, and runs real-time iterations;
 Fatrop with IPOPT's objective scaling converges where it stalled."""
 
-from dataclasses import replace
 
 import numpy as np
 import pytest
 
 from formulations.nlp_builder import NlpBuilder
 from solvers.registry import get_solver
-from solvers.result import SolverSettings
+from solvers.settings import SolverSettings
 
 
 def test_jit_build_leaves_no_files_in_the_working_directory(tmp_path, monkeypatch):
@@ -65,7 +64,7 @@ def test_real_time_iteration_accepts_the_iteration_limit():
     prob = _planning_problem()
     settings = SolverSettings(max_iter=1, hessian="gauss_newton", options=SQP_HPIPM)
     plain = get_solver("sqp").solve(prob, settings)
-    rti = get_solver("sqp").solve(prob, replace(settings, real_time_iteration=True))
+    rti = get_solver("sqp").solve(prob, settings.model_copy(update={"real_time_iteration": True}))
     assert not plain.success and plain.iterations == 1
     assert rti.success and "accepted: real-time iteration" in rti.status
     np.testing.assert_allclose(rti.solution, plain.solution)
@@ -96,7 +95,7 @@ def test_fatrop_with_objective_scaling_converges_where_unscaled_stalls():
     ipopt = get_solver("ipopt").solve(prob, SolverSettings(options={"print_level": 0}))
     fatrop = SolverSettings(tol=1e-4, max_iter=500, options={"print_level": 0})
     stalled = get_solver("fatrop").solve(prob, fatrop)
-    scaled = get_solver("fatrop").solve(prob, replace(fatrop, objective_scaling="gradient"))
+    scaled = get_solver("fatrop").solve(prob, fatrop.model_copy(update={"objective_scaling": "gradient"}))
     assert ipopt.success and not stalled.success and stalled.iterations > 400
     assert scaled.success and scaled.extras["objective_scale"] < 1
     # the objective and multipliers come back in the problem's own units

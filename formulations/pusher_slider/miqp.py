@@ -20,65 +20,13 @@ through `to_cvxpy`, DAQP directly.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Callable
 
 import casadi as ca
 import numpy as np
 
 from formulations.pusher_slider.model import SliderParams, dynamics
 from formulations.pusher_slider.nlp import PushingLimits, TrackingWeights
-
-
-@dataclass
-class MiqpProblem:
-    """min 0.5 v'Hv + f'v + c  s.t.  lo <= A v <= hi,  lb <= v <= ub,  v[binary] in {0, 1}.
-
-    Binary variables come last and carry no quadratic cost; `decode` maps a solution v to
-    named trajectories ('x' (4, N+1), 'u' (3, N), 'modes' per section).
-    """
-
-    h: np.ndarray
-    f: np.ndarray
-    c: float
-    a: np.ndarray
-    lo: np.ndarray
-    hi: np.ndarray
-    lb: np.ndarray
-    ub: np.ndarray
-    binary: np.ndarray
-    decode: Callable[[np.ndarray], dict[str, np.ndarray]]
-    meta: dict
-
-    def objective(self, v: np.ndarray) -> float:
-        return float(0.5 * v @ self.h @ v + self.f @ v + self.c)
-
-    def violation(self, v: np.ndarray) -> float:
-        """Largest violation of the rows, the bounds and integrality at v."""
-        av = self.a @ v
-        parts = [self.lo - av, av - self.hi, self.lb - v, v - self.ub,
-                 np.abs(v[self.binary] - np.round(v[self.binary]))]
-        return float(max(0.0, *(np.max(p, initial=0.0) for p in parts)))
-
-    def to_cvxpy(self):
-        """(cvxpy problem, function returning v from its solved variables)."""
-        import cvxpy as cp
-        nc = int(np.sum(~self.binary))
-        if np.any(self.h[nc:]) or np.any(self.h[:, nc:]):
-            raise ValueError("binary variables must come last and have no quadratic cost")
-        vc = cp.Variable(nc, name="continuous")
-        vb = cp.Variable(self.binary.size - nc, boolean=True, name="binary")
-        v = cp.hstack([vc, vb])
-        hcc = 0.5 * (self.h[:nc, :nc] + self.h[:nc, :nc].T)
-        cost = 0.5 * cp.quad_form(vc, cp.psd_wrap(hcc)) + self.f @ v + self.c
-        eq = self.lo == self.hi
-        up, down = ~eq & np.isfinite(self.hi), ~eq & np.isfinite(self.lo)
-        cons = [self.a[eq] @ v == self.hi[eq], self.a[up] @ v <= self.hi[up],
-                self.a[down] @ v >= self.lo[down]]
-        for bound, sign in ((self.lb, 1), (self.ub, -1)):
-            fin = np.isfinite(bound[:nc])
-            cons.append(sign * vc[np.flatnonzero(fin)] >= sign * bound[:nc][fin])
-        problem = cp.Problem(cp.Minimize(cost), cons)
-        return problem, lambda: np.concatenate([vc.value, vb.value])
+from solvers.problems import MiqpProblem
 
 
 @dataclass(frozen=True)

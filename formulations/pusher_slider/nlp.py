@@ -15,7 +15,8 @@ import casadi as ca
 import numpy as np
 
 from formulations.friction import FrictionModel, add_friction
-from formulations.nlp_builder import NlpBuilder, NlpProblem
+from formulations.nlp_builder import NlpBuilder
+from solvers.problems import NlpProblem
 from formulations.pusher_slider.model import SliderParams, dynamics
 
 

@@ -69,9 +69,9 @@ class Controller:
         self.n, self.h = task.horizon.n, task.horizon.h
         self.formulation = condition.formulation
         self.backend = get_solver(condition.solver.name)
-        self.settings = condition.solver.settings()
+        self.settings = condition.solver
         init = condition.initial_solver
-        self.initial = (get_solver(init.name), init.settings()) if init else None
+        self.initial = (get_solver(init.name), init) if init else None
         self.u_nominal = u_nominal  # t -> (3, N) nominal inputs over the horizon from t
         self.plan: tuple[np.ndarray, np.ndarray] | None = None  # states (4, N+1), inputs (3, N)
         self.warm: tuple | None = None  # NLP start for the next step: (w, lam_x, lam_g)
@@ -105,7 +105,7 @@ class Controller:
                                         friction_model(self.formulation.friction), self.h, x,
                                         x_ref, guess, self.formulation.integrator)
             if self.warm:  # the last solution, primal and dual, moved one stage on
-                problem = problem.started_from(*self.warm, shift=True)
+                problem = problem.started_from(*self.warm, stages=1.0)
                 first = problem.var_index["x"][0][0]
                 problem.w0[first:first + 4] = x
             initial = self.warm is None and self.initial is not None

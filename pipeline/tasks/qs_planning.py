@@ -13,7 +13,7 @@ from dataclasses import replace
 import numpy as np
 
 from formulations.friction import FrictionModel
-from formulations.nlp_builder import NlpProblem
+from solvers.problems import NlpProblem
 from formulations.pusher_slider.model import SliderParams, pusher_position_world
 from formulations.pusher_slider.nlp import (PushingLimits, TrackingWeights, build_pushing_nlp,
                                             inputs_of)
@@ -21,7 +21,8 @@ from formulations.pusher_slider.plant import STICK, ExactPlant
 from pipeline.tasks.outcome import TrialOutcome
 from pipeline.tasks.pushing_execution import execute_step, slip_modes
 from solvers.registry import get_solver
-from solvers.result import SolverSettings, SolveResult
+from solvers.result import SolveResult
+from solvers.settings import SolverSettings
 
 
 def sample(task, rng: np.random.Generator) -> dict:
@@ -106,7 +107,7 @@ def run(condition, sample: dict, time_limit_s: float) -> TrialOutcome:
     problem, res = solve_plan(
         lambda model: build_pushing_nlp(params, limits, weights, model, h, x_init, x_ref,
                                         integrator=condition.formulation.integrator),
-        condition.formulation.friction, get_solver(cfg.name), cfg.settings(), time_limit_s)
+        condition.formulation.friction, get_solver(cfg.name), cfg, time_limit_s)
     sol = problem.decode(res.solution)
     x_plan, u_plan = sol["x"], inputs_of(sol)
 

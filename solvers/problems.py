@@ -1,0 +1,184 @@
+"""The problem types that formulations build and solvers solve: a CasADi NLP (`NlpProblem`,
+with its receding-horizon shift) and a mixed-integer QP as matrices (`MiqpProblem`). Both
+sides import them from here; the solvers know no formulation.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+from typing import Callable
+
+import casadi as ca
+import numpy as np
+
+
+@dataclass
+class NlpProblem:
+    """A CasADi NLP  min f(w; p)  s.t.  lbw <= w <= ubw,  lbg <= g(w; p) <= ubg, from guess w0.
+
+    `p` are parameters with values `p_value` (initial state, reference): problems that differ
+    only in them share `structure_key`, so a solver built once is reused. `equality[i]` tells
+    whether g_i is an equality (Fatrop needs it); `decode` maps a solution vector to named
+    numpy trajectories.
+    """
+
+    w: ca.SX
+    p: ca.SX
+    p_value: np.ndarray
+    structure_key: str
+    f: ca.SX
+    g: ca.SX
+    lbw: np.ndarray
+    ubw: np.ndarray
+    lbg: np.ndarray
+    ubg: np.ndarray
+    w0: np.ndarray
+    equality: list[bool]
+    decode: Callable[[np.ndarray], dict[str, np.ndarray]]
+    var_index: dict[str, list[tuple[int, int]]]
+    param_shapes: dict[str, tuple[int, int]]
+    row_groups: dict[str, list[np.ndarray]]
+    meta: dict = field(default_factory=dict)
+    lam_x0: np.ndarray | None = None
+    lam_g0: np.ndarray | None = None
+
+    def encode(self, values: dict[str, np.ndarray], base: np.ndarray | None = None) -> np.ndarray:
+        """A primal vector from named trajectories (as `decode` returns them); variables not
+        named keep their value in `base` (default: the initial guess)."""
+        w = (self.w0 if base is None else base).copy()
+        for name, arr in values.items():
+            cols = np.atleast_2d(np.asarray(arr, dtype=float))
+            for j, (i, n) in enumerate(self.var_index[name]):
+                w[i:i + n] = cols[:, j]
+        return w
+
+    def pack_params(self, values: dict[str, np.ndarray]) -> np.ndarray:
+        """The parameter vector from named values, in declaration order (column-major)."""
+        out = []
+        for name, shape in self.param_shapes.items():
+            v = np.asarray(values[name], dtype=float).reshape(shape, order="F")
+            out.append(v.ravel(order="F"))
+        return np.concatenate(out)
+
+    def with_values(self, params: dict[str, np.ndarray],
+                    guess: dict[str, np.ndarray] | None = None) -> "NlpProblem":
+        """The same NLP (same structure, so a built solver is reused) at other parameter values
+        and initial guess."""
+        return replace(self, p_value=self.pack_params(params),
+                       w0=self.encode(guess) if guess else self.w0)
+
+    def started_from(self, w: np.ndarray, lam_x: np.ndarray | None = None,
+                     lam_g: np.ndarray | None = None, stages: float = 0.0) -> "NlpProblem":
+        """The same problem started from a point of its own layout (primal and, if given,
+        multipliers), moved `stages` stages on first (a receding-horizon warm start: the
+        elapsed time over the step h, interpolated between knots)."""
+        if stages:
+            w = self.shift_variables(w, stages)
+            if lam_x is not None:
+                lam_x, lam_g = self.shift_variables(lam_x, stages), \
+                    self.shift_constraints(lam_g, stages)
+        return replace(self, w0=np.array(w, float), lam_x0=lam_x, lam_g0=lam_g)
+
+    def shift_variables(self, w: np.ndarray, stages: float = 1.0) -> np.ndarray:
+        """A vector in the variables' layout (a primal solution or lam_x) moved `stages` on:
+        occurrence j of every repeated variable takes the value at j + stages, interpolated
+        linearly between occurrences, the last one held."""
+        return self.encode({name: _advance_columns(cols, stages)
+                            for name, cols in self.decode(w).items()},
+                           base=np.asarray(w, float))
+
+    def shift_constraints(self, lam_g: np.ndarray, stages: float = 1.0) -> np.ndarray:
+        """Constraint multipliers moved `stages` on: the rows of each tag in stage k take
+        those at stage k + stages (interpolated, the last stage held) where those stages have
+        as many rows; the rest are kept."""
+        out = np.array(lam_g, dtype=float)
+        for groups in self.row_groups.values():
+            for k, rows in enumerate(groups):
+                lo, hi, weight = _bracket(k + stages, len(groups) - 1)
+                if groups[lo].size == rows.size and (weight == 0 or groups[hi].size == rows.size):
+                    out[rows] = _blend(lam_g[groups[lo]], lam_g[groups[hi]], weight)
+        return out
+
+
+def _bracket(pos: float, last: int) -> tuple[int, int, float]:
+    """The entries around position `pos` of a sequence ending at `last`, and the weight of the
+    upper one; past the end, the last entry alone."""
+    lo = int(np.floor(pos))
+    if lo >= last:
+        return last, last, 0.0
+    return lo, lo + 1, pos - lo
+
+
+def _blend(a: np.ndarray, b: np.ndarray, weight: float) -> np.ndarray:
+    """(1 - weight) a + weight b, exactly a at weight 0 (b may hold infinities)."""
+    return np.array(a, float) if weight == 0 else (1 - weight) * np.asarray(a) + weight * b
+
+
+def advance(seq: np.ndarray, stages: float) -> np.ndarray:
+    """A trajectory's knots (along the last axis) taken `stages` knots later, interpolated
+    linearly between knots, the last knot held."""
+    seq = np.asarray(seq, float)
+    last = seq.shape[-1] - 1
+    cols = []
+    for j in range(last + 1):
+        lo, hi, weight = _bracket(j + stages, last)
+        cols.append(_blend(seq[..., lo], seq[..., hi], weight))
+    return np.stack(cols, axis=-1)
+
+
+def _advance_columns(cols: np.ndarray, stages: float) -> np.ndarray:
+    cols = np.asarray(cols)
+    if cols.ndim == 0 or cols.shape[-1] < 2:
+        return cols
+    return advance(cols, stages)
+
+
+@dataclass
+class MiqpProblem:
+    """min 0.5 v'Hv + f'v + c  s.t.  lo <= A v <= hi,  lb <= v <= ub,  v[binary] in {0, 1}.
+
+    Binary variables come last and carry no quadratic cost; `decode` maps a solution v to
+    named trajectories ('x' (4, N+1), 'u' (3, N), 'modes' per section).
+    """
+
+    h: np.ndarray
+    f: np.ndarray
+    c: float
+    a: np.ndarray
+    lo: np.ndarray
+    hi: np.ndarray
+    lb: np.ndarray
+    ub: np.ndarray
+    binary: np.ndarray
+    decode: Callable[[np.ndarray], dict[str, np.ndarray]]
+    meta: dict
+
+    def objective(self, v: np.ndarray) -> float:
+        return float(0.5 * v @ self.h @ v + self.f @ v + self.c)
+
+    def violation(self, v: np.ndarray) -> float:
+        """Largest violation of the rows, the bounds and integrality at v."""
+        av = self.a @ v
+        parts = [self.lo - av, av - self.hi, self.lb - v, v - self.ub,
+                 np.abs(v[self.binary] - np.round(v[self.binary]))]
+        return float(max(0.0, *(np.max(p, initial=0.0) for p in parts)))
+
+    def to_cvxpy(self):
+        """(cvxpy problem, function returning v from its solved variables)."""
+        import cvxpy as cp
+        nc = int(np.sum(~self.binary))
+        if np.any(self.h[nc:]) or np.any(self.h[:, nc:]):
+            raise ValueError("binary variables must come last and have no quadratic cost")
+        vc = cp.Variable(nc, name="continuous")
+        vb = cp.Variable(self.binary.size - nc, boolean=True, name="binary")
+        v = cp.hstack([vc, vb])
+        hcc = 0.5 * (self.h[:nc, :nc] + self.h[:nc, :nc].T)
+        cost = 0.5 * cp.quad_form(vc, cp.psd_wrap(hcc)) + self.f @ v + self.c
+        eq = self.lo == self.hi
+        up, down = ~eq & np.isfinite(self.hi), ~eq & np.isfinite(self.lo)
+        cons = [self.a[eq] @ v == self.hi[eq], self.a[up] @ v <= self.hi[up],
+                self.a[down] @ v >= self.lo[down]]
+        for bound, sign in ((self.lb, 1), (self.ub, -1)):
+            fin = np.isfinite(bound[:nc])
+            cons.append(sign * vc[np.flatnonzero(fin)] >= sign * bound[:nc][fin])
+        problem = cp.Problem(cp.Minimize(cost), cons)
+        return problem, lambda: np.concatenate([vc.value, vb.value])
