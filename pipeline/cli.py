@@ -1,4 +1,5 @@
-"""Command line: python -m pipeline check|run|report|diff FILE [options]."""
+"""Command line: python -m pipeline check|run|report|diff FILE [options], or
+python -m pipeline list (every registered task kind, formulation, solver and plant)."""
 from __future__ import annotations
 
 import argparse
@@ -78,11 +79,10 @@ def cmd_check(exp: Experiment, args) -> int:
         if c.initial_solver:
             solver += f", first solve {_solver_summary(c.initial_solver)}"
         note = f"   UNAVAILABLE: {unavailable[c.name]}" if c.name in unavailable else ""
-        friction = getattr(c.formulation, "friction", None)
-        desc = c.formulation.kind + (f" friction={friction.model_dump()}" if friction else "")
+        desc = c.formulation_kind.label(c.formulation)
         rest = ", ".join(f"{k}={flat[k]}" for k in varying
-                         if k in flat and k != "formulation.kind"
-                         and not k.startswith("formulation.friction"))
+                         if k in flat and not (k.startswith("formulation.")
+                                               and k.endswith(".kind")))
         print(f"  {c.name:<26} solver={solver:<24} {desc}{'  ' + rest if rest else ''}{note}")
     return 0
 
@@ -146,8 +146,8 @@ def cmd_diff(exp: Experiment, args) -> int:
 
 def main(argv: list[str] | None = None) -> int:
     ap = OneLineParser(prog="python -m pipeline", description=__doc__)
-    ap.add_argument("command", choices=["check", "run", "report", "diff"])
-    ap.add_argument("file", help="experiment YAML")
+    ap.add_argument("command", choices=["check", "run", "report", "diff", "list"])
+    ap.add_argument("file", nargs="?", help="experiment YAML (not for list)")
     ap.add_argument("--trials", type=positive_int,
                     help="run (diff: compare) trials 0..K-1 instead of the YAML's count")
     ap.add_argument("--trial", type=index, help="run only trial i")
@@ -167,6 +167,13 @@ def main(argv: list[str] | None = None) -> int:
         args = ap.parse_args(argv)
     except UsageError as exc:
         print(f"error: {exc}", file=sys.stderr)
+        return 2
+    if args.command == "list":
+        from pipeline.catalogue import catalogue
+        print(catalogue())
+        return 0
+    if args.file is None:
+        print(f"error: {args.command} needs an experiment YAML file", file=sys.stderr)
         return 2
     if args.address and args.executor != "dask":
         args.executor = "dask"

@@ -12,317 +12,33 @@ import fnmatch
 import itertools
 import re
 from pathlib import Path
-from typing import Annotated, Any, Literal, Union
+from typing import Annotated, Any, Union
 
 import yaml
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+from pydantic import Field, ValidationError, model_validator
 
-from formulations.pusher_slider.mujoco_plant import MujocoPlantParams as _MJ
-from pipeline.data_files import BASE_DIR, DataFile
+from formulations.registry import FORMULATIONS, FormulationKind
+from formulations.schema import Strict
+from pipeline.data_files import BASE_DIR
+from pipeline.tasks.registry import TASKS, TaskKind
 from solvers.native_options import refusal
 from solvers.registry import get_backend
 from solvers.settings import SolverConfig
 
 
-class Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
+def _union(configs) -> Any:
+    """The discriminated union (by `kind`) of plug-in config schemas."""
+    configs = tuple(configs)
+    return Annotated[Union[configs], Field(discriminator="kind")] if len(configs) > 1 \
+        else configs[0]
 
 
-# ----------------------------------------------------------------------------- formulations
-class CCFriction(Strict):
-    """Complementarity friction (1), relaxed by slacks with L1 weight `slack_weight`."""
+Task = _union(k.config for k in TASKS.all().values())
+Formulation = _union(k.config for k in FORMULATIONS.all().values())
 
-    kind: Literal["cc"]
-    slack_weight: float = Field(1e3, ge=0)
 
-
-class STCFriction(Strict):
-    """STC friction (8) in one of the forms of formulations.stc.
-
-    `homotopy`: smoothing widths solved first, in order, each solve starting from the previous
-    solution, before the final solve at `eps` (smooth and squared forms only).
-    """
-
-    kind: Literal["stc"]
-    form: Literal["literal", "smooth", "squared", "aux"]
-    eps: float = Field(1e-2, gt=0)
-    slack_weight: float = Field(0.0, ge=0)
-    homotopy: list[float] = []
-
-    @model_validator(mode="after")
-    def _homotopy_decreasing(self):
-        if not self.homotopy:
-            return self
-        if self.form not in ("smooth", "squared"):
-            raise ValueError(f"homotopy needs a smoothed form (smooth, squared), not {self.form!r}")
-        widths = [*self.homotopy, self.eps]
-        if any(b >= a for a, b in zip(widths, widths[1:])):
-            raise ValueError(f"homotopy widths must decrease to eps: got {widths}")
-        return self
-
-
-class QsNlpFormulation(Strict):
-    """The direct NLP (9) for quasi-static pushing."""
-
-    kind: Literal["qs_nlp"]
-    friction: Annotated[Union[CCFriction, STCFriction], Field(discriminator="kind")]
-    integrator: Literal["euler", "rk4"] = Field(
-        "euler", description="dynamics over a step: explicit Euler as (9b), or RK4 with the "
-                             "input held")
-
-    @property
-    def problem_kind(self) -> str:
-        return "nlp"
-
-
-class QsMiqpFormulation(Strict):
-    """The hybrid MIQP of Hogan & Rodriguez, linearised about a nominal trajectory."""
-
-    kind: Literal["qs_miqp"]
-    sections: list[int] = [1, 5, 5, 5, 5, 5, 5, 4]
-    mode_weights: list[float] = [0.0, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1]
-    big_m_force: float = Field(0.6, gt=0)
-    big_m_velocity: float = Field(0.2, gt=0)
-    condensed: bool = False
-
-    @property
-    def problem_kind(self) -> str:
-        return "miqp"
-
-    @model_validator(mode="after")
-    def _sections_match(self):
-        if len(self.mode_weights) != len(self.sections):
-            raise ValueError(f"mode_weights has {len(self.mode_weights)} entries but sections has "
-                             f"{len(self.sections)}; give one weight per section")
-        return self
-
-
-class ProbeFormulation(Strict):
-    """No optimisation: the executor probe task's behaviour (for testing the pipeline)."""
-
-    kind: Literal["probe"]
-    behaviour: Literal["ok", "raise", "crash", "hang"] = "ok"
-    sleep_s: float = Field(0.0, ge=0)
-
-    @property
-    def problem_kind(self) -> str:
-        return "none"
-
-
-Formulation = Annotated[Union[QsNlpFormulation, QsMiqpFormulation, ProbeFormulation],
-                        Field(discriminator="kind")]
-
-
-# ----------------------------------------------------------------------------- tasks
-class SliderConfig(Strict):
-    side: float = Field(0.09, gt=0, description="m")
-    mass: float = Field(1.05, gt=0, description="kg")
-    mu_ground: float = Field(0.35, gt=0)
-    mu_pusher: float = Field(0.3, gt=0)
-
-
-class LimitsConfig(Strict):
-    fn_max: float = Field(1.0, gt=0, description="N")
-    dpy_max: float = Field(0.1, gt=0, description="m/s")
-    py_max: float = Field(0.045, gt=0, description="m")
-
-
-class WeightsConfig(Strict):
-    q: tuple[float, float, float, float]
-    q_n: tuple[float, float, float, float]
-    r: tuple[float, float, float]
-
-
-class HorizonConfig(Strict):
-    n: int = Field(35, gt=0)
-    h: float = Field(0.1, gt=0, description="s")
-
-
-class Range(Strict):
-    low: float
-    high: float
-
-    @model_validator(mode="after")
-    def _ordered(self):
-        if self.low > self.high:
-            raise ValueError(f"low ({self.low}) must not exceed high ({self.high})")
-        return self
-
-
-class GoalRanges(Strict):
-    """Uniform goal ranges relative to the start pose: x, y in m, theta in rad."""
-
-    x: Range
-    y: Range
-    theta: Range
-
-
-class PlanningSuccess(Strict):
-    position_tol_m: float = Field(gt=0)
-    orientation_tol_rad: float = Field(gt=0)
-    friction_tol: float = Field(gt=0, description="N, largest friction-law violation allowed")
-    slip_threshold: float = Field(1e-3, gt=0, description="m/s, |dpy| above this is sliding")
-
-
-def check_contact_limit(task) -> None:
-    """The contact-point limit lies on the pushed face: py_max <= side / 2."""
-    if task.limits.py_max > 0.5 * task.slider.side:
-        raise ValueError(f"limits.py_max ({task.limits.py_max} m) exceeds half of slider.side "
-                         f"({task.slider.side} m): the contact point must lie on the face")
-
-
-class QsPlanningTask(Strict):
-    """Plan a push from rest to a random goal with a static initial guess; judge the plan by
-    rolling it out on the exact plant."""
-
-    kind: Literal["qs_planning"]
-    slider: SliderConfig = SliderConfig()
-    limits: LimitsConfig = LimitsConfig()
-    weights: WeightsConfig
-    horizon: HorizonConfig = HorizonConfig()
-    goal: GoalRanges
-    success: PlanningSuccess
-    plant_substep_s: float = Field(0.005, gt=0)
-    record: bool = True
-
-    @model_validator(mode="after")
-    def _consistent(self):
-        check_contact_limit(self)
-        return self
-
-
-class LineReference(Strict):
-    """Straight line along world +x from the origin, heading 0 (m, m/s)."""
-
-    kind: Literal["line"]
-    length_m: float = Field(gt=0)
-    speed_mps: float = Field(gt=0)
-
-
-class EightReference(Strict):
-    """Two tangent circles of `radius_m` forming an eight, `laps` times at a uniform angular
-    velocity (rad/s); the heading follows the path."""
-
-    kind: Literal["eight"]
-    radius_m: float = Field(gt=0)
-    laps: int = Field(gt=0)
-    angular_velocity_radps: float = Field(gt=0)
-
-
-class EpisodeSuccess(Strict):
-    """Episode success: final position error (m), the slider never farther than `workspace_m`
-    from the reference, the pusher off the face at most `max_off_face_s` in all."""
-
-    final_error_m: float = Field(gt=0)
-    workspace_m: float = Field(gt=0)
-    max_off_face_s: float = Field(ge=0)
-    slip_threshold: float = Field(1e-3, gt=0, description="m/s, |dpy| above this is sliding")
-
-
-class PathReference(Strict):
-    """Waypoints from a CSV file (header x_m,y_m; world frame, m), followed at `speed_mps`
-    with the heading along the path; `file` is relative to the experiment file's folder."""
-
-    kind: Literal["path"]
-    file: DataFile
-    speed_mps: float = Field(gt=0)
-
-
-class MotionConePlantConfig(Strict):
-    """The exact quasi-static motion-cone plant, integrated with RK4 substeps."""
-
-    kind: Literal["motion_cone"]
-    substep_s: float = Field(0.005, gt=0)
-    limit_surface_c_m: float | None = Field(
-        None, gt=0, description="the plant's limit-surface ratio c (m), for a plant that "
-        "differs from the controller's model; default: the model's (uniform pressure)")
-
-
-class MujocoPlantConfig(Strict):
-    """MuJoCo box on a grid of support spheres, pushed by a velocity-driven round pusher; the
-    fields, units and defaults are those of formulations.pusher_slider.mujoco_plant's
-    MujocoPlantParams. Its mode is read from the pusher's slip along the face with
-    `slip_threshold_mps`."""
-
-    kind: Literal["mujoco"]
-    timestep_s: float = Field(_MJ.timestep_s, gt=0)
-    support_grid: int = Field(_MJ.support_grid, ge=2)
-    support_radius_m: float = Field(_MJ.support_radius_m, gt=0)
-    slider_height_m: float = Field(_MJ.slider_height_m, gt=0)
-    pusher_radius_m: float = Field(_MJ.pusher_radius_m, gt=0)
-    pusher_gain: float = Field(_MJ.pusher_gain, gt=0)
-    pusher_mass_kg: float = Field(_MJ.pusher_mass_kg, gt=0)
-    solref: tuple[float, float] = _MJ.solref
-    solimp: tuple[float, float, float] = _MJ.solimp
-    cone: Literal["elliptic", "pyramidal"] = _MJ.cone
-    slip_threshold_mps: float = Field(_MJ.slip_threshold_mps, gt=0)
-
-
-PlantConfig = Annotated[Union[MotionConePlantConfig, MujocoPlantConfig],
-                        Field(discriminator="kind")]
-
-
-class QsMpcTask(Strict):
-    """Closed-loop tracking: a controller re-solved every control period drives a plant (the
-    exact motion-cone plant or MuJoCo) along a reference from a perturbed start; its first input
-    is applied as a world-frame pusher velocity held over the period."""
-
-    kind: Literal["qs_mpc"]
-    slider: SliderConfig = SliderConfig()
-    limits: LimitsConfig = LimitsConfig()
-    weights: WeightsConfig
-    horizon: HorizonConfig = HorizonConfig()
-    control_period_s: float | None = Field(None, gt=0, description="s; default: horizon.h")
-    reference: Annotated[Union[LineReference, EightReference, PathReference],
-                         Field(discriminator="kind")]
-    perturbation: tuple[float, float, float, float] = Field(
-        description="start drawn uniformly within +-[x m, y m, theta rad, py m] of the reference")
-    initial_control: Literal["feasible", "trivial"] = Field(
-        description="first initial guess / MIQP nominal inputs: the reference's own sticking "
-                    "inputs, or zeros")
-    success: EpisodeSuccess
-    plant: PlantConfig = MotionConePlantConfig(kind="motion_cone")
-    record: bool = True
-
-    @property
-    def period(self) -> float:
-        return self.control_period_s or self.horizon.h
-
-    @model_validator(mode="after")
-    def _consistent(self):
-        check_contact_limit(self)
-        if self.perturbation[3] > self.limits.py_max:
-            raise ValueError(f"perturbation[3] ({self.perturbation[3]} m, the contact point's) "
-                             f"exceeds limits.py_max ({self.limits.py_max} m)")
-        if self.period > self.horizon.n * self.horizon.h:
-            raise ValueError(f"control_period_s ({self.period} s) is longer than the horizon "
-                             f"horizon.n * horizon.h ({self.horizon.n * self.horizon.h:g} s)")
-        if self.success.final_error_m > self.success.workspace_m:
-            raise ValueError(f"success.final_error_m ({self.success.final_error_m} m) exceeds "
-                             f"success.workspace_m ({self.success.workspace_m} m)")
-        if self.plant.kind == "mujoco" and self.plant.support_radius_m >= 0.5 * self.slider.side:
-            raise ValueError(f"plant.support_radius_m ({self.plant.support_radius_m} m) does not "
-                             f"fit under the box: it must be below half of slider.side "
-                             f"({self.slider.side} m)")
-        return self
-
-
-class ProbeTask(Strict):
-    """Exercises the executor (raise, crash, hang) without solving anything."""
-
-    kind: Literal["probe"]
-    record: bool = False
-
-
-Task = Annotated[Union[QsPlanningTask, QsMpcTask, ProbeTask], Field(discriminator="kind")]
-
-TASK_FORMULATIONS = {"qs_planning": {"qs_nlp"}, "qs_mpc": {"qs_nlp", "qs_miqp"},
-                     "probe": {"probe"}}
-
-
-# ----------------------------------------------------------------------------- experiment
 class Condition(Strict):
-    """One formulation + solver on one task. `initial_solver` (qs_mpc only) solves an
+    """One formulation + solver on one task. `initial_solver` (episodes only) solves an
     episode's first problem, the one with no previous solution to shift, before the first
     command: a scheme that iterates only a little per step (real-time iterations) starts
     from that solution; its time is stored apart from the control steps' times."""
@@ -338,30 +54,37 @@ class Condition(Strict):
         return {k: v for k, v in (("solver", self.solver), ("initial_solver", self.initial_solver))
                 if v is not None}
 
+    @property
+    def task_kind(self) -> TaskKind:
+        return TASKS.get(self.task.kind)
+
+    @property
+    def formulation_kind(self) -> FormulationKind:
+        return FORMULATIONS.get(self.formulation.kind)
+
     @model_validator(mode="after")
     def _compatible(self):
-        allowed = TASK_FORMULATIONS[self.task.kind]
-        if self.formulation.kind not in allowed:
-            raise ValueError(f"task kind {self.task.kind!r} takes formulation kinds "
-                             f"{sorted(allowed)}, not {self.formulation.kind!r}")
-        kind = self.formulation.problem_kind
-        if kind == "none":
-            return self
-        if self.solver is None:
-            raise ValueError(f"formulation {self.formulation.kind!r} needs a solver")
-        for key, solver in self.solver_configs().items():
-            solver_kind = get_backend(solver.name).problem_kind
-            if solver_kind != kind:
-                raise ValueError(f"{key} {solver.name!r} solves {solver_kind} problems but "
-                                 f"formulation {self.formulation.kind!r} is a {kind}")
-        if self.formulation.kind == "qs_miqp" and \
-                sum(self.formulation.sections) != self.task.horizon.n:
-            raise ValueError(f"formulation.sections {self.formulation.sections} cover "
-                             f"{sum(self.formulation.sections)} steps but task.horizon.n is "
-                             f"{self.task.horizon.n}")
-        if self.initial_solver is not None and self.task.kind != "qs_mpc":
-            raise ValueError(f"initial_solver applies to qs_mpc tasks (episodes), not to "
-                             f"{self.task.kind!r}")
+        task, form = self.task_kind, self.formulation_kind
+        if form.name not in task.formulations:
+            raise ValueError(f"task kind {task.name!r} takes formulation kinds "
+                             f"{sorted(task.formulations)}, not {form.name!r}")
+        kind = form.problem_kind
+        if kind != "none":
+            if self.solver is None:
+                raise ValueError(f"formulation {form.name!r} needs a solver")
+            for key, solver in self.solver_configs().items():
+                solver_kind = get_backend(solver.name).problem_kind
+                if solver_kind != kind:
+                    raise ValueError(f"{key} {solver.name!r} solves {solver_kind} problems but "
+                                     f"formulation {form.name!r} is a {kind}")
+        if self.initial_solver is not None and not task.episodes:
+            episodes = [k.name for k in TASKS.all().values() if k.episodes]
+            raise ValueError(f"initial_solver applies to task kinds whose trials are episodes "
+                             f"({', '.join(episodes)}), not to {task.name!r}")
+        if form.check is not None:
+            form.check(self.formulation, self.task)
+        if task.check is not None:
+            task.check(self)
         return self
 
 
@@ -400,6 +123,12 @@ class Experiment(Strict):
         if unknown:
             raise ValueError(f"report.paper names {', '.join(map(repr, unknown))}, not among "
                              f"the conditions: {', '.join(names)}")
+        offered = {m for c in self.conditions for m in c.task_kind.metrics}
+        missing = [m for m in self.report.metrics if m not in offered]
+        if missing:
+            raise ValueError(f"report.metrics names {', '.join(map(repr, missing))}, which the "
+                             f"task kinds of these conditions do not record; they record: "
+                             f"{', '.join(sorted(offered))}")
         return self
 
     def condition(self, name: str) -> Condition:

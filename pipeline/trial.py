@@ -19,7 +19,6 @@ import numpy as np
 from pipeline.config import Condition
 from pipeline.provenance import run_provenance, utc_now
 from pipeline.sampling import trial_rng
-from pipeline.tasks import task_module
 
 STANDARD_COLUMNS = ("status", "success", "failure_reason", "wall_time_s", "solver_time_s",
                     "iterations", "objective", "constraint_violation")
@@ -51,15 +50,6 @@ def flatten(d: dict, prefix: str = "") -> dict:
     return out
 
 
-def formulation_name(condition: Condition) -> str:
-    """Formulation as text, e.g. 'qs_nlp/stc-smooth' or 'qs_nlp/cc'."""
-    f = condition.formulation
-    friction = getattr(f, "friction", None)
-    if friction is None:
-        return f.kind
-    return f"{f.kind}/{friction.kind}" + (f"-{friction.form}" if friction.kind == "stc" else "")
-
-
 def recording_path(spec: TrialSpec) -> Path:
     return Path(spec.out_dir) / f"{spec.condition_name}__trial{spec.trial:04d}.rrd"
 
@@ -71,11 +61,11 @@ def trajectory_path(spec: TrialSpec) -> Path:
 def base_row(spec: TrialSpec, cond: Condition, executor: str, worker: str) -> tuple[dict, dict]:
     """The columns known before the trial runs (identity, parameters, sample, provenance),
     and the trial's sample."""
-    sample = task_module(cond.task.kind).sample(cond.task, trial_rng(spec.seed, spec.trial))
+    sample = cond.task_kind.sample(cond.task, trial_rng(spec.seed, spec.trial))
     params = {k: v for k, v in flatten(spec.condition).items() if k != "name"}
     return {"experiment": spec.experiment, "condition": spec.condition_name,
             "trial": spec.trial, "seed": spec.seed, "key": spec.key,
-            "formulation": formulation_name(cond),
+            "formulation": cond.formulation_kind.label(cond.formulation),
             "solver": cond.solver.name if cond.solver else "none",
             "time_limit_s": spec.time_limit_s, **params, **sample,
             "executor": executor, "worker": worker, "date": utc_now(), **run_provenance()}, sample
@@ -98,7 +88,7 @@ def run_trial(spec: TrialSpec, executor: str) -> dict:
     cond = Condition.model_validate(spec.condition)
     row, sample = base_row(spec, cond, executor, worker)
     t0 = time.perf_counter()
-    outcome = task_module(cond.task.kind).run(cond, sample, 0.9 * spec.time_limit_s)
+    outcome = cond.task_kind.run(cond, sample, 0.9 * spec.time_limit_s)
     row["wall_time_s"] = time.perf_counter() - t0
     row.update(outcome.metrics)
     row["solver_log"] = ""
@@ -108,11 +98,10 @@ def run_trial(spec: TrialSpec, executor: str) -> dict:
         path.parent.mkdir(parents=True, exist_ok=True)
         np.savez(path, **outcome.trajectories)
         row["trajectory_file"] = str(path.relative_to(spec.out_dir))
-    if cond.task.record and outcome.trajectories:
-        from pipeline.recording import record_trial
+    record = cond.task_kind.record
+    if cond.task.record and outcome.trajectories and record is not None:
         path = recording_path(spec)
-        record_trial(path, f"{spec.experiment}/{spec.condition_name}/{spec.trial}",
-                     outcome.trajectories)
+        record(path, f"{spec.experiment}/{spec.condition_name}/{spec.trial}", outcome.trajectories)
         row["recording"] = path.name
     row["store_time_s"] = time.perf_counter() - t1
     missing = [c for c in STANDARD_COLUMNS if c not in row]

@@ -8,19 +8,21 @@ sliding mode when the plan is executed.
 import numpy as np
 import pytest
 
-from formulations.friction import FrictionModel
+from formulations.friction import CCFriction, STCFriction
 from formulations.pusher_slider.model import SliderParams
-from formulations.pusher_slider.nlp import PushingLimits, TrackingWeights, build_pushing_nlp, inputs_of
-from formulations.pusher_slider.plant import STICK, ExactPlant
+from formulations.pusher_slider.nlp import build_pushing_nlp, inputs_of
+from formulations.pusher_slider.scene import PushingLimits, TrackingWeights
+from formulations.pusher_slider.model import STICK
+from plants.motion_cone import ExactPlant
 from pipeline.tasks.qs_planning import friction_violation, plan_modes, rollout
 from solvers.registry import get_solver
 from solvers.settings import SolverSettings
 
 P, LIM = SliderParams(), PushingLimits()
 W = TrackingWeights(q=(30, 30, 1, 300), q_n=(6000, 6000, 200, 3000), r=(0.5, 0.5, 0.005))
-FORMS = {"stc_smooth": FrictionModel("stc", "smooth", 1e-2, 1e3),
-         "stc_aux": FrictionModel("stc", "aux", 1e-2, 1e3),
-         "cc": FrictionModel("cc", slack_weight=1e3)}
+FORMS = {"stc_smooth": STCFriction(kind="stc", form="smooth", eps=1e-2, slack_weight=1e3),
+         "stc_aux": STCFriction(kind="stc", form="aux", eps=1e-2, slack_weight=1e3),
+         "cc": CCFriction(kind="cc", slack_weight=1e3)}
 
 
 def solve(model, py_goal):

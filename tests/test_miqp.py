@@ -3,16 +3,16 @@ answers, and backends / condensed form agreeing on the optimum."""
 import numpy as np
 import pytest
 
-from formulations.pusher_slider.miqp import HybridSettings, build_hybrid_miqp, condense, linearise
+from formulations.pusher_slider.miqp import QsMiqpFormulation, build_hybrid_miqp, condense, linearise
 from formulations.pusher_slider.model import SliderParams, dynamics
-from formulations.pusher_slider.nlp import PushingLimits, TrackingWeights
+from formulations.pusher_slider.scene import PushingLimits, TrackingWeights
 from solvers.registry import get_solver, unavailable_reason
 from solvers.settings import SolverSettings
 
 P, LIM = SliderParams(), PushingLimits()
 N, H = 35, 0.1
 W = TrackingWeights(q=(30, 30, 1, 0), q_n=(6000, 6000, 200, 0), r=(0.5, 0.5, 0.005))
-HYB = HybridSettings(sections=(1, 5, 5, 5, 5, 5, 5, 4), mode_weights=(0, .1, .1, .1, .1, .1, .1, .1),
+HYB = QsMiqpFormulation(kind="qs_miqp", sections=(1, 5, 5, 5, 5, 5, 5, 4), mode_weights=(0, .1, .1, .1, .1, .1, .1, .1),
                      big_m_force=0.6, big_m_velocity=0.2)
 
 
@@ -79,7 +79,7 @@ def test_condensed_and_full_forms_and_backends_agree_on_the_optimum():
     x_nom, u_nom = nominal(ft=0.03)
     x0 = x_nom[:, 0] + np.array([0.005, -0.01, 0.1, 0.01])
     full, full_sol = solve(x0, x_nom, u_nom)
-    cond_hyb = HybridSettings(**{**HYB.__dict__, "condensed": True})
+    cond_hyb = HYB.model_copy(update={"condensed": True})
     tight = {"numerics/feastol": 1e-9, "numerics/dualfeastol": 1e-9}
     cond, cond_sol = solve(x0, x_nom, u_nom, hybrid=cond_hyb, options=tight)
     assert cond.objective == pytest.approx(full.objective, rel=5e-3)

@@ -8,9 +8,8 @@ import pytest
 
 from conftest import DATA
 from formulations.pusher_slider.model import SliderParams
-from formulations.pusher_slider.mujoco_plant import (MujocoPlantParams, MujocoPushingPlant,
-                                                     measure_limit_surface)
-from formulations.pusher_slider.plant import STICK
+from formulations.pusher_slider.model import STICK
+from plants.mujoco_pusher import MujocoPlantParams, MujocoPushingPlant, measure_limit_surface
 from pipeline.config import load_experiment
 from pipeline.sampling import trial_rng
 from pipeline.tasks import qs_mpc
@@ -37,9 +36,12 @@ def test_heading_stays_continuous_past_pi():
 
 def test_central_push_moves_the_box_straight_at_the_pusher_speed_and_sticks():
     plant = MujocoPushingPlant(P, M, np.zeros(4))
-    plant.step(np.array([0.05, 0.0]), 0.3)  # close the contact
-    x1, _ = plant.step(np.array([0.05, 0.0]), 0.3)
-    x2, mode = plant.step(np.array([0.05, 0.0]), 0.3)
+    plant.command(np.array([0.05, 0.0]))  # held over the three steps
+    plant.advance(0.3)  # close the contact
+    plant.advance(0.3)
+    x1 = plant.measurement().state
+    plant.advance(0.3)
+    x2, mode = plant.measurement().state, plant.measurement().mode
     # a velocity servo lags by the load over its gain: the support's friction f_max
     assert (x2[0] - x1[0]) / 0.3 == pytest.approx(0.05 - P.f_max / M.pusher_gain, rel=0.01)
     assert abs(x2[1]) < 1e-4 and abs(x2[2]) < 1e-3 and mode == STICK
@@ -47,7 +49,7 @@ def test_central_push_moves_the_box_straight_at_the_pusher_speed_and_sticks():
 
 def test_measured_support_friction():
     # on a 2 x 2 grid the box rests on four points: c is their distance from the centre
-    corners = measure_limit_surface(P, replace(M, support_grid=2))
+    corners = measure_limit_surface(P, M.model_copy(update={"support_grid": 2}))
     assert corners["f_max"] == pytest.approx(P.f_max, rel=0.03)
     assert corners["c"] == pytest.approx(math.sqrt(2) * (P.side / 2 - M.support_radius_m), rel=0.02)
     # the 5 x 5 grid: friction force as Coulomb says; c measured, larger than uniform pressure's

@@ -2,7 +2,7 @@
 import numpy as np
 
 from formulations.pusher_slider.model import SliderParams, dynamics
-from formulations.pusher_slider.plant import (SEPARATE, SLIDE_LEFT, SLIDE_RIGHT, STICK,
+from plants.motion_cone import (SEPARATE, SLIDE_LEFT, SLIDE_RIGHT, STICK,
                                               ExactPlant, contact_stiffness, solve_contact)
 
 P = SliderParams()
@@ -70,15 +70,16 @@ def test_a_push_on_the_cone_edge_sticks_instead_of_finding_no_mode():
 
 
 def test_a_plant_with_a_stiffer_limit_surface_turns_less_for_the_same_push():
-    from pipeline.config import MotionConePlantConfig
-    from pipeline.tasks.pushing_execution import make_plant
+    from plants.motion_cone import MotionConePlantConfig, make
     x0 = np.array([0.0, 0.0, 0.0, 0.02])  # off-centre contact: the push turns the slider
     push = np.array([0.05, 0.0])  # m/s, world frame
     turned = {}
     for c in (None, 0.057):
         cfg = MotionConePlantConfig(kind="motion_cone", limit_surface_c_m=c)
-        plant = make_plant(cfg, SliderParams(), x0, 1e-3)
+        plant = make(cfg, SliderParams(), x0, 1e-3)
         assert plant.describe()["plant_limit_surface_c_m"] == (c or SliderParams().c)
-        turned[c] = plant.step(push, 0.3)[0][2]
+        plant.command(push)
+        plant.advance(0.3)
+        turned[c] = plant.measurement().state[2]
     # a larger moment capacity (c = m_max / f_max) resists rotation
     assert 0 < turned[0.057] < turned[None] or 0 > turned[0.057] > turned[None]

@@ -6,15 +6,15 @@ import pytest
 
 from conftest import DATA, ROOT
 from formulations.pusher_slider.model import SliderParams, dynamics
-from formulations.pusher_slider.references import eight_pose, reference, sticking_inputs
+from pipeline.tasks.pushing.references import eight_pose, reference, sticking_inputs
 from pipeline.config import load_experiment
 from pipeline.recording import read_series, read_strips
 from pipeline.runner import run_experiment
 from pipeline.store import load_table
 from pipeline.sampling import trial_rng
 from pipeline.tasks import qs_mpc
-from pipeline.tasks.qs_mpc import (Controller, control_step_times, predicted_positions,
-                                   track_errors)
+from pipeline.tasks.pushing.tracking import predicted_positions, track_errors
+from pipeline.tasks.qs_mpc import control_step_times, controller
 
 P = SliderParams()
 
@@ -108,9 +108,9 @@ def test_controller_solves_from_a_measured_state_past_the_face_bound():
     n, h = task.horizon.n, task.horizon.h
     params = SliderParams()
     x_ref, u_ref = reference(task.reference, h * np.arange(n + 1), params)
-    ctrl = Controller(cond, params, lambda t: u_ref[:, :n])
+    ctrl = controller(cond, lambda t: u_ref[:, :n])
     x = x_ref[:, 0] + np.array([0.0, 0.0, 0.0, task.limits.py_max + 0.004])
-    u0, res, predicted, _ = ctrl.solve(x, x_ref, 0.0, 60.0)
+    u0, res, predicted, _ = ctrl.solve(x, x_ref, 0.0, 0.0, 60.0)
     assert res.success and u0 is not None
     assert predicted[3, 0] == pytest.approx(task.limits.py_max)
 
@@ -144,7 +144,7 @@ def test_rti_first_plan_is_the_ipopt_controllers_plan():
     x = x_ref[:, 0] + np.array([sample[f"start_d{k}"] for k in ("x", "y", "theta", "py")])
     first = {}
     for name in ("nlp_stc", "nlp_stc_rti"):
-        step = Controller(cond[name], P, lambda t: u_ref[:, :n]).solve(x, x_ref, 0.0, 60.0)
+        step = controller(cond[name], lambda t: u_ref[:, :n]).solve(x, x_ref, 0.0, 0.0, 60.0)
         assert step.result.success
         first[name] = step
     assert first["nlp_stc_rti"].initial and not first["nlp_stc"].initial

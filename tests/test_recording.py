@@ -3,7 +3,8 @@ import numpy as np
 
 from conftest import DATA
 from pipeline.config import load_experiment
-from pipeline.recording import footprint, read_series, read_strips
+from pipeline.recording import read_series, read_strips
+from pipeline.tasks.pushing.recording import footprint
 from pipeline.runner import run_experiment
 from pipeline.store import load_table
 

@@ -6,7 +6,7 @@ import pytest
 
 from conftest import DATA
 from formulations.pusher_slider.model import SliderParams
-from formulations.pusher_slider.references import duration, path_pose, reference
+from pipeline.tasks.pushing.references import duration, path_pose, reference
 from pipeline.config import ConfigError, load_experiment
 
 HOOK = DATA / "paths" / "hook.csv"

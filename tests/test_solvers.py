@@ -35,13 +35,14 @@ def test_snopt_reports_its_major_iterations():
 
 
 def _planning_problem(goal=(0.15, 0.02, 0.1), n=20):
-    from formulations.friction import FrictionModel
+    from formulations.friction import STCFriction
     from formulations.pusher_slider.model import SliderParams
-    from formulations.pusher_slider.nlp import PushingLimits, TrackingWeights, build_pushing_nlp
-    weights = TrackingWeights((30, 30, 1, 0), (6000, 6000, 200, 0), (0.5, 0.5, 0.005))
-    return build_pushing_nlp(SliderParams(), PushingLimits(), weights,
-                             FrictionModel("stc", "smooth", 1e-2, 1000.0), 0.1, np.zeros(4),
-                             np.linspace(np.zeros(4), [*goal, 0.0], n + 1).T)
+    from formulations.pusher_slider.nlp import build_pushing_nlp
+    from formulations.pusher_slider.scene import PushingLimits, TrackingWeights
+    weights = TrackingWeights(q=(30, 30, 1, 0), q_n=(6000, 6000, 200, 0), r=(0.5, 0.5, 0.005))
+    friction = STCFriction(kind="stc", form="smooth", eps=1e-2, slack_weight=1000.0)
+    return build_pushing_nlp(SliderParams(), PushingLimits(), weights, friction, 0.1,
+                             np.zeros(4), np.linspace(np.zeros(4), [*goal, 0.0], n + 1).T)
 
 
 SQP_HPIPM = {"qpsol": "hpipm", "print_iteration": False, "print_header": False,

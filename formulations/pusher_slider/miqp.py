@@ -19,25 +19,36 @@ through `to_cvxpy`, DAQP directly.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from typing import Literal
 
 import casadi as ca
 import numpy as np
+from pydantic import Field, model_validator
 
 from formulations.pusher_slider.model import SliderParams, dynamics
-from formulations.pusher_slider.nlp import PushingLimits, TrackingWeights
+from formulations.pusher_slider.scene import PushingLimits, PushingProblem, TrackingWeights
+from formulations.registry import FORMULATIONS, FormulationKind
+from formulations.schema import Strict
 from solvers.problems import MiqpProblem
 
 
-@dataclass(frozen=True)
-class HybridSettings:
-    """Aggregated sections (steps per section), mode weights W_j, big-M values (N, m/s)."""
+class QsMiqpFormulation(Strict):
+    """The hybrid MIQP: aggregated sections (steps per section), mode weights W_j, big-M
+    values (N, m/s), and whether the states are eliminated (`condensed`)."""
 
-    sections: tuple[int, ...]
-    mode_weights: tuple[float, ...]
-    big_m_force: float
-    big_m_velocity: float
+    kind: Literal["qs_miqp"]
+    sections: tuple[int, ...] = (1, 5, 5, 5, 5, 5, 5, 4)
+    mode_weights: tuple[float, ...] = (0.0, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1)
+    big_m_force: float = Field(0.6, gt=0)
+    big_m_velocity: float = Field(0.2, gt=0)
     condensed: bool = False
+
+    @model_validator(mode="after")
+    def _sections_match(self):
+        if len(self.mode_weights) != len(self.sections):
+            raise ValueError(f"mode_weights has {len(self.mode_weights)} entries but sections has "
+                             f"{len(self.sections)}; give one weight per section")
+        return self
 
 
 def linearise(params: SliderParams, h: float, x_nom: np.ndarray, u_nom: np.ndarray):
@@ -74,7 +85,7 @@ def section_of_step(sections: tuple[int, ...]) -> np.ndarray:
 
 
 def build_hybrid_miqp(params: SliderParams, limits: PushingLimits, weights: TrackingWeights,
-                      hybrid: HybridSettings, h: float, x_init: np.ndarray,
+                      hybrid: QsMiqpFormulation, h: float, x_init: np.ndarray,
                       x_nom: np.ndarray, u_nom: np.ndarray) -> MiqpProblem:
     """The MIQP for one control step: track the nominal from the measured state `x_init`."""
     n = u_nom.shape[1]
@@ -160,3 +171,26 @@ def build_hybrid_miqp(params: SliderParams, limits: PushingLimits, weights: Trac
                        hi=np.array([rw[2] for rw in rows]), lb=lb, ub=ub, binary=binary,
                        decode=decode,
                        meta={"n": n, "binaries": 3 * n_sec, "condensed": hybrid.condensed})
+
+
+def build(cfg: QsMiqpFormulation, task: PushingProblem, x_init: np.ndarray, x_ref: np.ndarray,
+          u_nominal: np.ndarray, guess: dict | None = None) -> MiqpProblem:
+    """The MIQP of one solve, linearised about the reference states and nominal inputs (a
+    guess is not used: the MIQP is convex in its continuous part)."""
+    return build_hybrid_miqp(task.slider, task.limits, task.weights, cfg, task.horizon.h,
+                             x_init, x_ref, u_nominal)
+
+
+def plan(problem: MiqpProblem, solution: np.ndarray) -> dict[str, np.ndarray]:
+    """States 'x' (4, N+1), inputs 'u' (3, N) and the mode per section of a solution."""
+    return problem.decode(solution)
+
+
+def check(cfg: QsMiqpFormulation, task: PushingProblem) -> None:
+    if sum(cfg.sections) != task.horizon.n:
+        raise ValueError(f"formulation.sections {list(cfg.sections)} cover {sum(cfg.sections)} "
+                         f"steps but task.horizon.n is {task.horizon.n}")
+
+
+FORMULATIONS.register(FormulationKind(name="qs_miqp", config=QsMiqpFormulation,
+                                      problem_kind="miqp", build=build, plan=plan, check=check))

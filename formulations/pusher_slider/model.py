@@ -16,10 +16,16 @@ and CasADi symbols alike (pass `np` or `casadi` as `lib`).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
-from functools import cached_property
+from functools import lru_cache
+
+import numpy as np
+from pydantic import Field
+
+from formulations.schema import Strict
 
 GRAVITY = 9.81  # m/s^2
+STICK, SLIDE_LEFT, SLIDE_RIGHT, SEPARATE = 0, 1, 2, 3  # contact modes of the pusher on the face
+MODE_NAMES = ("stick", "slide left", "slide right", "separate")
 
 
 def square_pressure_radius(side: float) -> float:
@@ -31,35 +37,41 @@ def square_pressure_radius(side: float) -> float:
     return side * (math.sqrt(2.0) + math.asinh(1.0)) / 6.0
 
 
-@dataclass(frozen=True)
-class SliderParams:
+class SliderParams(Strict):
     """Physical parameters of the square slider and the point pusher (SI units)."""
 
-    side: float = 0.09          # m, square side a
-    mass: float = 1.05          # kg
-    mu_ground: float = 0.35     # slider-table friction coefficient
-    mu_pusher: float = 0.3      # pusher-slider friction coefficient
-    c_m: float | None = None    # m, limit-surface ratio m_max / f_max; None: uniform pressure
+    side: float = Field(0.09, gt=0, description="m, square side a")
+    mass: float = Field(1.05, gt=0, description="kg")
+    mu_ground: float = Field(0.35, gt=0, description="slider-table friction coefficient")
+    mu_pusher: float = Field(0.3, gt=0, description="pusher-slider friction coefficient")
+    c_m: float | None = Field(None, gt=0, description="m, limit-surface ratio m_max / f_max; "
+                              "default: uniform pressure over the square")
 
-    @cached_property
+    @property
     def f_max(self) -> float:
         """Largest friction force of the support, N."""
         return self.mu_ground * self.mass * GRAVITY
 
-    @cached_property
+    @property
     def c(self) -> float:
         """Limit-surface ratio m_max / f_max, m (uniform pressure unless c_m is given)."""
         return square_pressure_radius(self.side) if self.c_m is None else self.c_m
 
-    @cached_property
+    @property
     def m_max(self) -> float:
         """Largest friction moment of the support, N m."""
         return self.c * self.f_max
 
-    @cached_property
+    @property
     def a_ls(self) -> tuple[float, float, float]:
-        """Diagonal of the limit-surface matrix A_ls (twist per wrench)."""
-        return (2.0 / self.f_max**2, 2.0 / self.f_max**2, 2.0 / self.m_max**2)
+        """Diagonal of the limit-surface matrix A_ls (twist per wrench); remembered per
+        parameter set, as the exact plant asks for it at every evaluation."""
+        return _a_ls(self.f_max, self.m_max)
+
+
+@lru_cache(maxsize=64)
+def _a_ls(f_max: float, m_max: float) -> tuple[float, float, float]:
+    return (2.0 / f_max**2, 2.0 / f_max**2, 2.0 / m_max**2)
 
 
 def body_twist(fn, ft, py, p: SliderParams):
@@ -102,3 +114,9 @@ def pusher_position_world(x, p: SliderParams, lib):
     c, s = lib.cos(theta), lib.sin(theta)
     bx, by = -0.5 * p.side, py
     return x[0] + c * bx - s * by, x[1] + s * bx + c * by
+
+
+def slip_modes(dpy: np.ndarray, slip_threshold: float) -> np.ndarray:
+    """Contact mode per step from a face velocity dpy (m/s): sliding only above the threshold."""
+    return np.where(dpy > slip_threshold, SLIDE_LEFT, np.where(dpy < -slip_threshold,
+                                                               SLIDE_RIGHT, STICK))

@@ -8,34 +8,30 @@ Variables and constraints are added stage by stage.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
 from functools import lru_cache
+from typing import Literal
 
 import casadi as ca
 import numpy as np
+from pydantic import Field
 
-from formulations.friction import FrictionModel, add_friction
+from formulations.friction import CCFriction, Friction, STCFriction, add_friction, friction_label
 from formulations.nlp_builder import NlpBuilder
-from solvers.problems import NlpProblem
 from formulations.pusher_slider.model import SliderParams, dynamics
+from formulations.pusher_slider.scene import PushingLimits, PushingProblem, TrackingWeights
+from formulations.registry import FORMULATIONS, FormulationKind
+from formulations.schema import Strict
+from solvers.problems import NlpProblem
 
 
-@dataclass(frozen=True)
-class PushingLimits:
-    """Input and state bounds: fn in [0, fn_max] N, |dpy| <= dpy_max m/s, |py| <= py_max m."""
+class QsNlpFormulation(Strict):
+    """The direct NLP (9) for quasi-static pushing, friction as STC or CC."""
 
-    fn_max: float = 1.0
-    dpy_max: float = 0.1
-    py_max: float = 0.045
-
-
-@dataclass(frozen=True)
-class TrackingWeights:
-    """Diagonal weights of (9a): Q, Q_N on [x, y, theta, py], R on [fn, ft, dpy]."""
-
-    q: tuple[float, float, float, float]
-    q_n: tuple[float, float, float, float]
-    r: tuple[float, float, float]
+    kind: Literal["qs_nlp"]
+    friction: Friction
+    integrator: Literal["euler", "rk4"] = Field(
+        "euler", description="dynamics over a step: explicit Euler as (9b), or RK4 with the "
+                             "input held")
 
 
 INTEGRATORS = ("euler", "rk4")
@@ -57,7 +53,7 @@ def discrete_step(x, u, params: SliderParams, h: float, integrator: str):
 
 
 def build_pushing_nlp(params: SliderParams, limits: PushingLimits, weights: TrackingWeights,
-                      friction: FrictionModel, h: float, x_init: np.ndarray,
+                      friction: CCFriction | STCFriction, h: float, x_init: np.ndarray,
                       x_ref: np.ndarray, guess: dict[str, np.ndarray] | None = None,
                       integrator: str = "euler") -> NlpProblem:
     """NLP tracking `x_ref` (shape (4, N+1)) from `x_init` with step h (s) and `integrator`.
@@ -80,7 +76,8 @@ def build_pushing_nlp(params: SliderParams, limits: PushingLimits, weights: Trac
 
 @lru_cache(maxsize=32)
 def _symbolic_nlp(params: SliderParams, limits: PushingLimits, weights: TrackingWeights,
-                  friction: FrictionModel, h: float, n: int, integrator: str) -> NlpProblem:
+                  friction: CCFriction | STCFriction, h: float, n: int,
+                  integrator: str) -> NlpProblem:
     mu = params.mu_pusher
     q, q_n, r = (np.diag(w) for w in (weights.q, weights.q_n, weights.r))
     x_lb = np.array([-np.inf, -np.inf, -np.inf, -limits.py_max])
@@ -113,3 +110,24 @@ def _symbolic_nlp(params: SliderParams, limits: PushingLimits, weights: Tracking
 def inputs_of(sol: dict[str, np.ndarray]) -> np.ndarray:
     """Inputs (3, N) = [fn, ft, dpy] from a decoded solution."""
     return np.vstack([sol["fn"], sol["ft_plus"] - sol["ft_minus"], sol["dpy"]])
+
+
+def build(cfg: QsNlpFormulation, task: PushingProblem, x_init: np.ndarray, x_ref: np.ndarray,
+          u_nominal: np.ndarray | None = None, guess: dict | None = None,
+          friction: CCFriction | STCFriction | None = None) -> NlpProblem:
+    """The NLP of one solve from the task's parameters (the nominal inputs are not used: the
+    NLP starts from `guess`, or static); `friction` overrides the formulation's (a homotopy
+    step's width)."""
+    return build_pushing_nlp(task.slider, task.limits, task.weights, friction or cfg.friction,
+                             task.horizon.h, x_init, x_ref, guess, cfg.integrator)
+
+
+def plan(problem: NlpProblem, solution: np.ndarray) -> dict[str, np.ndarray]:
+    """States 'x' (4, N+1) and inputs 'u' (3, N) of a solution."""
+    sol = problem.decode(solution)
+    return {"x": sol["x"], "u": inputs_of(sol)}
+
+
+FORMULATIONS.register(FormulationKind(
+    name="qs_nlp", config=QsNlpFormulation, problem_kind="nlp", build=build, plan=plan,
+    label=lambda cfg: f"qs_nlp/{friction_label(cfg.friction)}"))

@@ -1,15 +1,37 @@
 """Probe task: exercises the executor's handling of trials that raise, crash or hang.
 
 It solves nothing; its rows carry the same columns as any task, so tests and users can check
-that failures become rows and the run goes on.
+that failures become rows and the run goes on. It brings its own formulation kind, `probe`,
+which says how the trial behaves.
 """
 from __future__ import annotations
 
 import os
 import signal
 import time
+from typing import Literal
 
+from pydantic import Field
+
+from formulations.registry import FORMULATIONS, FormulationKind
+from formulations.schema import Strict
 from pipeline.tasks.outcome import TrialOutcome
+from pipeline.tasks.registry import TASKS, TaskKind
+
+
+class ProbeTask(Strict):
+    """Exercises the executor (raise, crash, hang) without solving anything."""
+
+    kind: Literal["probe"]
+    record: bool = False
+
+
+class ProbeFormulation(Strict):
+    """No optimisation: how the probe trial behaves, after sleeping `sleep_s` seconds."""
+
+    kind: Literal["probe"]
+    behaviour: Literal["ok", "raise", "crash", "hang"] = "ok"
+    sleep_s: float = Field(0.0, ge=0)
 
 
 def sample(task, rng) -> dict:
@@ -29,3 +51,8 @@ def run(condition, sample: dict, time_limit_s: float) -> TrialOutcome:
     return TrialOutcome(metrics={"success": True, "failure_reason": "", "status": "ok",
                                  "solver_time_s": 0.0, "iterations": 0, "objective": 0.0,
                                  "constraint_violation": 0.0, "value": sample["value"]})
+
+
+FORMULATIONS.register(FormulationKind(name="probe", config=ProbeFormulation, problem_kind="none"))
+TASKS.register(TaskKind(name="probe", config=ProbeTask, formulations=frozenset({"probe"}),
+                        sample=sample, run=run, metrics=("value",)))

@@ -2,7 +2,8 @@
 
 Every control period the controller (formulation + solver) is solved from the measured state
 over a horizon of N steps of h along the reference (held at its end), warm-started from its
-previous solution, primal and dual, moved one stage on. Its first input (fn, ft, dpy) is
+previous solution, primal and dual, moved on by the control period (pipeline.controller).
+Its first input (fn, ft, dpy) is
 mapped through the motion model to a world-frame pusher velocity held over the period on the
 plant the YAML names (the exact motion-cone plant or MuJoCo). A
 failed solve is counted and the previous plan's next input is applied (zero velocity if there
@@ -15,20 +16,80 @@ Rodriguez's baseline.
 """
 from __future__ import annotations
 
-from typing import NamedTuple
+from typing import Annotated, Literal, Union
 
 import numpy as np
+from pydantic import Field, model_validator
 
-from formulations.pusher_slider.miqp import HybridSettings, build_hybrid_miqp
-from formulations.pusher_slider.model import SliderParams, pusher_velocity_world
-from formulations.pusher_slider.nlp import (PushingLimits, TrackingWeights, build_pushing_nlp,
-                                            inputs_of)
-from formulations.pusher_slider.plant import SEPARATE
-from formulations.pusher_slider.references import duration, reference
+from formulations.pusher_slider.model import SEPARATE, SliderParams, pusher_velocity_world, slip_modes
+from formulations.pusher_slider.scene import (Horizon, PushingLimits, TrackingWeights,
+                                              check_contact_limit)
+from formulations.schema import Strict
+from pipeline.controller import RecedingHorizonController
 from pipeline.tasks.outcome import TrialOutcome
-from pipeline.tasks.pushing_execution import make_plant, slip_modes
-from pipeline.tasks.qs_planning import friction_model
-from solvers.registry import get_solver
+from pipeline.tasks.pushing.recording import record_pushing
+from pipeline.tasks.pushing.references import Reference, duration, reference
+from pipeline.tasks.pushing.tracking import predicted_positions, tracking_metrics
+from pipeline.tasks.registry import TASKS, TaskKind
+from plants.motion_cone import MotionConePlantConfig
+from plants.registry import PLANTS, plant_configs
+
+
+class EpisodeSuccess(Strict):
+    """Episode success: final position error (m), the slider never farther than `workspace_m`
+    from the reference, the pusher off the face at most `max_off_face_s` in all."""
+
+    final_error_m: float = Field(gt=0)
+    workspace_m: float = Field(gt=0)
+    max_off_face_s: float = Field(ge=0)
+    slip_threshold: float = Field(1e-3, gt=0, description="m/s, |dpy| above this is sliding")
+
+
+PlantConfig = Annotated[Union[plant_configs("pusher_slider")], Field(discriminator="kind")]
+
+
+class QsMpcTask(Strict):
+    """Closed-loop tracking: a controller re-solved every control period drives a plant (the
+    exact motion-cone plant or MuJoCo) along a reference from a perturbed start; its first input
+    is applied as a world-frame pusher velocity held over the period."""
+
+    kind: Literal["qs_mpc"]
+    slider: SliderParams = SliderParams()
+    limits: PushingLimits = PushingLimits()
+    weights: TrackingWeights
+    horizon: Horizon = Horizon()
+    control_period_s: float | None = Field(None, gt=0, description="s; default: horizon.h")
+    reference: Reference
+    perturbation: tuple[float, float, float, float] = Field(
+        description="start drawn uniformly within +-[x m, y m, theta rad, py m] of the reference")
+    initial_control: Literal["feasible", "trivial"] = Field(
+        description="first initial guess / MIQP nominal inputs: the reference's own sticking "
+                    "inputs, or zeros")
+    success: EpisodeSuccess
+    plant: PlantConfig = MotionConePlantConfig(kind="motion_cone")
+    record: bool = True
+
+    @property
+    def period(self) -> float:
+        return self.control_period_s or self.horizon.h
+
+    @model_validator(mode="after")
+    def _consistent(self):
+        check_contact_limit(self)
+        if self.perturbation[3] > self.limits.py_max:
+            raise ValueError(f"perturbation[3] ({self.perturbation[3]} m, the contact point's) "
+                             f"exceeds limits.py_max ({self.limits.py_max} m)")
+        if self.period > self.horizon.n * self.horizon.h:
+            raise ValueError(f"control_period_s ({self.period} s) is longer than the horizon "
+                             f"horizon.n * horizon.h ({self.horizon.n * self.horizon.h:g} s)")
+        if self.success.final_error_m > self.success.workspace_m:
+            raise ValueError(f"success.final_error_m ({self.success.final_error_m} m) exceeds "
+                             f"success.workspace_m ({self.success.workspace_m} m)")
+        if self.plant.kind == "mujoco" and self.plant.support_radius_m >= 0.5 * self.slider.side:
+            raise ValueError(f"plant.support_radius_m ({self.plant.support_radius_m} m) does not "
+                             f"fit under the box: it must be below half of slider.side "
+                             f"({self.slider.side} m)")
+        return self
 
 
 def sample(task, rng: np.random.Generator) -> dict:
@@ -37,118 +98,24 @@ def sample(task, rng: np.random.Generator) -> dict:
     return {f"start_d{k}": float(v) for k, v in zip(("x", "y", "theta", "py"), d)}
 
 
-def shifted(a: np.ndarray) -> np.ndarray:
-    """Drop the first column, repeat the last: a plan moved one step on."""
-    return np.concatenate([a[:, 1:], a[:, -1:]], axis=1)
-
-
-class ControlStep(NamedTuple):
-    """One solve: the first input (3,) or None, the solver's result, the predicted horizon
-    states (4, N+1) or None, and whether the initial solver made it."""
-
-    u0: np.ndarray | None
-    result: object
-    horizon: np.ndarray | None
-    initial: bool
-
-
 def control_step_times(trajectories: dict) -> np.ndarray:
     """Solve wall times (s) of an episode's control steps, the initial solve left out."""
     return trajectories["solve_time_s"][~trajectories["initial_solve"]]
 
 
-class Controller:
-    """One formulation + solver, re-solved every control period with its last plan shifted;
-    the episode's first problem by the condition's initial solver, if it names one."""
-
-    def __init__(self, condition, params: SliderParams, u_nominal):
-        task = condition.task
-        self.params = params
-        self.limits = PushingLimits(**task.limits.model_dump())
-        self.weights = TrackingWeights(**task.weights.model_dump())
-        self.n, self.h = task.horizon.n, task.horizon.h
-        self.formulation = condition.formulation
-        self.backend = get_solver(condition.solver.name)
-        self.settings = condition.solver
-        init = condition.initial_solver
-        self.initial = (get_solver(init.name), init) if init else None
-        self.u_nominal = u_nominal  # t -> (3, N) nominal inputs over the horizon from t
-        self.plan: tuple[np.ndarray, np.ndarray] | None = None  # states (4, N+1), inputs (3, N)
-        self.warm: tuple | None = None  # NLP start for the next step: (w, lam_x, lam_g)
-
-    def _nominal_guess(self, x: np.ndarray, x_ref: np.ndarray, t: float) -> dict:
-        """First step: the reference states from the measured state, the nominal inputs."""
-        states = x_ref.copy()
-        states[:, 0] = x
-        return {"x": states, "u": self.u_nominal(t)}
-
-    def solve(self, x: np.ndarray, x_ref: np.ndarray, t: float, time_limit_s: float) -> ControlStep:
-        """Solve from the measured state x along the reference states x_ref (4, N+1) at time t (s).
-
-        A measured face coordinate past the model's bound |py| <= py_max (a round pusher at the
-        face's end) is projected onto it: the NLP would be infeasible from there."""
-        x = np.array(x, dtype=float)
-        x[3] = np.clip(x[3], -self.limits.py_max, self.limits.py_max)
-        if self.formulation.kind == "qs_miqp":
-            f = self.formulation
-            hybrid = HybridSettings(tuple(f.sections), tuple(f.mode_weights), f.big_m_force,
-                                    f.big_m_velocity, f.condensed)
-            miqp = build_hybrid_miqp(self.params, self.limits, self.weights, hybrid, self.h, x,
-                                     x_ref, self.u_nominal(t))
-            res = self.backend.solve(miqp, self.settings, time_limit_s)
-            sol = miqp.decode(res.solution) if res.success else None
-            plan = (sol["x"], sol["u"]) if sol else None
-            initial = False
-        else:
-            guess = None if self.warm else self._nominal_guess(x, x_ref, t)
-            problem = build_pushing_nlp(self.params, self.limits, self.weights,
-                                        friction_model(self.formulation.friction), self.h, x,
-                                        x_ref, guess, self.formulation.integrator)
-            if self.warm:  # the last solution, primal and dual, moved one stage on
-                problem = problem.started_from(*self.warm, stages=1.0)
-                first = problem.var_index["x"][0][0]
-                problem.w0[first:first + 4] = x
-            initial = self.warm is None and self.initial is not None
-            backend, settings = self.initial if initial else (self.backend, self.settings)
-            res = backend.solve(problem, settings, time_limit_s)
-            sol = problem.decode(res.solution)
-            plan = (sol["x"], inputs_of(sol)) if res.success else None
-            if res.success:
-                self.warm = (res.solution, res.lam_x, res.lam_g)
-            elif self.warm:
-                self.warm = (problem.w0, problem.lam_x0, problem.lam_g0)
-        if plan is None:  # fallback: the previous plan's next input, or stop
-            u0 = shifted(self.plan[1])[:, 0] if self.plan is not None else None
-            self.plan = (shifted(self.plan[0]), shifted(self.plan[1])) if self.plan else None
-            return ControlStep(u0, res, None, initial)
-        self.plan = plan
-        return ControlStep(plan[1][:, 0], res, plan[0], initial)
-
-
-def predicted_positions(horizons: np.ndarray, h: float, dt: float) -> np.ndarray:
-    """Slider position (2, steps) that each control step's plan predicts one control period
-    `dt` (s) ahead, interpolated linearly between its knots h (s) apart; world frame, m."""
-    j = dt / h
-    lo = int(np.floor(j))
-    w = j - lo
-    return ((1 - w) * horizons[:, :2, lo] + w * horizons[:, :2, min(lo + 1, horizons.shape[2] - 1)]).T
-
-
-def track_errors(position: np.ndarray, ref_pose: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Signed position errors (m) in the reference's path frame, per sample: across the path,
-    positive toward the inside of the reference's turn (to the left of travel where it runs
-    straight), and along it, positive ahead. position (2, T) and ref_pose (3+, T) in the world
-    frame, the reference's heading being its direction of travel, sampled uniformly in time."""
-    e = position - ref_pose[:2]
-    c, s = np.cos(ref_pose[2]), np.sin(ref_pose[2])
-    turn = np.sign(np.gradient(np.unwrap(ref_pose[2]))) if ref_pose.shape[1] > 1 else np.ones(1)
-    turn[turn == 0] = 1.0
-    return turn * (c * e[1] - s * e[0]), c * e[0] + s * e[1]
+def controller(condition, u_nominal) -> RecedingHorizonController:
+    """The condition's controller, its measured states bounded by |py| <= py_max."""
+    task = condition.task
+    bound = np.array([np.inf, np.inf, np.inf, task.limits.py_max])
+    init = condition.initial_solver
+    return RecedingHorizonController(
+        condition.formulation, task, condition.solver, condition.solver.name, u_nominal,
+        -bound, bound, initial_solver=init, initial_solver_name=init.name if init else None)
 
 
 def run(condition, sample: dict, time_limit_s: float) -> TrialOutcome:
     task = condition.task
-    params = SliderParams(**task.slider.model_dump())
+    params = task.slider
     n, h, dt = task.horizon.n, task.horizon.h, task.period
     thr = task.success.slip_threshold
     steps = int(np.ceil(duration(task.reference) / dt - 1e-9))
@@ -160,9 +127,9 @@ def run(condition, sample: dict, time_limit_s: float) -> TrialOutcome:
         u = reference(task.reference, t + h * np.arange(n), params)[1]
         return u if task.initial_control == "feasible" else np.zeros_like(u)
 
-    ctrl = Controller(condition, params, u_nominal)
-    plant = make_plant(task.plant, params, x, thr)
-    x = plant.state
+    ctrl = controller(condition, u_nominal)
+    plant = PLANTS.get(task.plant.kind).make(task.plant, params, x, thr)
+    x = plant.measurement().state
     rec = {k: [] for k in ("x", "x_ref", "u", "mode_plan", "mode_plant", "solve_s", "iters",
                            "viol", "ok", "build_s", "horizon", "gap", "limited", "v", "initial")}
     off_face_s, left_workspace = 0.0, False
@@ -171,7 +138,7 @@ def run(condition, sample: dict, time_limit_s: float) -> TrialOutcome:
         x_ref = reference(task.reference, t + h * np.arange(n + 1), params)[0]
         # the same limit every step: a solver is built once per option set (the sandbox
         # enforces the episode's own limit)
-        u0, res, predicted, initial = ctrl.solve(x, x_ref, t, time_limit_s)
+        u0, res, predicted, initial = ctrl.solve(x, x_ref, t, dt, time_limit_s)
         rec["initial"].append(initial)
         rec["horizon"].append(np.full((4, n + 1), np.nan) if predicted is None else predicted)
         rec["gap"].append(res.extras.get("mip_gap", np.nan))
@@ -185,7 +152,10 @@ def run(condition, sample: dict, time_limit_s: float) -> TrialOutcome:
         rec["build_s"].append(res.extras.get("build_time_s", 0.0))
         u0 = np.zeros(3) if u0 is None else u0
         v = np.array(pusher_velocity_world(x, u0, params, np)) if np.any(u0) else np.zeros(2)
-        x, mode = plant.step(v, dt)
+        plant.command(v)
+        plant.advance(dt)
+        measured = plant.measurement()
+        x, mode = measured.state, measured.mode
         rec["u"].append(u0)
         rec["v"].append(v)
         rec["mode_plan"].append(int(slip_modes(np.array([u0[2]]), thr)[0]))
@@ -199,11 +169,9 @@ def run(condition, sample: dict, time_limit_s: float) -> TrialOutcome:
     times = dt * np.arange(len(rec["x"]))
     x_all = np.array(rec["x"]).T
     ref_all = reference(task.reference, times, params)[0]
-    err = np.hypot(*(x_all[:2] - ref_all[:2]))
-    cross, along = track_errors(x_all[:2], ref_all)
-    ang = np.abs(np.arctan2(np.sin(x_all[2] - ref_all[2]), np.cos(x_all[2] - ref_all[2])))
     final_ref = reference(task.reference, np.array([duration(task.reference)]), params)[0][:, 0]
-    final_err = float(np.hypot(*(x[:2] - final_ref[:2])))
+    tracking = tracking_metrics(x_all, ref_all, final_ref)
+    final_err = tracking["final_error_m"]
     s = task.success
     checks = [(not left_workspace, f"left the workspace ({s.workspace_m} m from the reference)"),
               (final_err <= s.final_error_m, f"final error {final_err:.4f} m > {s.final_error_m} m"),
@@ -226,10 +194,7 @@ def run(condition, sample: dict, time_limit_s: float) -> TrialOutcome:
         "solve_time_max_s": float(step_s.max()),
         "init_solve_time_s": float(solve_s[initial].sum()),
         "solve_fail_count": int(np.sum(~np.array(rec["ok"]))),
-        "tracking_error_mean_m": float(err.mean()), "tracking_error_max_m": float(err.max()),
-        "cross_track_error_mean_m": float(cross.mean()),
-        "along_track_error_mean_m": float(along.mean()),
-        "final_error_m": final_err, "orientation_error_mean_rad": float(ang.mean()),
+        **tracking,
         "prediction_error_mean_m": float(np.nanmean(prediction_err)),
         "plan_error_mean_m": float(np.nanmean(plan_err)),
         "mode_agreement": float(np.mean(plan_modes == plant_modes)),
@@ -249,3 +214,23 @@ def run(condition, sample: dict, time_limit_s: float) -> TrialOutcome:
                     "pusher_velocity_world": np.array(rec["v"]).T,
                     "constraint_violation": np.array(rec["viol"], dtype=float)}
     return TrialOutcome(metrics=metrics, trajectories=trajectories)
+
+
+METRICS = ("solve_time_median_s", "solve_time_p90_s", "solve_time_max_s", "init_solve_time_s",
+           "solve_fail_count", "tracking_error_mean_m", "tracking_error_max_m",
+           "cross_track_error_mean_m", "along_track_error_mean_m", "final_error_m",
+           "orientation_error_mean_rad", "prediction_error_mean_m", "plan_error_mean_m",
+           "mode_agreement", "control_steps", "off_face_s", "build_time_s", "mip_gap_max",
+           "time_limited_count", "plant_limit_surface_c_m")
+
+
+def check(condition) -> None:
+    friction = getattr(condition.formulation, "friction", None)
+    if friction is not None and getattr(friction, "homotopy", ()):
+        raise ValueError("formulation.friction.homotopy applies to qs_planning; the qs_mpc "
+                         "controller solves each step once at eps")
+
+
+TASKS.register(TaskKind(name="qs_mpc", config=QsMpcTask,
+                        formulations=frozenset({"qs_nlp", "qs_miqp"}), sample=sample, run=run,
+                        metrics=METRICS, record=record_pushing, episodes=True, check=check))

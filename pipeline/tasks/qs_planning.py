@@ -9,20 +9,60 @@ within tolerance of the goal and the friction law within tolerance at every knot
 from __future__ import annotations
 
 from dataclasses import replace
+from typing import Literal
 
 import numpy as np
+from pydantic import Field, model_validator
 
-from formulations.friction import FrictionModel
-from solvers.problems import NlpProblem
-from formulations.pusher_slider.model import SliderParams, pusher_position_world
-from formulations.pusher_slider.nlp import (PushingLimits, TrackingWeights, build_pushing_nlp,
-                                            inputs_of)
-from formulations.pusher_slider.plant import STICK, ExactPlant
+from formulations.pusher_slider.model import STICK, SliderParams, pusher_position_world, slip_modes
+from formulations.pusher_slider.nlp import build as build_nlp
+from formulations.pusher_slider.nlp import plan as nlp_plan
+from formulations.pusher_slider.scene import (Horizon, PushingLimits, TrackingWeights,
+                                              check_contact_limit)
+from formulations.schema import Range, Strict
 from pipeline.tasks.outcome import TrialOutcome
-from pipeline.tasks.pushing_execution import execute_step, slip_modes
+from pipeline.tasks.pushing.recording import record_pushing
+from pipeline.tasks.registry import TASKS, TaskKind
+from plants.motion_cone import ExactPlant, execute_step
+from solvers.problems import NlpProblem
 from solvers.registry import get_solver
 from solvers.result import SolveResult
 from solvers.settings import SolverSettings
+
+
+class GoalRanges(Strict):
+    """Uniform goal ranges relative to the start pose: x, y in m, theta in rad."""
+
+    x: Range
+    y: Range
+    theta: Range
+
+
+class PlanningSuccess(Strict):
+    position_tol_m: float = Field(gt=0)
+    orientation_tol_rad: float = Field(gt=0)
+    friction_tol: float = Field(gt=0, description="N, largest friction-law violation allowed")
+    slip_threshold: float = Field(1e-3, gt=0, description="m/s, |dpy| above this is sliding")
+
+
+class QsPlanningTask(Strict):
+    """Plan a push from rest to a random goal with a static initial guess; judge the plan by
+    rolling it out on the exact plant."""
+
+    kind: Literal["qs_planning"]
+    slider: SliderParams = SliderParams()
+    limits: PushingLimits = PushingLimits()
+    weights: TrackingWeights
+    horizon: Horizon = Horizon()
+    goal: GoalRanges
+    success: PlanningSuccess
+    plant_substep_s: float = Field(0.005, gt=0)
+    record: bool = True
+
+    @model_validator(mode="after")
+    def _consistent(self):
+        check_contact_limit(self)
+        return self
 
 
 def sample(task, rng: np.random.Generator) -> dict:
@@ -33,21 +73,15 @@ def sample(task, rng: np.random.Generator) -> dict:
             "goal_theta": float(rng.uniform(g.theta.low, g.theta.high))}
 
 
-def friction_model(cfg, eps: float | None = None) -> FrictionModel:
-    """The formulation's friction model from its config (`eps` overrides the width)."""
-    return FrictionModel(kind=cfg.kind, form=getattr(cfg, "form", "smooth"),
-                         eps=eps if eps is not None else getattr(cfg, "eps", 1e-2),
-                         slack_weight=cfg.slack_weight)
-
-
-def solve_plan(build, friction_cfg, backend, settings: SolverSettings,
+def solve_plan(build, friction, backend, settings: SolverSettings,
                time_limit_s: float) -> tuple[NlpProblem, SolveResult]:
-    """Solve the planning NLP; with a homotopy, solve at each width in turn, every solve
-    starting from the previous solution. Times and iterations are summed over the solves."""
-    widths = [*getattr(friction_cfg, "homotopy", []), getattr(friction_cfg, "eps", None)]
+    """Solve the planning NLP `build(friction)`; with a homotopy, solve at each width in turn,
+    every solve starting from the previous solution. Times and iterations are summed over the
+    solves."""
+    widths = [*getattr(friction, "homotopy", ()), getattr(friction, "eps", None)]
     results, w0 = [], None
     for eps in widths:
-        problem = build(friction_model(friction_cfg, eps))
+        problem = build(friction if eps is None else friction.model_copy(update={"eps": eps}))
         if w0 is not None:
             problem = replace(problem, w0=w0)
         # the trial's limit for every solve, so one built solver serves every trial (the
@@ -93,23 +127,27 @@ def rollout(plant: ExactPlant, x_plan: np.ndarray, h: float, slip_threshold: flo
     return np.array(xs).T, np.array(gaps), np.array(modes)
 
 
-def run(condition, sample: dict, time_limit_s: float) -> TrialOutcome:
+def planning_problem(condition, sample: dict):
+    """(build(friction) -> NlpProblem, goal (4,), x_ref (4, N+1)) of a trial: from rest at the
+    origin along the straight line to the goal, from the static guess."""
     task = condition.task
-    params = SliderParams(**task.slider.model_dump())
-    limits = PushingLimits(**task.limits.model_dump())
-    weights = TrackingWeights(**task.weights.model_dump())
-    n, h = task.horizon.n, task.horizon.h
     x_init = np.zeros(4)
     goal = np.array([sample["goal_x"], sample["goal_y"], sample["goal_theta"], 0.0])
-    x_ref = np.linspace(x_init, goal, n + 1).T
+    x_ref = np.linspace(x_init, goal, task.horizon.n + 1).T
+    return (lambda friction: build_nlp(condition.formulation, task, x_init, x_ref,
+                                       friction=friction)), goal, x_ref
 
+
+def run(condition, sample: dict, time_limit_s: float) -> TrialOutcome:
+    task = condition.task
+    params = task.slider
+    n, h = task.horizon.n, task.horizon.h
+    build, goal, x_ref = planning_problem(condition, sample)
     cfg = condition.solver
-    problem, res = solve_plan(
-        lambda model: build_pushing_nlp(params, limits, weights, model, h, x_init, x_ref,
-                                        integrator=condition.formulation.integrator),
-        condition.formulation.friction, get_solver(cfg.name), cfg, time_limit_s)
-    sol = problem.decode(res.solution)
-    x_plan, u_plan = sol["x"], inputs_of(sol)
+    problem, res = solve_plan(build, condition.formulation.friction, get_solver(cfg.name), cfg,
+                              time_limit_s)
+    planned_path = nlp_plan(problem, res.solution)
+    x_plan, u_plan = planned_path["x"], planned_path["u"]
 
     thr = task.success.slip_threshold
     x_roll, gaps, plant_modes = rollout(ExactPlant(params, task.plant_substep_s), x_plan, h, thr)
@@ -146,3 +184,13 @@ def run(condition, sample: dict, time_limit_s: float) -> TrialOutcome:
                     "x_rollout": x_roll, "mode_plan": planned, "mode_plant": plant_modes,
                     "slider_side_m": np.array(params.side)}
     return TrialOutcome(metrics=metrics, trajectories=trajectories)
+
+
+METRICS = ("solver_success", "solve_wall_time_s", "build_time_s", "final_position_error_m",
+           "final_orientation_error_rad", "plan_final_position_error_m",
+           "friction_violation_max_n", "slip_power_min_w", "mode_agreement",
+           "sliding_knots_planned", "separated_steps")
+
+TASKS.register(TaskKind(name="qs_planning", config=QsPlanningTask,
+                        formulations=frozenset({"qs_nlp"}), sample=sample, run=run,
+                        metrics=METRICS, record=record_pushing))

@@ -1,20 +1,29 @@
-"""Exact quasi-static plant: motion-cone mode decision and integration of the true motion.
+"""Exact quasi-static plant (`plant: {kind: motion_cone}`): motion-cone mode decision and
+integration of the true motion.
 
 The plant takes a world-frame pusher velocity held over a step. At every evaluation it decides,
 from the motion cone of the point contact, whether the pusher sticks, slides along the face or
 separates, and integrates the resulting motion with RK4 substeps. It is independent of every
-planner: plans are judged by rolling them out here, never by the solver's status alone.
+planner: plans are judged by rolling them out here, never by the solver's status alone. A
+step's mode is 'separate' if the pusher left the face for most of it, else it is read from the
+mean slip over the step with the same threshold as a plan's modes, so sticking on the cone's
+edge is not called sliding for a slip of micrometres.
 """
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Literal
 
 import numpy as np
+from pydantic import Field
 
-from formulations.pusher_slider.model import SliderParams
+from formulations.pusher_slider.model import (SEPARATE, SLIDE_LEFT, SLIDE_RIGHT, STICK,
+                                              SliderParams, slip_modes)
+from formulations.schema import Strict
+from plants.base import SimulatedPlant
+from plants.registry import PLANTS, PlantKind
 
-STICK, SLIDE_LEFT, SLIDE_RIGHT, SEPARATE = 0, 1, 2, 3
 CONE_EDGE_TOL = 1e-9  # relative: a force on the cone's edge up to rounding still sticks
 
 
@@ -114,3 +123,62 @@ class ExactPlant:
 def dominant_mode(modes: list[int]) -> int:
     """The mode taken over most of a step's substeps."""
     return int(np.bincount(modes, minlength=4).argmax())
+
+
+def execute_step(plant: ExactPlant, x: np.ndarray, gap: float, v_world: np.ndarray,
+                 duration: float, slip_threshold: float) -> tuple[np.ndarray, float, int]:
+    """Hold the world-frame pusher velocity for `duration` s: (next state, gap, mode taken)."""
+    x_next, gap, sub = plant.step(x, gap, v_world, duration)
+    if dominant_mode(sub) == SEPARATE:
+        return x_next, gap, SEPARATE
+    slip = (x_next[3] - x[3]) / duration
+    return x_next, gap, int(slip_modes(np.array([slip]), slip_threshold)[0])
+
+
+class MotionConePlantConfig(Strict):
+    """The exact quasi-static motion-cone plant, integrated with RK4 substeps."""
+
+    kind: Literal["motion_cone"]
+    substep_s: float = Field(0.005, gt=0)
+    limit_surface_c_m: float | None = Field(
+        None, gt=0, description="the plant's limit-surface ratio c (m), for a plant that "
+        "differs from the controller's model; default: the model's (uniform pressure)")
+
+
+class MotionConePlant(SimulatedPlant):
+    """The exact plant with its state, behind the plant interface."""
+
+    def __init__(self, params: SliderParams, substep_s: float, x0: np.ndarray,
+                 slip_threshold: float):
+        super().__init__()
+        self.plant = ExactPlant(params, substep_s)
+        self.slip_threshold = slip_threshold
+        self._reset(np.asarray(x0, float))
+
+    def describe(self) -> dict[str, float]:
+        """Figures of this plant for the trial's row: its limit-surface ratio c (m)."""
+        return {"plant_limit_surface_c_m": self.plant.params.c}
+
+    def _state(self) -> np.ndarray:
+        return self.x
+
+    def _reset(self, state: np.ndarray) -> None:
+        self.x, self.gap = state, 0.0
+
+    def _step(self, v_world: np.ndarray, duration_s: float) -> tuple[np.ndarray, int]:
+        self.x, self.gap, mode = execute_step(self.plant, self.x, self.gap, v_world,
+                                              duration_s, self.slip_threshold)
+        return self.x, mode
+
+
+def make(cfg: MotionConePlantConfig, params: SliderParams, x0: np.ndarray,
+         slip_threshold: float) -> MotionConePlant:
+    """The exact plant started at x0 = [x, y, theta, py], with its own limit-surface ratio if
+    the config gives one."""
+    if cfg.limit_surface_c_m is not None:
+        params = params.model_copy(update={"c_m": cfg.limit_surface_c_m})
+    return MotionConePlant(params, cfg.substep_s, x0, slip_threshold)
+
+
+PLANTS.register(PlantKind(name="motion_cone", config=MotionConePlantConfig,
+                          world="pusher_slider", make=make))

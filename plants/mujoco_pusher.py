@@ -1,4 +1,5 @@
-"""A MuJoCo plant for the pusher-slider: a box sliding on a table, pushed by a round pusher.
+"""A MuJoCo plant for the pusher-slider (`plant: {kind: mujoco}`): a box sliding on a table,
+pushed by a round pusher.
 
 The controller never sees this model. The box (side a, height `slider_height_m`, mass m) rests
 on an n x n grid of small spheres under its base, so the support pressure is close to uniform
@@ -14,34 +15,39 @@ the experiment YAML (`MujocoPlantParams`).
 """
 from __future__ import annotations
 
+import importlib.util
 import math
-from dataclasses import dataclass
 from functools import lru_cache
+from typing import Literal
 
 import numpy as np
+from pydantic import Field
 
-from formulations.pusher_slider.model import GRAVITY, SliderParams
-from formulations.pusher_slider.plant import SEPARATE, SLIDE_LEFT, SLIDE_RIGHT, STICK
+from formulations.pusher_slider.model import (GRAVITY, SEPARATE, SLIDE_LEFT, SLIDE_RIGHT, STICK,
+                                              SliderParams)
+from formulations.schema import Strict
+from plants.base import SimulatedPlant
+from plants.registry import PLANTS, PlantKind
 
 
-@dataclass(frozen=True)
-class MujocoPlantParams:
+class MujocoPlantParams(Strict):
     """MuJoCo contact and actuation parameters: step (s), n x n support spheres of radius (m),
     box height (m), pusher radius (m), velocity-actuator gain (N s/m) and mass (kg), contact
     solref (time constant s, damping ratio) and solimp as MuJoCo defines them, friction cone,
     and the slip speed (m/s) above which the pusher's motion along the face reads as sliding."""
 
-    timestep_s: float = 0.001
-    support_grid: int = 5
-    support_radius_m: float = 0.002
-    slider_height_m: float = 0.05
-    pusher_radius_m: float = 0.005
-    pusher_gain: float = 2000.0
-    pusher_mass_kg: float = 0.5
+    kind: Literal["mujoco"] = "mujoco"
+    timestep_s: float = Field(0.001, gt=0)
+    support_grid: int = Field(5, ge=2)
+    support_radius_m: float = Field(0.002, gt=0)
+    slider_height_m: float = Field(0.05, gt=0)
+    pusher_radius_m: float = Field(0.005, gt=0)
+    pusher_gain: float = Field(2000.0, gt=0)
+    pusher_mass_kg: float = Field(0.5, gt=0)
     solref: tuple[float, float] = (0.005, 1.0)
     solimp: tuple[float, float, float] = (0.95, 0.99, 0.001)
-    cone: str = "elliptic"
-    slip_threshold_mps: float = 2e-3
+    cone: Literal["elliptic", "pyramidal"] = "elliptic"
+    slip_threshold_mps: float = Field(2e-3, gt=0)
 
 
 def scene_xml(p: SliderParams, m: MujocoPlantParams) -> str:
@@ -81,10 +87,11 @@ def scene_xml(p: SliderParams, m: MujocoPlantParams) -> str:
 </mujoco>"""
 
 
-class MujocoPushingPlant:
+class MujocoPushingPlant(SimulatedPlant):
     """MuJoCo pusher-slider driven by world-frame pusher velocities held over a step."""
 
     def __init__(self, params: SliderParams, mparams: MujocoPlantParams, x0: np.ndarray):
+        super().__init__()
         import mujoco
         self._mj = mujoco
         self.params, self.mparams = params, mparams
@@ -95,9 +102,9 @@ class MujocoPushingPlant:
         self._slider_q = self.model.joint("slider").qposadr[0]
         self._pusher_q = self.model.joint("pusher_x").qposadr[0]
         self._z0 = float(self.data.qpos[self._slider_q + 2])
-        self.reset(x0)
+        self._reset(np.asarray(x0, float))
 
-    def reset(self, x: np.ndarray) -> None:
+    def _reset(self, x: np.ndarray) -> None:
         """Place the box at pose (x, y, theta) and the pusher touching the face at py, at rest."""
         self._mj.mj_resetData(self.model, self.data)
         q = self.data.qpos
@@ -134,7 +141,10 @@ class MujocoPushingPlant:
         pair = {self._box, self._pusher}
         return any({int(g1), int(g2)} == pair for g1, g2 in zip(con.geom1, con.geom2))
 
-    def step(self, v_world: np.ndarray, duration: float) -> tuple[np.ndarray, int]:
+    def _state(self) -> np.ndarray:
+        return self.state
+
+    def _step(self, v_world: np.ndarray, duration: float) -> tuple[np.ndarray, int]:
         """Hold the pusher velocity (m/s) for `duration` s; the state after and the mode taken:
         separate if the pusher touched the box for under half the step, else read from the mean
         slip along the face with `slip_threshold_mps`."""
@@ -182,3 +192,17 @@ def measure_limit_surface(params: SliderParams, mparams: MujocoPlantParams,
         out[name] = load - inertia * accel
     out["c"] = out["m_max"] / out["f_max"]
     return out
+
+
+def _availability() -> str | None:
+    return None if importlib.util.find_spec("mujoco") else "the mujoco package is not installed"
+
+
+def make(cfg: MujocoPlantParams, params: SliderParams, x0: np.ndarray,
+         slip_threshold: float) -> MujocoPushingPlant:
+    """The MuJoCo plant started at x0 (it reads modes with its own `slip_threshold_mps`)."""
+    return MujocoPushingPlant(params, cfg, x0)
+
+
+PLANTS.register(PlantKind(name="mujoco", config=MujocoPlantParams, world="pusher_slider",
+                          make=make, availability=_availability))

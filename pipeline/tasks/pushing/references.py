@@ -12,11 +12,45 @@ from __future__ import annotations
 import math
 from functools import lru_cache
 from pathlib import Path
+from typing import Annotated, Literal, Union
 
 import numpy as np
+from pydantic import Field
 
 from formulations.pusher_slider.model import SliderParams
-from pipeline.data_files import data_path
+from formulations.schema import Strict
+from pipeline.data_files import DataFile, data_path
+
+
+class LineReference(Strict):
+    """Straight line along world +x from the origin, heading 0 (m, m/s)."""
+
+    kind: Literal["line"]
+    length_m: float = Field(gt=0)
+    speed_mps: float = Field(gt=0)
+
+
+class EightReference(Strict):
+    """Two tangent circles of `radius_m` forming an eight, `laps` times at a uniform angular
+    velocity (rad/s); the heading follows the path."""
+
+    kind: Literal["eight"]
+    radius_m: float = Field(gt=0)
+    laps: int = Field(gt=0)
+    angular_velocity_radps: float = Field(gt=0)
+
+
+class PathReference(Strict):
+    """Waypoints from a CSV file (header x_m,y_m; world frame, m), followed at `speed_mps`
+    with the heading along the path; `file` is relative to the experiment file's folder."""
+
+    kind: Literal["path"]
+    file: DataFile
+    speed_mps: float = Field(gt=0)
+
+
+Reference = Annotated[Union[LineReference, EightReference, PathReference],
+                      Field(discriminator="kind")]
 
 
 def line_pose(t: np.ndarray, length: float, speed: float) -> np.ndarray:

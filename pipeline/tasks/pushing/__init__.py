@@ -1,0 +1,1 @@
+"""What the pushing task kinds share: references, tracking metrics, their recording."""

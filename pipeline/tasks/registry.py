@@ -1,0 +1,33 @@
+"""Task kinds: what a trial does, registered by the module that implements it.
+
+A kind declares its config schema (`kind: Literal[name]`, validated as the condition's
+`task:`), the formulation kinds it accepts, `sample(task, rng) -> dict` (the trial's draw,
+from `(experiment seed, trial index)` only), `run(condition, sample, time_limit_s) ->
+TrialOutcome`, `record(path, recording_id, trajectories)` (its Rerun recording, or None),
+the task metrics its rows carry (what `report.metrics` may name), whether its trials are
+episodes (a condition may name an `initial_solver`), and `check(condition)` for what the
+condition's parts must agree on (raise ValueError naming the keys).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Callable
+
+from pipeline.plugins import Registry, always_available
+
+
+@dataclass(frozen=True)
+class TaskKind:
+    name: str
+    config: type
+    formulations: frozenset[str]
+    sample: Callable
+    run: Callable
+    metrics: tuple[str, ...]
+    record: Callable | None = None
+    episodes: bool = False
+    check: Callable | None = None
+    availability: Callable[[], str | None] = always_available
+
+
+TASKS: Registry[TaskKind] = Registry("task kind", ("pipeline.tasks",))
