@@ -19,6 +19,7 @@ import numpy as np
 from pipeline.config import Condition
 from pipeline.provenance import run_provenance, utc_now
 from pipeline.sampling import trial_rng
+from solvers.registry import start_trial
 
 STANDARD_COLUMNS = ("status", "success", "failure_reason", "wall_time_s", "solver_time_s",
                     "iterations", "objective", "constraint_violation")
@@ -87,6 +88,7 @@ def run_trial(spec: TrialSpec, executor: str) -> dict:
     worker = f"{platform.node()}:{os.getpid()}"
     cond = Condition.model_validate(spec.condition)
     row, sample = base_row(spec, cond, executor, worker)
+    start_trial()  # the result must not depend on the trials this process ran before
     t0 = time.perf_counter()
     outcome = cond.task_kind.run(cond, sample, 0.9 * spec.time_limit_s)
     row["wall_time_s"] = time.perf_counter() - t0

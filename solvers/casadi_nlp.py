@@ -26,6 +26,22 @@ from solvers.result import SolveResult
 from solvers.settings import SolverSettings
 
 _CACHE: dict[tuple, ca.Function] = {}
+_CARRIES_STATE: set[tuple] = set()  # cached solvers whose next solve depends on their last
+
+
+def carries_state(plugin: str, opts: dict) -> bool:
+    """Whether a built solver's result depends on the solves it made before: CasADi's SQP
+    with OSQP as its QP solver does (measured: the same planning problem solved alone and
+    after another differs in its 6th digit), IPOPT, Fatrop and the SQP with HPIPM do not."""
+    return plugin == "sqpmethod" and opts.get("qpsol") == "osqp"
+
+
+def forget_stateful_solvers() -> None:
+    """Drop the cached solvers that carry state from one trial to the next, so that every
+    trial's result is the same alone as in a run (called at the start of each trial)."""
+    for key in _CARRIES_STATE:
+        _CACHE.pop(key, None)
+    _CARRIES_STATE.clear()
 JIT_OPTIONS = {"jit": True, "compiler": "shell", "jit_cleanup": True,
                "jit_options": {"flags": ["-O3"], "verbose": False}}
 
@@ -153,6 +169,8 @@ def _make_solve(name: str):
                    "g": problem.g}
             with _working_directory(_jit_directory() if settings.jit else None):
                 _CACHE[key] = ca.nlpsol(f"{name}_solver", plugin, nlp, opts)
+            if carries_state(plugin, opts):
+                _CARRIES_STATE.add(key)
             build_s = time.perf_counter() - t0
         solver = _CACHE[key]
         t0 = time.perf_counter()
@@ -208,4 +226,5 @@ for _name, _plugin, _optional in (
     register(SolverBackend(name=_name, problem_kind="nlp", solve=_solve,
                            availability=lambda p=_plugin: _plugin_reason(p),
                            optional_settings=frozenset(_optional),
-                           check_options=lambda s, f=_solve: nlp_refusal(f, s)))
+                           check_options=lambda s, f=_solve: nlp_refusal(f, s),
+                           start_trial=forget_stateful_solvers))

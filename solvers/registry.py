@@ -32,6 +32,9 @@ class SolverBackend:
     # why the solver refuses a SolverSettings' native options (None if it takes them), checked
     # against its own option list; None: the backend has no list to check against
     check_options: Callable | None = None
+    # called before each trial: drops whatever would make one trial's result depend on the
+    # trials the process ran before (None: the backend keeps no such state)
+    start_trial: Callable[[], None] | None = None
 
 
 _REGISTRY: dict[str, SolverBackend] = {}
@@ -85,6 +88,14 @@ def check_optional_settings(name: str, settings) -> None:
                                           "not {name!r}")
             raise ValueError(template.format(key=key, value=getattr(settings, key), users=users,
                                              name=name))
+
+
+def start_trial() -> None:
+    """Tell every backend a new trial begins (see SolverBackend.start_trial)."""
+    _load_backends()
+    for backend in _REGISTRY.values():
+        if backend.start_trial is not None:
+            backend.start_trial()
 
 
 def _load_backends() -> None:
