@@ -1,32 +1,13 @@
 """The trial cache key covers every file under the code folders (any extension, tracked or not
 ignored) and the contents of every data file an experiment names; nothing else."""
 import re
-import shutil
 import subprocess
 import sys
-
-import pytest
 
 from conftest import ROOT
 from pipeline.provenance import code_files, code_folders
 
 PY = sys.executable
-
-
-@pytest.fixture
-def tree(tmp_path):
-    """A git work tree holding a copy of the project's tracked files (references left out)."""
-    tree = tmp_path / "tree"
-    listed = subprocess.run(["git", "ls-files", "-z"], cwd=ROOT, capture_output=True,
-                            check=True).stdout.decode().split("\0")
-    for rel in filter(None, listed):
-        if rel.startswith("results/reference/") or not (ROOT / rel).is_file():
-            continue
-        (tree / rel).parent.mkdir(parents=True, exist_ok=True)
-        shutil.copy2(ROOT / rel, tree / rel)
-    subprocess.run(["git", "init", "-q"], cwd=tree, check=True)
-    subprocess.run(["git", "add", "-A"], cwd=tree, check=True)
-    return tree
 
 
 def run(tree, exp: str) -> tuple[int, int]:

@@ -1,5 +1,5 @@
-"""Receding-horizon warm starts: shifting primal and dual vectors by one stage, and what the
-shifted start buys in a closed-loop episode."""
+"""Receding-horizon warm starts: shifting primal and dual vectors by the elapsed time (whole
+stages or between knots), and what the shifted start buys in a closed-loop episode."""
 import casadi as ca
 import numpy as np
 
@@ -8,6 +8,7 @@ from formulations.nlp_builder import NlpBuilder
 from pipeline.config import load_experiment
 from pipeline.sampling import trial_rng
 from pipeline.tasks import qs_mpc
+from pipeline.tasks.pushing.references import reference
 from solvers import casadi_nlp
 
 
@@ -43,6 +44,51 @@ def test_shift_moves_every_variable_and_row_one_stage_on():
     init = prob.row_groups["initial_state"][0]
     np.testing.assert_array_equal(shifted[init], lam[init])       # no next stage to take from
     assert isinstance(prob.w, ca.SX)
+
+
+def test_shift_by_a_third_of_a_stage_interpolates_between_knots():
+    prob = staged_problem()
+    w = prob.encode({"x": [10, 11, 12, 13], "u": [20, 21, 23]})
+    sol = prob.decode(prob.shift_variables(w, 1 / 3))
+    np.testing.assert_allclose(sol["x"], [10 + 1 / 3, 11 + 1 / 3, 12 + 1 / 3, 13])
+    np.testing.assert_allclose(sol["u"], [20 + 1 / 3, 21 + 2 / 3, 23])  # the last one held
+    lam = np.arange(prob.lbg.size, dtype=float) ** 2
+    shifted = prob.shift_constraints(lam, 1 / 3)
+    gap = prob.row_groups["gap"]
+    for k in range(2):
+        np.testing.assert_allclose(shifted[gap[k]], (2 * lam[gap[k]] + lam[gap[k + 1]]) / 3)
+    np.testing.assert_array_equal(shifted[gap[2]], lam[gap[2]])
+
+
+class Spy:
+    """A solver backend that records the problems it is given and solves them for real."""
+
+    def __init__(self, backend):
+        self.backend, self.problems = backend, []
+
+    def solve(self, problem, settings, time_limit_s=None):
+        self.problems.append(problem)
+        return self.backend.solve(problem, settings, time_limit_s)
+
+
+def test_controller_run_every_third_of_a_stage_starts_from_its_plan_a_third_on():
+    # regression: the warm start moved the last solution one whole stage h on whatever the
+    # control period, so with a period of h/3 the guess lay two thirds of a stage ahead
+    exp = load_experiment(DATA / "mpc_small.yaml")
+    cond = exp.condition("nlp_stc")
+    task = cond.task
+    n, h = task.horizon.n, task.horizon.h
+    x_ref, u_ref = reference(task.reference, h * np.arange(n + 1), task.slider)
+    ctrl = qs_mpc.controller(cond, lambda t: u_ref[:, :n])
+    spy = ctrl.backend = Spy(ctrl.backend)
+    first = ctrl.solve(x_ref[:, 0], x_ref, 0.0, 0.0, 60.0)
+    x_ref_next = reference(task.reference, h / 3 + h * np.arange(n + 1), task.slider)[0]
+    ctrl.solve(x_ref_next[:, 0], x_ref_next, h / 3, h / 3, 60.0)  # knot 0: the measured state
+    start = spy.problems[1].decode(spy.problems[1].w0)["x"]
+    planned = first.horizon
+    np.testing.assert_allclose(start[:, 1:-1], (2 * planned[:, 1:-1] + planned[:, 2:]) / 3)
+    np.testing.assert_allclose(start[:, -1], planned[:, -1])
+    assert ctrl.stages(h / 3) == 1 / 3 and ctrl.stages(h * (1 + 1e-12)) == 1.0
 
 
 def test_an_episode_builds_its_solver_once():
