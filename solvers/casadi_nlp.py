@@ -218,6 +218,9 @@ def _make_solve(name: str):
     return solve
 
 
+_QUIET = {"ipopt": {"print_level": 0}, "fatrop": {"print_level": 0},
+          "sqp": {"print_iteration": False, "print_header": False, "print_status": False}}
+
 for _name, _plugin, _optional in (
         ("ipopt", "ipopt", ()),  # ipopt scales the objective itself (nlp_scaling_method)
         ("fatrop", "fatrop", ("objective_scaling",)),
@@ -227,4 +230,4 @@ for _name, _plugin, _optional in (
                            availability=lambda p=_plugin: _plugin_reason(p),
                            optional_settings=frozenset(_optional),
                            check_options=lambda s, f=_solve: nlp_refusal(f, s),
-                           start_trial=forget_stateful_solvers))
+                           start_trial=forget_stateful_solvers, quiet_options=_QUIET[_name]))

@@ -156,4 +156,5 @@ register(SolverBackend(name="daqp", problem_kind="miqp", solve=solve_daqp,
 register(SolverBackend(name="scip", problem_kind="miqp", solve=solve_scip,
                        availability=_scip_availability, check_options=scip_refusal))
 register(SolverBackend(name="gurobi", problem_kind="miqp", solve=solve_gurobi,
-                       availability=_gurobi_availability, check_options=gurobi_refusal))
+                       availability=_gurobi_availability, check_options=gurobi_refusal,
+                       quiet_options={"OutputFlag": 0}))

@@ -6,7 +6,7 @@ known but unavailable one (missing optional package, licence), before any trial 
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Callable
 
 from solvers.settings import optional_settings_used
@@ -35,6 +35,7 @@ class SolverBackend:
     # called before each trial: drops whatever would make one trial's result depend on the
     # trials the process ran before (None: the backend keeps no such state)
     start_trial: Callable[[], None] | None = None
+    quiet_options: dict = field(default_factory=dict)  # native options that turn its log off
 
 
 _REGISTRY: dict[str, SolverBackend] = {}

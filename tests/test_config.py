@@ -33,7 +33,7 @@ def errors_of(path):
 
 
 def test_shipped_experiments_validate():
-    for f in sorted((ROOT / "experiments").glob("*.yaml")):
+    for f in sorted((ROOT / "experiments").rglob("*.yaml")):
         assert load_experiment(f).conditions
 
 

@@ -42,10 +42,24 @@ def test_homotopy_widths_must_decrease_to_eps(tmp_path):
 
 def test_bench_times_the_homotopy_as_the_task_solves_it():
     # regression: the bench solved homotopy conditions once, at the final width only
-    from pipeline.bench import EXPERIMENT, solve_times
-    exp = load_experiment(EXPERIMENT)
+    from pipeline.bench.overhead import PLANNING
+    from pipeline.bench.solves import solve_times
+    exp = load_experiment(PLANNING)
     goals = [qs_planning.sample(exp.conditions[0].task, trial_rng(exp.seed, i)) for i in range(2)]
     hom = solve_times(exp.condition("stc_smooth_homotopy-ipopt"), goals)
     plain = solve_times(exp.condition("stc_smooth-ipopt"), goals)
     assert hom["ok"] == plain["ok"] == 2
     assert hom["iters"] > plain["iters"]
+
+
+def test_bench_times_each_declared_variant_beside_its_condition():
+    from pipeline.bench.variants import with_variants
+    _, conditions = with_variants("qs_planning.yaml")
+    names = [c.name for c in conditions]
+    jit = names.index("stc_smooth-ipopt (planning_jit)")
+    assert names[jit - 1] == "stc_smooth-ipopt" and conditions[jit].solver.jit
+    _, controllers = with_variants("fig3_line.yaml")
+    cold = next(c for c in controllers if c.name == "nlp_stc (mpc_no_warm_start_options)")
+    assert cold.solver.options == {"print_level": 0}  # the four warm-start options removed
+    assert next(c for c in controllers
+                if c.name == "nlp_stc_rti (mpc_no_initial_solve)").initial_solver is None
