@@ -40,7 +40,8 @@ def run_pipeline(n_trials: int, out: Path) -> None:
     fixed = fixed_half - per_trial * len(df_half)
     df = df.assign(task_s=df.wall_time_s - df.build_time_s.fillna(0.0))
     trial = df.task_s.to_numpy()
-    fastest = df.groupby("condition").task_s.median().sort_values()
+    solved = df[df.success.astype(bool)]
+    fastest = solved.groupby("condition").task_s.median().sort_values()
     print(f"\n## 2. Pipeline time per trial (qs_planning, every one of its "
           f"{df.condition.nunique()} conditions, runs of {half} and {n_trials} trials each, "
           "1 worker)\n")
@@ -52,7 +53,7 @@ def run_pipeline(n_trials: int, out: Path) -> None:
           f"of it recording + trajectory file {1e3 * df.store_time_s.median():.1f} ms")
     print(f"- fixed cost of a run (sandbox start, solver availability checks, consolidating): "
           f"{fixed:.2f} s")
-    print(f"- against the fastest condition alone ({fastest.index[0]}, median trial "
+    print(f"- against the fastest condition alone ({fastest.index[0]}, median successful trial "
           f"{1e3 * fastest.iloc[0]:.1f} ms): {100 * per_trial / fastest.iloc[0]:.0f}%")
 
 
