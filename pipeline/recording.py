@@ -41,3 +41,17 @@ def read_strips(path: Path, entity: str) -> np.ndarray:
         rows += [(t, np.array(s[0])) for t, s in zip(times, strips)]
     rows.sort(key=lambda r: r[0])
     return np.array([s for _, s in rows])
+
+
+def read_states(path: Path, entity: str) -> tuple[np.ndarray, list[str]]:
+    """The named states of `entity` (e.g. "/modes/plan") in time order: times (s), names."""
+    import rerun.chunk as rrc
+    rows = []
+    for chunk in rrc.RrdReader(str(path)).store().stream().to_chunks():
+        if chunk.entity_path != entity:
+            continue
+        batch = chunk.to_record_batch()
+        times = batch.column("time").cast("int64").to_numpy()
+        rows += [(t, s[0]) for t, s in zip(times, batch.column("StateChange:state").to_pylist())]
+    rows.sort(key=lambda r: r[0])
+    return np.array([t for t, _ in rows]) / 1e9, [s for _, s in rows]

@@ -1,10 +1,11 @@
-"""A recording read back equals the trial's stored trajectory."""
+"""A recording read back equals the trial's stored trajectory; its blueprint fits the trial."""
 import numpy as np
 
 from conftest import DATA
 from pipeline.config import load_experiment
-from pipeline.recording import read_series, read_strips
-from pipeline.tasks.pushing.recording import footprint
+from formulations.pusher_slider.model import MODE_NAMES
+from pipeline.recording import read_series, read_states, read_strips
+from pipeline.tasks.pushing.recording import blueprint, bounds, footprint
 from pipeline.runner import run_experiment
 from pipeline.store import load_table
 
@@ -15,16 +16,21 @@ def test_recording_matches_stored_trajectory(tmp_path):
     row = load_table(tmp_path).iloc[0]
     traj = np.load(tmp_path / row.trajectory_file)
     series = read_series(tmp_path / row.recording)
-    for name in ("x_plan", "x_rollout", "x_ref"):
-        t, v = series[f"/series/state/{name}"]
-        np.testing.assert_allclose(t, traj["time_s"], atol=1e-9)
-        np.testing.assert_allclose(v.T, traj[name], rtol=1e-12, atol=1e-15)
-    _, force = series["/series/force"]
-    np.testing.assert_allclose(force.T, traj["u_plan"][:2])
-    _, slip = series["/series/slip"]
-    np.testing.assert_allclose(slip[:, 0], traj["u_plan"][2])
-    _, mode = series["/series/mode"]
-    np.testing.assert_array_equal(mode.T, np.vstack([traj["mode_plan"], traj["mode_plant"]]))
+    for name, source in (("x_plan", "plan"), ("x_rollout", "plant"), ("x_ref", "reference")):
+        for i, entity in enumerate((f"position/x_{source}", f"position/y_{source}",
+                                    f"heading/{source}")):
+            t, v = series[f"/series/{entity}"]
+            np.testing.assert_allclose(t, traj["time_s"], atol=1e-9)
+            np.testing.assert_allclose(v[:, 0], traj[name][i], rtol=1e-12, atol=1e-15)
+    np.testing.assert_allclose(series["/series/contact_point/plant"][1][:, 0],
+                               traj["x_rollout"][3])
+    for i, f in enumerate(("fn", "ft")):
+        np.testing.assert_allclose(series[f"/series/force/{f}"][1][:, 0], traj["u_plan"][i])
+    np.testing.assert_allclose(series["/series/slip/dpy"][1][:, 0], traj["u_plan"][2])
+    for source in ("plan", "plant"):
+        t, names = read_states(tmp_path / row.recording, f"/modes/{source}")
+        np.testing.assert_allclose(t, traj["time_s"][:-1], atol=1e-9)
+        assert names == [MODE_NAMES[m] for m in traj[f"mode_{source}"]]
     x = traj["x_rollout"]
     outlines = [footprint(x[:, k], float(traj["slider_side_m"])) for k in range(x.shape[1])]
     np.testing.assert_allclose(read_strips(tmp_path / row.recording, "/world/slider"), outlines,
@@ -33,3 +39,23 @@ def test_recording_matches_stored_trajectory(tmp_path):
     final = traj["x_rollout"][:2, -1]
     goal = np.array([row.goal_x, row.goal_y])
     assert np.hypot(*(final - goal)) == row.final_position_error_m
+
+
+def view_names(part) -> list[str]:
+    """The names of the views in a blueprint container, depth first."""
+    if hasattr(part, "class_identifier"):  # a view
+        return [str(part.name)]
+    return [n for c in part.contents for n in view_names(c)]
+
+
+def test_blueprint_has_fixed_bounds_and_no_panel_without_data():
+    t = np.linspace(0.0, 1.0, 5)
+    path = np.vstack([t, 0.5 * t, 0 * t, 0 * t])
+    plan = {"time_s": t, "x_ref": path, "x_rollout": path + 0.01, "slider_side_m": np.array(0.1)}
+    x_range, y_range = bounds(plan, 0.1)
+    assert x_range == [-0.1, 1.11] and y_range == [-0.1, 0.61]
+    names = view_names(blueprint(plan).root_container)
+    assert "top-down, world frame (m)" in names and "contact mode per knot" in names
+    assert not any("command" in n or "solve time" in n for n in names), names
+    episode = {**plan, "x_horizon": np.zeros((4, 4, 3))}
+    assert "solve time per step (ms)" in view_names(blueprint(episode).root_container)

@@ -1,40 +1,38 @@
-"""Rerun recordings of a pushing trial's trajectories (planning and closed-loop episodes), with
-a default blueprint.
+"""Rerun recordings of a pushing trial (a plan rolled out, or a closed-loop episode), with a
+default blueprint built for what the trial has.
 
-Entities (world frame, metres, seconds on the timeline `time`):
-- world/slider (footprint), world/pusher, world/force (contact force arrow on the slider,
-  0.05 m per N), per knot; world/reference (desired path) and world/path (executed path);
-- time series, several lines per entity: series/state/<x_ref|x_plan|x_rollout> (x, y, theta,
-  py), series/force (fn, ft in N), series/slip (dpy in m/s), series/mode (plan, plant; 0 stick,
-  1 slide_left, 2 slide_right, 3 separate);
-- closed-loop episodes also: world/horizon (the predicted slider path of each control step's
-  solution), series/command (the world-frame pusher velocity applied, m/s) and series/solver
-  (solve time in ms, iterations, constraint violation per step).
-The blueprint shows a top-down 2D view beside time series of forces, slip velocity and modes.
+Entities (world frame, m, rad; seconds on the timeline `time`):
+- world/slider (footprint), world/pusher (a disc of 4 mm radius at the contact point),
+  world/force (contact force on the slider, 0.05 m per N), per knot; world/reference (the
+  desired path), world/path (the executed one), world/scale (a 0.1 m bar); episodes also
+  world/horizon (the slider path each control step's solution predicts);
+- series/position/<x|y>_<reference|plan|plant> (m), series/heading/<...> (rad),
+  series/contact_point/<plan|plant> (py, m): the states;
+- series/force/<fn|ft> (N), series/slip/dpy (m/s): the inputs per knot (held over it);
+- modes/<plan|plant>: the contact mode per knot by name (stick, slide left, slide right,
+  separate), in a state timeline;
+- episodes also: series/command/<vx|vy> (world-frame pusher velocity, m/s),
+  series/solve_time/ms, series/iterations/count and series/violation/max per control step.
+
+The blueprint: the top-down view on fixed bounds around the paths (it does not re-frame as
+time moves), beside tabs of time series, one view per quantity and unit; panels for data a
+trial does not have (a plan's command and solver figures) are left out.
 """
 from __future__ import annotations
 
-from functools import lru_cache
 from pathlib import Path
 
 import numpy as np
 import rerun as rr
 import rerun.blueprint as rrb
 
-STATE_NAMES = ("x", "y", "theta", "py")
+from formulations.pusher_slider.model import MODE_NAMES
 
-
-@lru_cache(maxsize=1)
-def blueprint() -> rrb.Blueprint:
-    return rrb.Blueprint(rrb.Horizontal(
-        rrb.Spatial2DView(origin="world", name="top-down (world frame, m)"),
-        rrb.Vertical(
-            rrb.TimeSeriesView(origin="series/force", name="contact force on slider (N)"),
-            rrb.TimeSeriesView(origin="series/slip", name="slip velocity dpy (m/s)"),
-            rrb.TimeSeriesView(origin="series/mode", name="friction mode per knot"),
-            rrb.TimeSeriesView(origin="series/command", name="pusher velocity command (m/s)"),
-            rrb.TimeSeriesView(origin="series/solver", name="solver per control step"),
-        ), column_shares=[3, 2]))
+PUSHER_RADIUS_M = 0.004  # drawn size of the pusher
+FORCE_SCALE_M_PER_N = 0.05
+SCALE_BAR_M = 0.1
+COLORS = {"reference": [150, 150, 150], "plan": [230, 140, 30], "plant": [40, 110, 220]}
+STATES = {"x_ref": "reference", "x_plan": "plan", "x_rollout": "plant"}
 
 
 def footprint(pose: np.ndarray, side: float) -> np.ndarray:
@@ -45,49 +43,111 @@ def footprint(pose: np.ndarray, side: float) -> np.ndarray:
     return corners @ np.array([[c, s], [-s, c]]) + pose[:2]
 
 
+def bounds(traj: dict, margin: float) -> tuple[list[float], list[float]]:
+    """x and y ranges (m) holding every path of the trial with `margin` around them."""
+    points = np.hstack([traj[k][:2] for k in STATES if k in traj])
+    lo, hi = points.min(axis=1) - margin, points.max(axis=1) + margin
+    return [float(lo[0]), float(hi[0])], [float(lo[1]), float(hi[1])]
+
+
+def blueprint(traj: dict) -> rrb.Blueprint:
+    side = float(traj["slider_side_m"])
+    x_range, y_range = bounds(traj, side)
+    state = rrb.Vertical(
+        rrb.TimeSeriesView(origin="series/position", name="position x, y (m)"),
+        rrb.TimeSeriesView(origin="series/heading", name="heading theta (rad)"),
+        rrb.TimeSeriesView(origin="series/contact_point", name="contact point py (m)"),
+        name="state")
+    contact = rrb.Vertical(
+        rrb.TimeSeriesView(origin="series/force", name="contact force fn, ft (N)"),
+        rrb.TimeSeriesView(origin="series/slip", name="slip velocity dpy (m/s)"),
+        rrb.StateTimelineView(origin="modes", name="contact mode per knot"),
+        name="contact")
+    tabs = [state, contact]
+    if "x_horizon" in traj:
+        tabs.append(rrb.Vertical(
+            rrb.TimeSeriesView(origin="series/command", name="pusher velocity command (m/s)"),
+            rrb.TimeSeriesView(origin="series/solve_time", name="solve time per step (ms)"),
+            rrb.TimeSeriesView(origin="series/iterations", name="solver iterations per step"),
+            rrb.TimeSeriesView(origin="series/violation",
+                               name="constraint violation per step"),
+            name="controller"))
+    return rrb.Blueprint(rrb.Horizontal(
+        rrb.Spatial2DView(origin="world", name="top-down, world frame (m)",
+                          visual_bounds=rrb.VisualBounds2D(x_range=x_range, y_range=y_range)),
+        rrb.Tabs(*tabs), column_shares=[3, 2]), collapse_panels=True)
+
+
+def _series(rec, entity: str, index, values: np.ndarray, name: str, color, step: bool) -> None:
+    rec.log(entity, rr.SeriesLines(names=[name], colors=[color],
+                                   interpolation_mode="StepAfter" if step else None),
+            static=True)
+    rec.send_columns(entity, indexes=[index], columns=rr.Scalars.columns(scalars=values))
+
+
 def record_pushing(path: Path, recording_id: str, traj: dict[str, np.ndarray]) -> None:
     """Write `traj` (time_s, x_ref, x_rollout, optional x_plan, u_plan, mode_plan, mode_plant,
     slider_side_m; for episodes x_horizon (steps, 4, N+1), solve_time_s, iterations,
     constraint_violation, pusher_velocity_world) to an .rrd file at `path`; inputs, modes,
-    commands and solver figures are per
-    step (one fewer than the times)."""
+    commands and solver figures are per step (one fewer than the times)."""
     rec = rr.RecordingStream("stc_cip", recording_id=recording_id)
-    rec.save(str(path), default_blueprint=blueprint())
+    rec.save(str(path), default_blueprint=blueprint(traj))
     t = traj["time_s"]
     side = float(traj["slider_side_m"])
     times = rr.TimeColumn("time", duration=t)
     knots = rr.TimeColumn("time", duration=t[:-1])
+    for key, source in STATES.items():
+        if key not in traj:
+            continue
+        x = traj[key]
+        for i, axis in enumerate("xy"):
+            _series(rec, f"series/position/{axis}_{source}", times, x[i], f"{axis} {source}",
+                    COLORS[source], False)
+        _series(rec, f"series/heading/{source}", times, x[2], source, COLORS[source], False)
+        if source != "reference":
+            _series(rec, f"series/contact_point/{source}", times, x[3], source,
+                    COLORS[source], False)
     u = traj["u_plan"]
-    series = [*((f"series/state/{name}", times, STATE_NAMES, traj[name])
-                for name in ("x_ref", "x_plan", "x_rollout") if name in traj),
-              ("series/force", knots, ("fn", "ft"), u[:2]),
-              ("series/slip", knots, ("dpy",), u[2:]),
-              ("series/mode", knots, ("plan", "plant"),
-               np.vstack([traj["mode_plan"], traj["mode_plant"]]).astype(float))]
+    _series(rec, "series/force/fn", knots, u[0], "fn", [200, 60, 60], True)
+    _series(rec, "series/force/ft", knots, u[1], "ft", [60, 160, 60], True)
+    _series(rec, "series/slip/dpy", knots, u[2], "dpy", [120, 80, 200], True)
+    for source in ("plan", "plant"):
+        names = np.array(MODE_NAMES)[np.asarray(traj[f"mode_{source}"], int)]
+        rec.send_columns(f"modes/{source}", indexes=[knots],
+                         columns=rr.StateChange.columns(state=list(names)))
     if "x_horizon" in traj:
-        series.append(("series/solver", knots, ("solve time (ms)", "iterations", "violation"),
-                       np.vstack([1e3 * traj["solve_time_s"], traj["iterations"],
-                                  traj["constraint_violation"]]).astype(float)))
-        series.append(("series/command", knots, ("vx", "vy"), traj["pusher_velocity_world"]))
-        strips = np.ascontiguousarray(traj["x_horizon"][:, :2].transpose(0, 2, 1))  # (steps, N+1, 2)
+        v = traj["pusher_velocity_world"]
+        _series(rec, "series/command/vx", knots, v[0], "vx", [200, 60, 60], True)
+        _series(rec, "series/command/vy", knots, v[1], "vy", [60, 160, 60], True)
+        _series(rec, "series/solve_time/ms", knots, 1e3 * traj["solve_time_s"], "solve time",
+                [90, 90, 90], True)
+        _series(rec, "series/iterations/count", knots, traj["iterations"].astype(float),
+                "iterations", [90, 90, 90], True)
+        _series(rec, "series/violation/max", knots, traj["constraint_violation"],
+                "largest constraint violation", [90, 90, 90], True)
+        strips = np.ascontiguousarray(traj["x_horizon"][:, :2].transpose(0, 2, 1))
         rec.send_columns("world/horizon", indexes=[knots],
                          columns=rr.LineStrips2D.columns(strips=strips).partition([1] * len(strips)))
-    for entity, index, names, values in series:
-        rec.log(entity, rr.SeriesLines(names=list(names)), static=True)
-        rec.send_columns(entity, indexes=[index], columns=rr.Scalars.columns(scalars=values.T))
-    rec.log("world/reference", rr.LineStrips2D([traj["x_ref"][:2].T], colors=[[150, 150, 150]]),
-            static=True)
+    rec.log("world/reference", rr.LineStrips2D([traj["x_ref"][:2].T],
+                                               colors=[COLORS["reference"]]), static=True)
     x = traj["x_rollout"]
-    rec.log("world/path", rr.LineStrips2D([x[:2].T], colors=[[40, 110, 220]]), static=True)
+    rec.log("world/path", rr.LineStrips2D([x[:2].T], colors=[COLORS["plant"]]), static=True)
+    (x0, _), (y0, _) = bounds(traj, 0.5 * side)
+    rec.log("world/scale", rr.LineStrips2D([[[x0, y0], [x0 + SCALE_BAR_M, y0]]],
+                                           colors=[[0, 0, 0]], labels=[f"{SCALE_BAR_M:g} m"]),
+            static=True)
     c, s = np.cos(x[2]), np.sin(x[2])
     tips = x[:2] + np.vstack([c * (-side / 2) - s * x[3], s * (-side / 2) + c * x[3]])
     outlines = np.array([footprint(x[:, k], side) for k in range(len(t))])  # (T, 5, 2)
     rec.send_columns("world/slider", indexes=[times],
                      columns=rr.LineStrips2D.columns(strips=outlines).partition([1] * len(t)))
     rec.send_columns("world/pusher", indexes=[times],
-                     columns=rr.Points2D.columns(positions=tips.T).partition([1] * len(t)))
+                     columns=rr.Points2D.columns(
+                         positions=tips.T, radii=np.full(len(t), PUSHER_RADIUS_M),
+                         colors=np.tile([220, 40, 40], (len(t), 1))).partition([1] * len(t)))
     nk = u.shape[1]  # forces act over the knots' steps
-    force = 0.05 * np.vstack([c[:nk] * u[0] - s[:nk] * u[1], s[:nk] * u[0] + c[:nk] * u[1]])
+    force = FORCE_SCALE_M_PER_N * np.vstack([c[:nk] * u[0] - s[:nk] * u[1],
+                                             s[:nk] * u[0] + c[:nk] * u[1]])
     rec.send_columns("world/force", indexes=[knots],
                      columns=rr.Arrows2D.columns(origins=tips[:, :nk].T,
                                                  vectors=force.T).partition([1] * nk))
