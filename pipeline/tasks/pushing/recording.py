@@ -14,9 +14,9 @@ Entities (world frame, m, rad; seconds on the timeline `time`):
 - episodes also: series/command/<vx|vy> (world-frame pusher velocity, m/s),
   series/solve_time/ms, series/iterations/count and series/violation/max per control step.
 
-The blueprint: the top-down view on fixed bounds around the paths (it does not re-frame as
-time moves), beside tabs of time series, one view per quantity and unit; panels for data a
-trial does not have (a plan's command and solver figures) are left out.
+The blueprint: the top-down view (world y up) on fixed bounds around the paths (it does not
+re-frame as time moves), beside tabs of time series (state, contact, and for episodes command and
+solver), one view per quantity and unit; panels for data a trial does not have are left out.
 """
 from __future__ import annotations
 
@@ -67,14 +67,19 @@ def blueprint(traj: dict) -> rrb.Blueprint:
     if "x_horizon" in traj:
         tabs.append(rrb.Vertical(
             rrb.TimeSeriesView(origin="series/command", name="pusher velocity command (m/s)"),
+            name="command"))
+        tabs.append(rrb.Vertical(
             rrb.TimeSeriesView(origin="series/solve_time", name="solve time per step (ms)"),
             rrb.TimeSeriesView(origin="series/iterations", name="solver iterations per step"),
             rrb.TimeSeriesView(origin="series/violation",
                                name="constraint violation per step"),
-            name="controller"))
+            name="solver"))
     return rrb.Blueprint(rrb.Horizontal(
-        rrb.Spatial2DView(origin="world", name="top-down, world frame (m)",
-                          visual_bounds=rrb.VisualBounds2D(x_range=x_range, y_range=y_range)),
+        # the view's own frame has y down (image convention): "world" is logged under a
+        # transform that flips y, so the world's y axis points up and turns keep their sense
+        rrb.Spatial2DView(origin="/", contents="world/**", name="top-down, world frame (m)",
+                          visual_bounds=rrb.VisualBounds2D(
+                              x_range=x_range, y_range=[-y_range[1], -y_range[0]])),
         rrb.Tabs(*tabs), column_shares=[3, 2]), collapse_panels=True)
 
 
@@ -92,6 +97,7 @@ def record_pushing(path: Path, recording_id: str, traj: dict[str, np.ndarray]) -
     commands and solver figures are per step (one fewer than the times)."""
     rec = rr.RecordingStream("stc_cip", recording_id=recording_id)
     rec.save(str(path), default_blueprint=blueprint(traj))
+    rec.log("world", rr.Transform3D(scale=[1.0, -1.0, 1.0]), static=True)  # y up on screen
     t = traj["time_s"]
     side = float(traj["slider_side_m"])
     times = rr.TimeColumn("time", duration=t)
@@ -130,9 +136,12 @@ def record_pushing(path: Path, recording_id: str, traj: dict[str, np.ndarray]) -
                          columns=rr.LineStrips2D.columns(strips=strips).partition([1] * len(strips)))
     rec.log("world/reference", rr.LineStrips2D([traj["x_ref"][:2].T],
                                                colors=[COLORS["reference"]]), static=True)
+    if "x_plan" in traj:
+        rec.log("world/plan", rr.LineStrips2D([traj["x_plan"][:2].T], colors=[COLORS["plan"]]),
+                static=True)
     x = traj["x_rollout"]
     rec.log("world/path", rr.LineStrips2D([x[:2].T], colors=[COLORS["plant"]]), static=True)
-    (x0, _), (y0, _) = bounds(traj, 0.5 * side)
+    (x0, _), (y0, _) = bounds(traj, 0.5 * side)  # the bar at the lower left
     rec.log("world/scale", rr.LineStrips2D([[[x0, y0], [x0 + SCALE_BAR_M, y0]]],
                                            colors=[[0, 0, 0]], labels=[f"{SCALE_BAR_M:g} m"]),
             static=True)
