@@ -4,7 +4,8 @@ default blueprint built for what the trial has.
 Entities (world frame, m, rad; seconds on the timeline `time`):
 - world/slider (footprint), world/pusher (a disc of 4 mm radius at the contact point),
   world/force (contact force on the slider, 0.05 m per N), per knot; world/reference (the
-  desired path), world/path (the executed one), world/scale (a 0.1 m bar); episodes also
+  desired path), world/plan (a plan's path), world/path (the executed one), world/scale (a
+  0.1 m bar); episodes also
   world/horizon (the slider path each control step's solution predicts);
 - series/position/<x|y>_<reference|plan|plant> (m), series/heading/<...> (rad),
   series/contact_point/<plan|plant> (py, m): the states;
