@@ -4,7 +4,7 @@ from __future__ import annotations
 from formulations.registry import FORMULATIONS
 from pipeline.tasks.registry import TASKS
 from plants.registry import PLANTS
-from solvers.registry import get_backend, known_solvers
+from solvers.registry import broken_modules, get_backend, known_solvers
 
 
 def _status(reason: str | None) -> str:
@@ -29,7 +29,7 @@ def catalogue() -> str:
     lines.append("plant kinds:")
     for k in PLANTS.all().values():
         lines.append(f"  {k.name:<14} world: {k.world}; {_status(k.availability())}")
-    broken = {**TASKS.broken(), **FORMULATIONS.broken(), **PLANTS.broken()}
+    broken = {**TASKS.broken(), **FORMULATIONS.broken(), **PLANTS.broken(), **broken_modules()}
     if broken:
         lines.append("modules that failed to import (their plug-ins are missing):")
         lines += [f"  {m}: {why}" for m, why in broken.items()]

@@ -6,7 +6,10 @@ known but unavailable one (missing optional package, licence), before any trial 
 """
 from __future__ import annotations
 
+import importlib
+import pkgutil
 from dataclasses import dataclass, field
+from functools import lru_cache
 from typing import Callable
 
 from solvers.settings import optional_settings_used
@@ -99,7 +102,22 @@ def start_trial() -> None:
             backend.start_trial()
 
 
+_BROKEN: dict[str, str] = {}  # solver modules that failed to import, with the error
+
+
+def broken_modules() -> dict[str, str]:
+    _load_backends()
+    return dict(_BROKEN)
+
+
+@lru_cache(maxsize=1)
 def _load_backends() -> None:
-    # Importing the backend modules registers them; imports of optional packages happen lazily
-    # inside each backend, so this never fails.
-    from solvers import casadi_nlp, miqp, snopt  # noqa: F401
+    """Import every module of the solvers package: the backend modules register themselves
+    (a new backend is one new module). Optional packages are imported lazily inside each
+    backend, so a missing one makes that backend unavailable, not this import fail."""
+    import solvers
+    for mod in pkgutil.iter_modules(solvers.__path__, "solvers."):
+        try:
+            importlib.import_module(mod.name)
+        except Exception as exc:  # listed by `pipeline list`
+            _BROKEN[mod.name] = f"{type(exc).__name__}: {exc}"
