@@ -1,10 +1,10 @@
-"""NLP backends through CasADi: `ipopt` (MUMPS), `fatrop` (structure detection), `sqp`
-(sqpmethod; QP subproblems by OSQP, or by another CasADi QP plugin named in the native option
-`qpsol`, e.g. HPIPM, which detects the OCP's stage structure; exact or Gauss-Newton Hessian).
+"""What the NLP backends through CasADi share (solvers/ipopt.py, fatrop.py, sqp.py): the
+solve around a CasADi nlpsol, its cache, JIT compilation, objective scaling and the
+Gauss-Newton Hessian.
 
 Every backend gets the same NlpProblem and initial guess. The YAML states per solver the
-termination tolerance `tol` (mapped to each solver's own option names below), `max_iter` and
-free-form native `options`. A built solver is cached per process by (backend, options,
+termination tolerance `tol` (mapped to each solver's own option names by its module),
+`max_iter` and free-form native `options`. A built solver is cached per process by (backend, options,
 problem structure), so trials that differ only in parameters reuse it; its build time is
 reported apart from the solve time.
 """
@@ -15,6 +15,7 @@ import os
 import tempfile
 import time
 from functools import lru_cache
+from typing import Callable
 
 import casadi as ca
 import numpy as np
@@ -72,44 +73,6 @@ def _plugin_reason(plugin: str) -> str | None:
     return None
 
 
-def _ipopt_options(tol: float, max_iter: int, native: dict, time_limit_s: float | None,
-                   problem: NlpProblem) -> tuple[str, dict]:
-    ipopt = {"tol": tol, "constr_viol_tol": tol, "max_iter": max_iter, "print_level": 5,
-             "sb": "yes", "linear_solver": "mumps"}
-    if time_limit_s:
-        ipopt["max_wall_time"] = float(time_limit_s)
-    ipopt.update(native)
-    return "ipopt", {"ipopt": ipopt, "print_time": False, "record_time": True}
-
-
-def _fatrop_options(tol: float, max_iter: int, native: dict, time_limit_s: float | None,
-                    problem: NlpProblem) -> tuple[str, dict]:
-    fatrop = {"tol": tol, "max_iter": max_iter, "print_level": 5}
-    fatrop.update(native)
-    return "fatrop", {"fatrop": fatrop, "structure_detection": "auto",
-                      "equality": problem.equality, "print_time": False, "record_time": True}
-
-
-_QP_OPTIONS = {  # per QP solver of sqpmethod, as functions of the NLP tolerance
-    "osqp": lambda tol: {"osqp": {"verbose": False, "eps_abs": tol * 1e-2, "eps_rel": tol * 1e-2,
-                                  "max_iter": 4000}},
-    "hpipm": lambda tol: {"hpipm": {"mode": "robust"}},  # OCP structure detected by CasADi
-}
-
-
-def _sqp_options(tol: float, max_iter: int, native: dict, time_limit_s: float | None,
-                 problem: NlpProblem) -> tuple[str, dict]:
-    qpsol = native.pop("qpsol", "osqp")
-    qp = _QP_OPTIONS.get(qpsol, lambda _: {})(tol)
-    qp.update(native.pop("qpsol_options", {}))
-    opts = {"qpsol": qpsol, "convexify_strategy": "eigen-clip", "convexify_margin": 1e-6,
-            "tol_pr": tol, "tol_du": tol, "max_iter": max_iter,
-            "qpsol_options": {**qp, "error_on_fail": False},
-            "error_on_fail": False, "print_time": False, "record_time": True}
-    opts.update(native)
-    return "sqpmethod", opts
-
-
 def gauss_newton_hessian(problem: NlpProblem) -> ca.Function:
     """The Hessian of the Lagrangian with the constraints' curvature dropped: lam_f times the
     cost's Hessian (for the least-squares tracking cost this is its Gauss-Newton Hessian, and it
@@ -118,9 +81,6 @@ def gauss_newton_hessian(problem: NlpProblem) -> ca.Function:
     lam_g = ca.SX.sym("lam_g", problem.g.shape[0])
     hess = ca.hessian(problem.f, problem.w)[0]
     return ca.Function("nlp_hess_l", [problem.w, problem.p, lam_f, lam_g], [lam_f * hess])
-
-
-_OPTION_MAPS = {"ipopt": _ipopt_options, "fatrop": _fatrop_options, "sqp": _sqp_options}
 
 
 def bound_violation(values: np.ndarray, lb: np.ndarray, ub: np.ndarray) -> float:
@@ -148,12 +108,14 @@ def objective_scale(problem: NlpProblem, scaling: str) -> float:
     return float(min(1.0, MAX_GRADIENT / max(np.max(np.abs(grad)), 1e-12)))
 
 
-def _make_solve(name: str):
+def make_solve(name: str, option_map: Callable):
+    """A backend's `solve` for the CasADi plugin that `option_map(tol, max_iter, native,
+    time_limit_s, problem) -> (plugin, options)` configures."""
     def solve(problem: NlpProblem, settings: SolverSettings,
               time_limit_s: float | None = None) -> SolveResult:
         check_optional_settings(name, settings)
-        plugin, opts = _OPTION_MAPS[name](settings.tol, settings.max_iter, dict(settings.options),
-                                          time_limit_s, problem)
+        plugin, opts = option_map(settings.tol, settings.max_iter, dict(settings.options),
+                                  time_limit_s, problem)
         if settings.jit:
             opts.update(JIT_OPTIONS)
         opts.setdefault("calc_lam_p", False)  # the parameters' multipliers: unused, not free
@@ -218,16 +180,12 @@ def _make_solve(name: str):
     return solve
 
 
-_QUIET = {"ipopt": {"print_level": 0}, "fatrop": {"print_level": 0},
-          "sqp": {"print_iteration": False, "print_header": False, "print_status": False}}
-
-for _name, _plugin, _optional in (
-        ("ipopt", "ipopt", ()),  # ipopt scales the objective itself (nlp_scaling_method)
-        ("fatrop", "fatrop", ("objective_scaling",)),
-        ("sqp", "sqpmethod", ("hessian", "real_time_iteration", "objective_scaling"))):
-    _solve = _make_solve(_name)
-    register(SolverBackend(name=_name, problem_kind="nlp", solve=_solve,
-                           availability=lambda p=_plugin: _plugin_reason(p),
-                           optional_settings=frozenset(_optional),
-                           check_options=lambda s, f=_solve: nlp_refusal(f, s),
-                           start_trial=forget_stateful_solvers, quiet_options=_QUIET[_name]))
+def register_casadi(name: str, plugin: str, option_map: Callable, optional: tuple[str, ...],
+                    quiet: dict) -> None:
+    """Register the CasADi NLP backend `name` (nlpsol plugin `plugin`)."""
+    solve = make_solve(name, option_map)
+    register(SolverBackend(name=name, problem_kind="nlp", solve=solve,
+                           availability=lambda: _plugin_reason(plugin),
+                           optional_settings=frozenset(optional),
+                           check_options=lambda s: nlp_refusal(solve, s),
+                           start_trial=forget_stateful_solvers, quiet_options=quiet))

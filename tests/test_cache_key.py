@@ -37,7 +37,7 @@ def test_edited_data_file_or_code_asset_recomputes_and_unrelated_files_keep_the_
     assert run(tree, exp) == (1, 0), "an edited data file the experiment names"
     asset.write_text('{"table_height_m": 0.01}\n')
     assert run(tree, exp) == (1, 0), "an edited non-Python file in a code folder"
-    (tree / "docs").mkdir()
+    (tree / "docs").mkdir(exist_ok=True)
     (tree / "docs" / "notes.md").write_text("nothing loads this\n")
     (tree / "tests" / "data" / "paths" / "unused.csv").write_text("x_m,y_m\n0,0\n1,0\n")
     (tree / "formulations" / "__pycache__").mkdir(exist_ok=True)

@@ -13,7 +13,7 @@ from formulations.pusher_slider.model import SliderParams
 from formulations.pusher_slider.nlp import build_pushing_nlp, inputs_of
 from formulations.pusher_slider.scene import PushingLimits, TrackingWeights
 from formulations.pusher_slider.model import STICK
-from plants.motion_cone import ExactPlant
+from plants.exact_plant import ExactPlant
 from pipeline.tasks.qs_planning import friction_violation, plan_modes, rollout
 from solvers.registry import get_solver
 from solvers.settings import SolverSettings

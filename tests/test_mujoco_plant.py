@@ -1,7 +1,6 @@
 """The MuJoCo pusher-slider plant: state read-back, a straight push, the measured limit
 surface, and a closed-loop episode on it."""
 import math
-from dataclasses import replace
 
 import numpy as np
 import pytest

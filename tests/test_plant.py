@@ -2,7 +2,7 @@
 import numpy as np
 
 from formulations.pusher_slider.model import SliderParams, dynamics
-from plants.motion_cone import (SEPARATE, SLIDE_LEFT, SLIDE_RIGHT, STICK,
+from plants.exact_plant import (SEPARATE, SLIDE_LEFT, SLIDE_RIGHT, STICK,
                                               ExactPlant, contact_stiffness, solve_contact)
 
 P = SliderParams()
@@ -70,7 +70,7 @@ def test_a_push_on_the_cone_edge_sticks_instead_of_finding_no_mode():
 
 
 def test_a_plant_with_a_stiffer_limit_surface_turns_less_for_the_same_push():
-    from plants.motion_cone import MotionConePlantConfig, make
+    from plants.exact_plant import MotionConePlantConfig, make
     x0 = np.array([0.0, 0.0, 0.0, 0.02])  # off-centre contact: the push turns the slider
     push = np.array([0.05, 0.0])  # m/s, world frame
     turned = {}

@@ -31,7 +31,7 @@ from pipeline.tasks.pushing.recording import record_pushing
 from pipeline.tasks.pushing.references import Reference, duration, reference
 from pipeline.tasks.pushing.tracking import predicted_positions, tracking_metrics
 from pipeline.tasks.registry import TASKS, TaskKind
-from plants.motion_cone import MotionConePlantConfig
+from plants.exact_plant import MotionConePlantConfig
 from plants.registry import PLANTS, plant_configs
 
 

@@ -23,7 +23,7 @@ from formulations.schema import Range, Strict
 from pipeline.tasks.outcome import TrialOutcome
 from pipeline.tasks.pushing.recording import record_pushing
 from pipeline.tasks.registry import TASKS, TaskKind
-from plants.motion_cone import ExactPlant, execute_step
+from plants.exact_plant import ExactPlant, execute_step
 from solvers.problems import NlpProblem
 from solvers.registry import get_solver
 from solvers.result import SolveResult

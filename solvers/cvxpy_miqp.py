@@ -1,0 +1,22 @@
+"""What the MIQP backends through cvxpy share (solvers/scip.py, gurobi.py): the SolveResult of
+a solved cvxpy view of a solvers.problems.MiqpProblem. cvxpy is imported on first use (it
+takes most of a second), so NLP-only runs do not pay for it."""
+from __future__ import annotations
+
+import numpy as np
+
+from solvers.result import SolveResult
+
+
+def miqp_result(miqp, problem, solution, status_ok: bool, wall: float, gap: float,
+            time_limited: bool, extras: dict) -> SolveResult:
+    stats = problem.solver_stats
+    v = solution() if status_ok else np.array([])
+    return SolveResult(
+        success=status_ok, status=str(problem.status),
+        iterations=int(stats.num_iters or -1) if stats is not None else -1,
+        wall_time_s=wall,
+        solver_time_s=float(stats.solve_time) if stats is not None and stats.solve_time else wall,
+        objective=miqp.objective(v) if status_ok else float("nan"),
+        constraint_violation=miqp.violation(v) if status_ok else float("inf"),
+        solution=v, extras={"mip_gap": gap, "time_limited": time_limited, **extras})

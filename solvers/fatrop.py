@@ -1,0 +1,19 @@
+"""`fatrop`: Fatrop through CasADi, the OCP's stage structure detected from the NLP's layout
+(formulations.nlp_builder orders it so); it has no NLP scaling of its own, so it may take
+`objective_scaling: gradient`."""
+from __future__ import annotations
+
+from solvers.casadi_nlp import register_casadi
+from solvers.problems import NlpProblem
+
+
+def fatrop_options(tol: float, max_iter: int, native: dict, time_limit_s: float | None,
+                   problem: NlpProblem) -> tuple[str, dict]:
+    fatrop = {"tol": tol, "max_iter": max_iter, "print_level": 5}
+    fatrop.update(native)
+    return "fatrop", {"fatrop": fatrop, "structure_detection": "auto",
+                      "equality": problem.equality, "print_time": False, "record_time": True}
+
+
+register_casadi("fatrop", "fatrop", fatrop_options, optional=("objective_scaling",),
+                quiet={"print_level": 0})

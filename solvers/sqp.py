@@ -1,0 +1,32 @@
+"""`sqp`: CasADi's sqpmethod; QP subproblems by OSQP, or by another CasADi QP plugin named in
+the native option `qpsol` (e.g. HPIPM, which detects the OCP's stage structure); exact or
+Gauss-Newton Hessian (`hessian`), a fixed number of iterations as a success
+(`real_time_iteration`), `objective_scaling`."""
+from __future__ import annotations
+
+from solvers.casadi_nlp import register_casadi
+from solvers.problems import NlpProblem
+
+QP_OPTIONS = {  # per QP solver of sqpmethod, as functions of the NLP tolerance
+    "osqp": lambda tol: {"osqp": {"verbose": False, "eps_abs": tol * 1e-2, "eps_rel": tol * 1e-2,
+                                  "max_iter": 4000}},
+    "hpipm": lambda tol: {"hpipm": {"mode": "robust"}},  # OCP structure detected by CasADi
+}
+
+
+def sqp_options(tol: float, max_iter: int, native: dict, time_limit_s: float | None,
+                problem: NlpProblem) -> tuple[str, dict]:
+    qpsol = native.pop("qpsol", "osqp")
+    qp = QP_OPTIONS.get(qpsol, lambda _: {})(tol)
+    qp.update(native.pop("qpsol_options", {}))
+    opts = {"qpsol": qpsol, "convexify_strategy": "eigen-clip", "convexify_margin": 1e-6,
+            "tol_pr": tol, "tol_du": tol, "max_iter": max_iter,
+            "qpsol_options": {**qp, "error_on_fail": False},
+            "error_on_fail": False, "print_time": False, "record_time": True}
+    opts.update(native)
+    return "sqpmethod", opts
+
+
+register_casadi("sqp", "sqpmethod", sqp_options,
+                optional=("hessian", "real_time_iteration", "objective_scaling"),
+                quiet={"print_iteration": False, "print_header": False, "print_status": False})
