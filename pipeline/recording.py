@@ -27,9 +27,8 @@ def read_series(path: Path) -> dict[str, tuple[np.ndarray, np.ndarray]]:
     return series
 
 
-def read_strips(path: Path, entity: str) -> np.ndarray:
-    """The one line strip per time step of `entity` (e.g. "/world/slider"), in time order:
-    (T, points, 2) in m, world frame (stored as float32)."""
+def _timed_column(path: Path, entity: str, column: str) -> list[tuple[int, object]]:
+    """(time in ns, first value of `column`) of every row of `entity`, in time order."""
     import rerun.chunk as rrc
     rows = []
     for chunk in rrc.RrdReader(str(path)).store().stream().to_chunks():
@@ -37,21 +36,18 @@ def read_strips(path: Path, entity: str) -> np.ndarray:
             continue
         batch = chunk.to_record_batch()
         times = batch.column("time").cast("int64").to_numpy()
-        strips = batch.column("LineStrips2D:strips").to_pylist()
-        rows += [(t, np.array(s[0])) for t, s in zip(times, strips)]
+        rows += [(t, v[0]) for t, v in zip(times, batch.column(column).to_pylist())]
     rows.sort(key=lambda r: r[0])
-    return np.array([s for _, s in rows])
+    return rows
+
+
+def read_strips(path: Path, entity: str) -> np.ndarray:
+    """The one line strip per time step of `entity` (e.g. "/world/slider"), in time order:
+    (T, points, 2) in m, world frame (stored as float32)."""
+    return np.array([np.array(s) for _, s in _timed_column(path, entity, "LineStrips2D:strips")])
 
 
 def read_states(path: Path, entity: str) -> tuple[np.ndarray, list[str]]:
     """The named states of `entity` (e.g. "/modes/plan") in time order: times (s), names."""
-    import rerun.chunk as rrc
-    rows = []
-    for chunk in rrc.RrdReader(str(path)).store().stream().to_chunks():
-        if chunk.entity_path != entity:
-            continue
-        batch = chunk.to_record_batch()
-        times = batch.column("time").cast("int64").to_numpy()
-        rows += [(t, s[0]) for t, s in zip(times, batch.column("StateChange:state").to_pylist())]
-    rows.sort(key=lambda r: r[0])
+    rows = _timed_column(path, entity, "StateChange:state")
     return np.array([t for t, _ in rows]) / 1e9, [s for _, s in rows]
