@@ -21,7 +21,7 @@ import numpy as np  # noqa: E402
 from pipeline.cli import RESULTS  # noqa: E402
 from pipeline.config import load_experiment  # noqa: E402
 from pipeline.store import load_table  # noqa: E402
-from pipeline.tasks.qs_mpc import control_step_times  # noqa: E402
+from pipeline.tasks.pushing.tracking import control_step_times, tracking_errors  # noqa: E402
 
 
 def episodes(yaml_path: str) -> tuple[str, dict[str, list[dict]]]:
@@ -37,7 +37,7 @@ def episodes(yaml_path: str) -> tuple[str, dict[str, list[dict]]]:
 
 
 def _tracking_errors(traj: dict) -> np.ndarray:
-    return np.hypot(*(traj["x_rollout"][:2] - traj["x_ref"][:2]))
+    return tracking_errors(traj["x_rollout"], traj["x_ref"])
 
 
 def _save(fig, name: str) -> list[Path]:

@@ -13,8 +13,8 @@ from pipeline.runner import run_experiment
 from pipeline.store import load_table
 from pipeline.sampling import trial_rng
 from pipeline.tasks import qs_mpc
-from pipeline.tasks.pushing.tracking import predicted_positions, track_errors
-from pipeline.tasks.qs_mpc import control_step_times, controller
+from pipeline.tasks.pushing.tracking import control_step_times, predicted_positions, track_errors
+from pipeline.tasks.qs_mpc import controller
 
 P = SliderParams()
 

@@ -11,6 +11,7 @@ from pipeline.bench.variants import quieted, with_variants
 from pipeline.runner import unavailable_conditions
 from pipeline.sampling import trial_rng
 from pipeline.tasks import qs_mpc
+from pipeline.tasks.pushing.tracking import control_step_times
 
 TARGET_MS = {"nlp": 2.0, "miqp": 50.0}  # median per control step (issue #3)
 
@@ -44,7 +45,7 @@ def run(n_episodes: int) -> None:
     medians = {}
     for cond in controllers:
         runs = outs[cond.name]
-        a = 1e3 * np.concatenate([qs_mpc.control_step_times(o.trajectories) for o in runs])
+        a = 1e3 * np.concatenate([control_step_times(o.trajectories) for o in runs])
         medians[cond.name] = med = float(np.median(a))
         fails = sum(o.metrics["solve_fail_count"] for o in runs)
         err = np.mean([o.metrics["tracking_error_mean_m"] for o in runs])

@@ -98,11 +98,6 @@ def sample(task, rng: np.random.Generator) -> dict:
     return {f"start_d{k}": float(v) for k, v in zip(("x", "y", "theta", "py"), d)}
 
 
-def control_step_times(trajectories: dict) -> np.ndarray:
-    """Solve wall times (s) of an episode's control steps, the initial solve left out."""
-    return trajectories["solve_time_s"][~trajectories["initial_solve"]]
-
-
 def controller(condition, u_nominal) -> RecedingHorizonController:
     """The condition's controller, its measured states bounded by |py| <= py_max."""
     task = condition.task

@@ -1,9 +1,14 @@
-"""Tracking metrics of a pushing episode, shared by the simulated episodes, the hardware stage
-and the figures: errors against the reference (world frame, m and rad) and what each control
-step's plan predicted one period ahead."""
+"""Tracking metrics of a pushing episode, shared by the simulated episodes, the hardware stage,
+the figures and the benchmark: errors against the reference (world frame, m and rad), what each
+control step's plan predicted one period ahead, and the control steps' solve times."""
 from __future__ import annotations
 
 import numpy as np
+
+
+def control_step_times(trajectories: dict) -> np.ndarray:
+    """Solve wall times (s) of an episode's control steps, the initial solve left out."""
+    return trajectories["solve_time_s"][~trajectories["initial_solve"]]
 
 
 def tracking_errors(states: np.ndarray, ref: np.ndarray) -> np.ndarray:
