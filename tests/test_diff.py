@@ -1,11 +1,12 @@
 """`pipeline diff`: trial by trial against a reference, exit 1 naming what differs."""
 import pandas as pd
 import pytest
+import yaml
 
-from conftest import DATA
+from conftest import DATA, ROOT
 from pipeline.cli import main
 from pipeline.config import load_experiment
-from pipeline.diff import diff_trials, values_differ
+from pipeline.diff import IRREPRODUCIBLE, diff_trials, values_differ
 from pipeline.runner import run_experiment
 from pipeline.store import TABLE
 
@@ -50,6 +51,29 @@ def test_doctored_reference_row_fails_naming_trial_and_column(runs, capsys, tmp_
                  "--reference", str(tmp_path / "ref"), "--trials", "1"]) == 0
     assert main(["diff", str(DATA / "probe.yaml"), "--out", str(runs / "fresh"),
                  "--reference", str(tmp_path / "ref"), "--only", "raises"]) == 0
+
+
+def test_a_row_listed_irreproducible_is_left_out_and_named(runs, capsys, tmp_path):
+    ref = pd.read_parquet(runs / "ref" / "probe" / TABLE)
+    (tmp_path / "ref" / "probe").mkdir(parents=True)
+    ref.loc[(ref.condition == "ok") & (ref.trial == 1), "value"] += 1.0
+    ref.to_parquet(tmp_path / "ref" / "probe" / TABLE)
+    (tmp_path / "ref" / IRREPRODUCIBLE).write_text(
+        "probe:\n  - {condition: ok, trials: [1], reason: depends on the moon}\n")
+    code = main(["diff", str(DATA / "probe.yaml"), "--out", str(runs / "fresh"),
+                 "--reference", str(tmp_path / "ref")])
+    out = capsys.readouterr().out
+    assert code == 0 and "ok trial 1: depends on the moon" in out
+
+
+def test_the_shipped_irreproducible_list_names_reference_rows():
+    listed = yaml.safe_load((ROOT / "results" / "reference" / IRREPRODUCIBLE).read_text())
+    for experiment, entries in listed.items():
+        table = pd.read_parquet(ROOT / "results" / "reference" / experiment / TABLE)
+        for e in entries:
+            rows = table[table.condition == e["condition"]]
+            assert set(e["trials"]) <= set(rows.trial), (experiment, e)
+            assert e["reason"].strip()
 
 
 def test_missing_fresh_trials_fail_and_new_conditions_do_not(runs, capsys):

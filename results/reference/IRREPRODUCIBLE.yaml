@@ -1,0 +1,16 @@
+# Reference rows that a fresh run is not expected to reproduce, and why; `python -m pipeline
+# diff` lists them apart instead of comparing them. Found on 2026-12-16 by diffing trials 0-9
+# of every condition of every experiment at dcbdcf3 and at the restructured code, and the full
+# matrices of the six `make reproduce` experiments at 7c3b329 (docs/results.md,
+# "Reproducibility"). Rows that differed for a cause that could be removed are not here: the
+# cause was fixed or the rows regenerated (`make reference`), as docs/results.md says.
+# Trials cut by a wall-clock limit on either side are left out by diff without being listed.
+qs_planning:
+  - condition: cc-snopt
+    trials: [9, 17, 56, 58, 98]
+    reason: >
+      SNOPT reaches its 1000-iteration limit after 12-20 s, at the trial's time limit (20 s;
+      SNOPT's own Time limit 18 s), so whether it stops by iterations, by its own time limit
+      or is killed by the sandbox depends on the machine's speed: trial 9 timed out in the
+      reference and stopped by iterations here, 56 the other way round; 17 (16.3 s) and 98
+      (19.8 s) ran within 20% of the limit.
