@@ -3,7 +3,10 @@
 An experiment file has `name`, `seed`, `trials`, `time_limit_s`, a `task` (chosen by `kind`),
 `conditions` (each names its formulation and solver explicitly) and optional `grids` that
 expand into more conditions. A condition may override any task key with a partial `task`
-mapping. Every error names the file, the key path and what was expected, all at once.
+mapping. The task and formulation schemas are those of the registered plug-ins
+(pipeline.tasks.registry, formulations.registry); this module holds the loader (extends, grids,
+condition_changes) and the experiment and condition models. Every error names the file, the
+key path and what was expected, all at once.
 """
 from __future__ import annotations
 

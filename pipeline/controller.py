@@ -21,7 +21,7 @@ import numpy as np
 from formulations.registry import FORMULATIONS
 from solvers.problems import advance
 from solvers.registry import get_solver
-from solvers.settings import SolverSettings
+from solvers.settings import SolverConfig
 
 STAGE_SNAP = 1e-9  # elapsed / h within this of a whole number of stages counts as one
 
@@ -44,15 +44,14 @@ class RecedingHorizonController:
     nominal inputs over the horizon from time t (s); `state_lb`, `state_ub` bound the
     measured states."""
 
-    def __init__(self, formulation, problem, solver: SolverSettings, solver_name: str,
+    def __init__(self, formulation, problem, solver: SolverConfig,
                  u_nominal: Callable[[float], np.ndarray], state_lb: np.ndarray,
-                 state_ub: np.ndarray, initial_solver: SolverSettings | None = None,
-                 initial_solver_name: str | None = None):
+                 state_ub: np.ndarray, initial_solver: SolverConfig | None = None):
         self.kind = FORMULATIONS.get(formulation.kind)
         self.formulation, self.problem = formulation, problem
         self.h = problem.horizon.h
-        self.backend, self.settings = get_solver(solver_name), solver
-        self.initial = (get_solver(initial_solver_name), initial_solver) \
+        self.backend, self.settings = get_solver(solver.name), solver
+        self.initial = (get_solver(initial_solver.name), initial_solver) \
             if initial_solver is not None else None
         self.u_nominal = u_nominal
         self.state_lb, self.state_ub = np.asarray(state_lb, float), np.asarray(state_ub, float)

@@ -102,10 +102,8 @@ def controller(condition, u_nominal) -> RecedingHorizonController:
     """The condition's controller, its measured states bounded by |py| <= py_max."""
     task = condition.task
     bound = np.array([np.inf, np.inf, np.inf, task.limits.py_max])
-    init = condition.initial_solver
-    return RecedingHorizonController(
-        condition.formulation, task, condition.solver, condition.solver.name, u_nominal,
-        -bound, bound, initial_solver=init, initial_solver_name=init.name if init else None)
+    return RecedingHorizonController(condition.formulation, task, condition.solver, u_nominal,
+                                     -bound, bound, initial_solver=condition.initial_solver)
 
 
 def run(condition, sample: dict, time_limit_s: float) -> TrialOutcome:
