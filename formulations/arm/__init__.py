@@ -1,0 +1,1 @@
+"""Arm models: the UR3e (ur3e.urdf) and its dynamics (ur3e.py)."""
