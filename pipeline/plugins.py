@@ -60,9 +60,6 @@ class Registry(Generic[T]):
         self._discover()
         return dict(sorted(self._entries.items()))
 
-    def names(self) -> list[str]:
-        return list(self.all())
-
     def get(self, name: str) -> T:
         entries = self.all()
         if name not in entries:
