@@ -195,7 +195,11 @@ def format_diff(result: DiffResult, fresh_dir: Path, reference_dir: Path) -> str
         lines += [f"  {c} trial {t}: {why}" for c, t, why in result.wall_clock]
     if result.irreproducible:
         lines.append(f"left out, listed in results/reference/{IRREPRODUCIBLE}:")
-        lines += [f"  {c} trial {t}: {why}" for c, t, why in result.irreproducible]
+        grouped: dict[tuple[str, str], list[int]] = {}
+        for c, t, why in result.irreproducible:
+            grouped.setdefault((c, why.strip()), []).append(int(t))
+        lines += [f"  {c} trial{'s' if len(ts) > 1 else ''} {', '.join(map(str, ts))}: {why}"
+                  for (c, why), ts in grouped.items()]
     if result.not_in_reference:
         lines.append(f"not in the reference (not compared): {_trial_list(result.not_in_reference)}")
     if result.unrecorded:

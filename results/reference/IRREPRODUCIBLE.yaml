@@ -7,10 +7,11 @@
 # Trials cut by a wall-clock limit on either side are left out by diff without being listed.
 qs_planning:
   - condition: cc-snopt
-    trials: [9, 17, 56, 58, 98]
+    trials: [8, 9, 17, 36, 56, 58, 79, 85, 98]
     reason: >
-      SNOPT reaches its 1000-iteration limit after 12-20 s, at the trial's time limit (20 s;
-      SNOPT's own Time limit 18 s), so whether it stops by iterations, by its own time limit
-      or is killed by the sandbox depends on the machine's speed: trial 9 timed out in the
-      reference and stopped by iterations here, 56 the other way round; 17 (16.3 s) and 98
-      (19.8 s) ran within 20% of the limit.
+      SNOPT runs these for 12-20 s, against the trial's time limit of 20 s (SNOPT's own Time
+      limit 18 s), so whether it converges, stops at its 1000-iteration limit, stops at its
+      time limit or is killed by the sandbox depends on the machine's speed: trial 9 timed
+      out in the reference and stopped by iterations in a run here, 56 the other way round,
+      8 (12.5 s and converged in the reference) timed out in a run with both cores loaded;
+      the others ran longer than half the limit.
