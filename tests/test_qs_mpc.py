@@ -73,13 +73,10 @@ def test_episode_records_the_predicted_horizon_and_solver_figures(episodes):
     np.testing.assert_allclose(read_strips(out / row.recording, "/world/horizon"),
                                horizon[:, :2].transpose(0, 2, 1), atol=1e-6)
     series = read_series(out / row.recording)
-    for i, axis in enumerate("xy"):
-        np.testing.assert_allclose(series[f"/series/command/v{axis}"][1][:, 0],
-                                   traj["pusher_velocity_world"][i])
-    np.testing.assert_allclose(series["/series/solve_time/ms"][1][:, 0], 1e3 * traj["solve_time_s"])
-    np.testing.assert_array_equal(series["/series/iterations/count"][1][:, 0], traj["iterations"])
-    np.testing.assert_allclose(series["/series/violation/max"][1][:, 0],
-                               traj["constraint_violation"])
+    np.testing.assert_allclose(series["/series/command"][1].T, traj["pusher_velocity_world"])
+    np.testing.assert_allclose(series["/series/solve_time"][1][:, 0], 1e3 * traj["solve_time_s"])
+    np.testing.assert_array_equal(series["/series/iterations"][1][:, 0], traj["iterations"])
+    np.testing.assert_allclose(series["/series/violation"][1][:, 0], traj["constraint_violation"])
 
 
 def test_predicted_positions_interpolate_between_knots():

@@ -17,16 +17,15 @@ def test_recording_matches_stored_trajectory(tmp_path):
     traj = np.load(tmp_path / row.trajectory_file)
     series = read_series(tmp_path / row.recording)
     for name, source in (("x_plan", "plan"), ("x_rollout", "plant"), ("x_ref", "reference")):
-        for i, entity in enumerate((f"position/x_{source}", f"position/y_{source}",
-                                    f"heading/{source}")):
-            t, v = series[f"/series/{entity}"]
-            np.testing.assert_allclose(t, traj["time_s"], atol=1e-9)
-            np.testing.assert_allclose(v[:, 0], traj[name][i], rtol=1e-12, atol=1e-15)
+        t, position = series[f"/series/position/{source}"]
+        np.testing.assert_allclose(t, traj["time_s"], atol=1e-9)
+        np.testing.assert_allclose(position.T, traj[name][:2], rtol=1e-12, atol=1e-15)
+        np.testing.assert_allclose(series[f"/series/heading/{source}"][1][:, 0], traj[name][2],
+                                   rtol=1e-12, atol=1e-15)
     np.testing.assert_allclose(series["/series/contact_point/plant"][1][:, 0],
                                traj["x_rollout"][3])
-    for i, f in enumerate(("fn", "ft")):
-        np.testing.assert_allclose(series[f"/series/force/{f}"][1][:, 0], traj["u_plan"][i])
-    np.testing.assert_allclose(series["/series/slip/dpy"][1][:, 0], traj["u_plan"][2])
+    np.testing.assert_allclose(series["/series/force"][1].T, traj["u_plan"][:2])
+    np.testing.assert_allclose(series["/series/slip"][1][:, 0], traj["u_plan"][2])
     for source in ("plan", "plant"):
         t, names = read_states(tmp_path / row.recording, f"/modes/{source}")
         np.testing.assert_allclose(t, traj["time_s"][:-1], atol=1e-9)

@@ -7,13 +7,13 @@ Entities (world frame, m, rad; seconds on the timeline `time`):
   desired path), world/plan (a plan's path), world/path (the executed one), world/scale (a
   0.1 m bar); episodes also
   world/horizon (the slider path each control step's solution predicts);
-- series/position/<x|y>_<reference|plan|plant> (m), series/heading/<...> (rad),
+- series/position/<reference|plan|plant> (lines x, y; m), series/heading/<...> (rad),
   series/contact_point/<plan|plant> (py, m): the states;
-- series/force/<fn|ft> (N), series/slip/dpy (m/s): the inputs per knot (held over it);
+- series/force (lines fn, ft; N), series/slip (dpy, m/s): the inputs per knot (held over it);
 - modes/<plan|plant>: the contact mode per knot by name (stick, slide left, slide right,
   separate), in a state timeline;
-- episodes also: series/command/<vx|vy> (world-frame pusher velocity, m/s),
-  series/solve_time/ms, series/iterations/count and series/violation/max per control step.
+- episodes also: series/command (lines vx, vy: world-frame pusher velocity, m/s),
+  series/solve_time (ms), series/iterations and series/violation (largest) per control step.
 
 The blueprint: the top-down view (world y up) on fixed bounds around the paths (it does not
 re-frame as time moves), beside tabs of time series (state, contact, and for episodes command and
@@ -84,11 +84,14 @@ def blueprint(traj: dict) -> rrb.Blueprint:
         rrb.Tabs(*tabs), column_shares=[3, 2]), collapse_panels=True)
 
 
-def _series(rec, entity: str, index, values: np.ndarray, name: str, color, step: bool) -> None:
-    rec.log(entity, rr.SeriesLines(names=[name], colors=[color],
+def _series(rec, entity: str, index, values: np.ndarray, names: list[str], colors,
+            step: bool) -> None:
+    """Scalar lines `names` of one entity: values (lines, T) over `index`."""
+    rec.log(entity, rr.SeriesLines(names=names, colors=colors,
                                    interpolation_mode="StepAfter" if step else None),
             static=True)
-    rec.send_columns(entity, indexes=[index], columns=rr.Scalars.columns(scalars=values))
+    rec.send_columns(entity, indexes=[index],
+                     columns=rr.Scalars.columns(scalars=np.asarray(values, float).T))
 
 
 def record_pushing(path: Path, recording_id: str, traj: dict[str, np.ndarray]) -> None:
@@ -106,32 +109,31 @@ def record_pushing(path: Path, recording_id: str, traj: dict[str, np.ndarray]) -
     for key, source in STATES.items():
         if key not in traj:
             continue
-        x = traj[key]
-        for i, axis in enumerate("xy"):
-            _series(rec, f"series/position/{axis}_{source}", times, x[i], f"{axis} {source}",
-                    COLORS[source], False)
-        _series(rec, f"series/heading/{source}", times, x[2], source, COLORS[source], False)
+        x, color = traj[key], COLORS[source]
+        _series(rec, f"series/position/{source}", times, x[:2], [f"x {source}", f"y {source}"],
+                [color, [c // 2 for c in color]], False)
+        _series(rec, f"series/heading/{source}", times, x[2:3], [source], [color], False)
         if source != "reference":
-            _series(rec, f"series/contact_point/{source}", times, x[3], source,
-                    COLORS[source], False)
+            _series(rec, f"series/contact_point/{source}", times, x[3:4], [source], [color],
+                    False)
     u = traj["u_plan"]
-    _series(rec, "series/force/fn", knots, u[0], "fn", [200, 60, 60], True)
-    _series(rec, "series/force/ft", knots, u[1], "ft", [60, 160, 60], True)
-    _series(rec, "series/slip/dpy", knots, u[2], "dpy", [120, 80, 200], True)
+    _series(rec, "series/force", knots, u[:2], ["fn", "ft"], [[200, 60, 60], [60, 160, 60]],
+            True)
+    _series(rec, "series/slip", knots, u[2:], ["dpy"], [[120, 80, 200]], True)
     for source in ("plan", "plant"):
         names = np.array(MODE_NAMES)[np.asarray(traj[f"mode_{source}"], int)]
         rec.send_columns(f"modes/{source}", indexes=[knots],
                          columns=rr.StateChange.columns(state=list(names)))
     if "x_horizon" in traj:
-        v = traj["pusher_velocity_world"]
-        _series(rec, "series/command/vx", knots, v[0], "vx", [200, 60, 60], True)
-        _series(rec, "series/command/vy", knots, v[1], "vy", [60, 160, 60], True)
-        _series(rec, "series/solve_time/ms", knots, 1e3 * traj["solve_time_s"], "solve time",
-                [90, 90, 90], True)
-        _series(rec, "series/iterations/count", knots, traj["iterations"].astype(float),
-                "iterations", [90, 90, 90], True)
-        _series(rec, "series/violation/max", knots, traj["constraint_violation"],
-                "largest constraint violation", [90, 90, 90], True)
+        grey = [[90, 90, 90]]
+        _series(rec, "series/command", knots, traj["pusher_velocity_world"], ["vx", "vy"],
+                [[200, 60, 60], [60, 160, 60]], True)
+        _series(rec, "series/solve_time", knots, 1e3 * traj["solve_time_s"][None],
+                ["solve time"], grey, True)
+        _series(rec, "series/iterations", knots, traj["iterations"][None], ["iterations"],
+                grey, True)
+        _series(rec, "series/violation", knots, traj["constraint_violation"][None],
+                ["largest constraint violation"], grey, True)
         strips = np.ascontiguousarray(traj["x_horizon"][:, :2].transpose(0, 2, 1))
         rec.send_columns("world/horizon", indexes=[knots],
                          columns=rr.LineStrips2D.columns(strips=strips).partition([1] * len(strips)))
@@ -161,5 +163,4 @@ def record_pushing(path: Path, recording_id: str, traj: dict[str, np.ndarray]) -
     rec.send_columns("world/force", indexes=[knots],
                      columns=rr.Arrows2D.columns(origins=tips[:, :nk].T,
                                                  vectors=force.T).partition([1] * nk))
-    rec.flush()
-    rec.disconnect()
+    rec.disconnect()  # flushes
