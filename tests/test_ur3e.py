@@ -7,7 +7,8 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from formulations.arm.ur3e import GRAVITY, JOINTS, URDF, dynamics, frame_kinematics
+from formulations.arm.ur3e import (GRAVITY, JOINTS, URDF, dynamics, frame_kinematics,
+                                   tip_kinematics)
 
 DH = [(0.15185, 0.0, np.pi / 2), (0.0, -0.24355, 0.0), (0.0, -0.2132, 0.0),
       (0.13105, 0.0, np.pi / 2), (0.08535, 0.0, -np.pi / 2), (0.0921, 0.0, 0.0)]  # d, a, alpha
@@ -109,3 +110,22 @@ def test_frame_position_and_jacobian_equal_pinocchio(pinocchio_model, frame):
         np.testing.assert_allclose(np.ravel(position(qn)), data.oMf[fid].translation, atol=1e-12)
         np.testing.assert_allclose(jacobian(qn), jac, atol=1e-9)
         np.testing.assert_allclose(d_position(qn), jac[:3], atol=1e-9)  # exact derivative
+
+
+def test_tip_position_and_jacobian_equal_pinocchio_for_a_frame_at_the_offset(pinocchio_model):
+    model, _ = pinocchio_model
+    model = model.copy()
+    tool = model.frames[model.getFrameId("tool0")]
+    offset = 0.05
+    model.addFrame(pin.Frame("tip", tool.parentJoint, model.getFrameId("tool0"),
+                             tool.placement * pin.SE3(np.eye(3), np.array([0.0, 0.0, offset])),
+                             pin.FrameType.OP_FRAME))
+    data = model.createData()
+    fid = model.getFrameId("tip")
+    position, jacobian = tip_kinematics(offset)
+    for qn, _, _ in STATES:
+        pin.computeJointJacobians(model, data, qn)
+        pin.updateFramePlacements(model, data)
+        np.testing.assert_allclose(np.ravel(position(qn)), data.oMf[fid].translation, atol=1e-12)
+        np.testing.assert_allclose(jacobian(qn), pin.getFrameJacobian(
+            model, data, fid, pin.LOCAL_WORLD_ALIGNED)[:3], atol=1e-9)

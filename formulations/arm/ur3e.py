@@ -67,3 +67,15 @@ def frame_kinematics(frame: str) -> tuple[ca.Function, ca.Function]:
     jac = kd.jacobian_fun(frame)(_BASE[0], q)[:, 6:]
     return (ca.Function(f"{frame}_position", [q], [pose[:3, 3]]),
             ca.Function(f"{frame}_jacobian", [q], [jac]))
+
+
+@lru_cache(maxsize=8)
+def tip_kinematics(offset_m: float) -> tuple[ca.Function, ca.Function]:
+    """(position(q) (3,), linear-velocity Jacobian(q) (3, 6)) of the pusher tip's centre, a
+    point `offset_m` metres from tool0 along tool0's z axis (out of the flange), base frame."""
+    kd = _computations()
+    q = ca.SX.sym("q", len(JOINTS))
+    pose = kd.forward_kinematics_fun("tool0")(_BASE[0], q)
+    tip = pose[:3, 3] + offset_m * pose[:3, 2]
+    return (ca.Function("tip_position", [q], [tip]),
+            ca.Function("tip_jacobian", [q], [ca.jacobian(tip, q)]))
