@@ -52,15 +52,18 @@ def solve_contact(v_body, py: float, p: SliderParams) -> ContactSolution:
     A pusher moving away from the face (or along it without pushing) separates.
     Scalar arithmetic throughout: this runs thousands of times per rollout.
     """
-    vx, vy = float(v_body[0]), float(v_body[1])
+    return _contact(float(v_body[0]), float(v_body[1]), py, p.a_ls, 0.5 * p.side, p.mu_pusher)
+
+
+def _contact(vx: float, vy: float, py: float, a_ls: tuple[float, float, float], half: float,
+             mu: float) -> ContactSolution:
+    """`solve_contact` on the parameters' constants (the plant computes them once)."""
     if vx <= 0.0:
         return ContactSolution(SEPARATE, 0.0, 0.0, vy)
-    a1, a2, a3 = p.a_ls
-    half = 0.5 * p.side
+    a1, a2, a3 = a_ls
     k11, k12, k22 = a1 + a3 * py * py, a3 * py * half, a2 + a3 * half * half
     det = k11 * k22 - k12 * k12
     fn, ft = (k22 * vx - k12 * vy) / det, (k11 * vy - k12 * vx) / det
-    mu = p.mu_pusher
     if fn > 0.0 and abs(ft) <= mu * fn * (1.0 + CONE_EDGE_TOL):  # the cone's edge sticks
         return ContactSolution(STICK, fn, ft, 0.0)
     for sign, mode in ((1.0, SLIDE_LEFT), (-1.0, SLIDE_RIGHT)):
@@ -69,7 +72,7 @@ def solve_contact(v_body, py: float, p: SliderParams) -> ContactSolution:
         dpy = vy - fn_s * ky
         if fn_s > 0.0 and sign * dpy >= 0.0:
             return ContactSolution(mode, fn_s, sign * mu * fn_s, dpy)
-    raise ArithmeticError(f"no consistent contact mode for v_body={v_body}, py={py}")
+    raise ArithmeticError(f"no consistent contact mode for v_body=({vx}, {vy}), py={py}")
 
 
 class ExactPlant:
@@ -83,18 +86,20 @@ class ExactPlant:
     def __init__(self, params: SliderParams, substep: float = 0.005):
         self.params = params
         self.substep = substep
+        # constants of the hot loop (four field evaluations per RK4 substep)
+        self._a_ls, self._half, self._mu = params.a_ls, 0.5 * params.side, params.mu_pusher
 
     def _field(self, x, gap: float, vwx: float, vwy: float):
         """(dx/dt as 4 floats, d gap/dt, mode) at state x for world pusher velocity (vwx, vwy)."""
         c, s = math.cos(x[2]), math.sin(x[2])
         vbx, vby = c * vwx + s * vwy, -s * vwx + c * vwy
-        if gap > 0.0 or abs(x[3]) > 0.5 * self.params.side:  # off the face or past its end
+        if gap > 0.0 or abs(x[3]) > self._half:  # off the face or past its end
             return (0.0, 0.0, 0.0, vby), -vbx if gap > 0.0 else 0.0, SEPARATE
-        sol = solve_contact((vbx, vby), x[3], self.params)
+        sol = _contact(vbx, vby, x[3], self._a_ls, self._half, self._mu)
         if sol.mode == SEPARATE:
             return (0.0, 0.0, 0.0, sol.dpy), -vbx, SEPARATE
-        a1, a2, a3 = self.params.a_ls
-        moment = -x[3] * sol.fn - 0.5 * self.params.side * sol.ft
+        a1, a2, a3 = self._a_ls
+        moment = -x[3] * sol.fn - self._half * sol.ft
         vx, vy, om = a1 * sol.fn, a2 * sol.ft, a3 * moment
         return (c * vx - s * vy, s * vx + c * vy, om, sol.dpy), 0.0, sol.mode
 

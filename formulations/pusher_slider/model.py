@@ -50,28 +50,33 @@ class SliderParams(Strict):
     @property
     def f_max(self) -> float:
         """Largest friction force of the support, N."""
-        return self.mu_ground * self.mass * GRAVITY
+        return _limit_surface(self.side, self.mass, self.mu_ground, self.c_m)[0]
 
     @property
     def c(self) -> float:
         """Limit-surface ratio m_max / f_max, m (uniform pressure unless c_m is given)."""
-        return square_pressure_radius(self.side) if self.c_m is None else self.c_m
+        return _limit_surface(self.side, self.mass, self.mu_ground, self.c_m)[1]
 
     @property
     def m_max(self) -> float:
         """Largest friction moment of the support, N m."""
-        return self.c * self.f_max
+        return _limit_surface(self.side, self.mass, self.mu_ground, self.c_m)[2]
 
     @property
     def a_ls(self) -> tuple[float, float, float]:
-        """Diagonal of the limit-surface matrix A_ls (twist per wrench); remembered per
-        parameter set, as the exact plant asks for it at every evaluation."""
-        return _a_ls(self.f_max, self.m_max)
+        """Diagonal of the limit-surface matrix A_ls (twist per wrench)."""
+        return _limit_surface(self.side, self.mass, self.mu_ground, self.c_m)[3]
 
 
 @lru_cache(maxsize=64)
-def _a_ls(f_max: float, m_max: float) -> tuple[float, float, float]:
-    return (2.0 / f_max**2, 2.0 / f_max**2, 2.0 / m_max**2)
+def _limit_surface(side: float, mass: float, mu_ground: float, c_m: float | None):
+    """(f_max, c, m_max, A_ls diagonal) of a parameter set, computed once per set of values (the
+    exact plant asks for A_ls at every evaluation; keyed by values, so a copy with other values
+    never sees stale ones)."""
+    f_max = mu_ground * mass * GRAVITY
+    c = square_pressure_radius(side) if c_m is None else c_m
+    m_max = c * f_max
+    return f_max, c, m_max, (2.0 / f_max**2, 2.0 / f_max**2, 2.0 / m_max**2)
 
 
 def body_twist(fn, ft, py, p: SliderParams):
