@@ -30,19 +30,14 @@ _CACHE: dict[tuple, ca.Function] = {}
 _CARRIES_STATE: set[tuple] = set()  # cached solvers whose next solve depends on their last
 
 
-def carries_state(plugin: str, opts: dict) -> bool:
-    """Whether a built solver's result depends on the solves it made before: CasADi's SQP
-    with OSQP as its QP solver does (measured: the same planning problem solved alone and
-    after another differs in its 6th digit), IPOPT, Fatrop and the SQP with HPIPM do not."""
-    return plugin == "sqpmethod" and opts.get("qpsol") == "osqp"
-
-
 def forget_stateful_solvers() -> None:
     """Drop the cached solvers that carry state from one trial to the next, so that every
     trial's result is the same alone as in a run (called at the start of each trial)."""
     for key in _CARRIES_STATE:
         _CACHE.pop(key, None)
     _CARRIES_STATE.clear()
+
+
 JIT_OPTIONS = {"jit": True, "compiler": "shell", "jit_cleanup": True,
                "jit_options": {"flags": ["-O3"], "verbose": False}}
 
@@ -108,9 +103,11 @@ def objective_scale(problem: NlpProblem, scaling: str) -> float:
     return float(min(1.0, MAX_GRADIENT / max(np.max(np.abs(grad)), 1e-12)))
 
 
-def make_solve(name: str, option_map: Callable):
+def make_solve(name: str, option_map: Callable, carries_state: Callable[[dict], bool]):
     """A backend's `solve` for the CasADi plugin that `option_map(tol, max_iter, native,
-    time_limit_s, problem) -> (plugin, options)` configures."""
+    time_limit_s, problem) -> (plugin, options)` configures; `carries_state(options)` tells
+    whether a solver built with those options gives results that depend on its earlier solves
+    (then it is dropped at each trial's start)."""
     def solve(problem: NlpProblem, settings: SolverSettings,
               time_limit_s: float | None = None) -> SolveResult:
         check_optional_settings(name, settings)
@@ -131,7 +128,7 @@ def make_solve(name: str, option_map: Callable):
                    "g": problem.g}
             with _working_directory(_jit_directory() if settings.jit else None):
                 _CACHE[key] = ca.nlpsol(f"{name}_solver", plugin, nlp, opts)
-            if carries_state(plugin, opts):
+            if carries_state(opts):
                 _CARRIES_STATE.add(key)
             build_s = time.perf_counter() - t0
         solver = _CACHE[key]
@@ -181,9 +178,10 @@ def make_solve(name: str, option_map: Callable):
 
 
 def register_casadi(name: str, plugin: str, option_map: Callable, optional: tuple[str, ...],
-                    quiet: dict) -> None:
+                    quiet: dict, carries_state: Callable[[dict], bool] = lambda opts: False
+                    ) -> None:
     """Register the CasADi NLP backend `name` (nlpsol plugin `plugin`)."""
-    solve = make_solve(name, option_map)
+    solve = make_solve(name, option_map, carries_state)
     register(SolverBackend(name=name, problem_kind="nlp", solve=solve,
                            availability=lambda: _plugin_reason(plugin),
                            optional_settings=frozenset(optional),

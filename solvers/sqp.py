@@ -27,6 +27,14 @@ def sqp_options(tol: float, max_iter: int, native: dict, time_limit_s: float | N
     return "sqpmethod", opts
 
 
+def with_osqp(opts: dict) -> bool:
+    """Whether sqpmethod solves its QPs by OSQP: such a built solver's results depend on the
+    solves it made before (measured: the same planning problem solved alone and after another
+    differs in its 6th digit; IPOPT, Fatrop and the SQP with HPIPM do not)."""
+    return opts.get("qpsol") == "osqp"
+
+
 register_casadi("sqp", "sqpmethod", sqp_options,
                 optional=("hessian", "real_time_iteration", "objective_scaling"),
-                quiet={"print_iteration": False, "print_header": False, "print_status": False})
+                quiet={"print_iteration": False, "print_header": False, "print_status": False},
+                carries_state=with_osqp)
