@@ -164,3 +164,9 @@ def test_track_errors_are_signed_toward_the_turns_inside_and_ahead(direction):
     cross, along = track_errors(np.vstack([r * np.cos(phi + d), direction * r * np.sin(phi + d)]), ref)
     np.testing.assert_allclose(along, r * np.sin(d), atol=1e-12)
     np.testing.assert_allclose(cross, r * (1 - np.cos(d)), atol=1e-12)
+
+
+def test_every_declared_metric_is_in_the_rows(episodes):
+    # report.metrics may name only what a task kind declares: each declared name must be a column
+    from pipeline.tasks.qs_mpc import METRICS
+    assert set(METRICS) <= set(episodes.columns)

@@ -34,6 +34,8 @@ def test_recording_matches_stored_trajectory(tmp_path):
     outlines = [footprint(x[:, k], float(traj["slider_side_m"])) for k in range(x.shape[1])]
     np.testing.assert_allclose(read_strips(tmp_path / row.recording, "/world/slider"), outlines,
                                atol=1e-6)  # float32 in the file
+    from pipeline.tasks.qs_planning import METRICS  # what report.metrics may name
+    assert set(METRICS) <= set(row.index)
     # the row agrees with the trajectory it came from
     final = traj["x_rollout"][:2, -1]
     goal = np.array([row.goal_x, row.goal_y])
