@@ -6,12 +6,13 @@ PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 EXPERIMENTS := experiments/qs_planning.yaml experiments/fig3_line.yaml experiments/fig3_eight.yaml \
                experiments/fig3_eight_tracking.yaml experiments/fig3_line_mujoco.yaml \
-               experiments/fig3_eight_mujoco.yaml
+               experiments/fig3_eight_mujoco.yaml experiments/table1_contact_activation.yaml \
+               experiments/table1_friction.yaml
 EXP ?= qs_planning
 RUN_FLAGS ?=
 BENCH_FLAGS ?=
 
-.PHONY: setup test test-all qs-planning fig3 fig3-h003 fig3-mujoco fig4 reproduce report reference bench view check clean
+.PHONY: setup test test-all qs-planning fig3 fig3-h003 fig3-mujoco fig4 table1 reproduce report reference bench view check clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -50,6 +51,12 @@ fig3-mujoco: setup                ## Fig. 3's experiments against the MuJoCo pla
 fig4: setup                       ## Fig. 4(a): the eight's reference and actual paths (reuses fig3's episodes)
 	$(PY) -m pipeline run experiments/fig3_eight.yaml $(RUN_FLAGS)
 	$(PY) -m pipeline.figures fig4 experiments/fig3_eight.yaml
+
+table1: setup                     ## Table 1: UR3e dynamic pushing, contact activation and friction models (100 goals a column)
+	@start=$$(date +%s); \
+	$(PY) -m pipeline run experiments/table1_contact_activation.yaml $(RUN_FLAGS) || exit 1; \
+	$(PY) -m pipeline run experiments/table1_friction.yaml $(RUN_FLAGS) || exit 1; \
+	echo "make table1: total $$(( $$(date +%s) - start )) s"
 
 reproduce: setup                  ## every implemented table and figure, then results/REPORT.md
 	@start=$$(date +%s); \

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from typing import Annotated, Literal, Union
 
+import casadi as ca
 from pydantic import Field, model_validator
 
 from formulations.complementarity import add_complementarity
@@ -59,24 +60,54 @@ def friction_label(friction: CCFriction | STCFriction) -> str:
 
 def add_friction(b: NlpBuilder, fn, ft_plus, ft_minus, slip, mu: float,
                  friction: CCFriction | STCFriction) -> None:
-    """Constrain (ft_plus, ft_minus) >= 0 by the friction law `friction` for one contact.
+    """Constrain the tangential components ft_plus[j], ft_minus[j] >= 0 along each direction
+    j of a tangent basis by the friction law `friction` for one contact; `ft_plus`,
+    `ft_minus` and `slip` are sequences with one entry per direction (or one expression each
+    for a single direction).
 
-    A penalised slack s >= 0 (weight `slack_weight`, L1 exact penalty) relaxes the triggered or
+    The boundary (8c) is the pyramid sum_j (ft_plus[j] + ft_minus[j]) <= mu fn. STC (8):
+    slipping along +t_j drags the body along +t_j, so the force is on the boundary with no
+    -t_j part: slip[j] > 0 => mu fn - sum + ft_minus[j] <= 0 (both terms are >= 0, so both
+    vanish), and symmetrically for slip[j] < 0; with one direction these are (8a)-(8b). With
+    several directions the force takes the pyramid's vertex of the dominant slip, as the
+    maximal-dissipation law: |slip[k]| < |slip[j]| => ft_plus[k] + ft_minus[k] <= 0, with
+    |.| smoothed as sqrt(. ^ 2 + eps ^ 2) (equal slips trigger nothing). CC (1) with one gamma
+    shared by the directions (the polyhedral maximal-dissipation law itself). A
+    penalised slack s >= 0 (weight `slack_weight`, L1 exact penalty) relaxes the triggered or
     complementarity products when the weight is positive.
     """
+    ft_plus, ft_minus, slip = (list(v) if isinstance(v, (list, tuple)) else [v]
+                               for v in (ft_plus, ft_minus, slip))
     if friction.slack_weight > 0:
         slack = b.var("slack", 1, lb=0.0)
         b.cost += friction.slack_weight * slack
     else:
         slack = 0
+    parts = [f for pair in zip(ft_plus, ft_minus) for f in pair]
     if friction.kind == "stc":
-        b.at_least(mu * fn - ft_plus - ft_minus)  # (8c), pyramidal boundary
-        add_stc(b, -slip, mu * fn - ft_plus, friction.form, slack, friction.eps,
-                name="sigma_plus")
-        add_stc(b, slip, mu * fn - ft_minus, friction.form, slack, friction.eps,
-                name="sigma_minus")
+        b.at_least(_minus_sum(mu * fn, parts))  # (8c), pyramidal boundary
+        for j, s_j in enumerate(slip):
+            suffix = "" if len(slip) == 1 else f"_{j}"
+            add_stc(b, -s_j, _minus_sum(mu * fn, parts, skip=ft_minus[j]), friction.form,
+                    slack, friction.eps, name="sigma_plus" + suffix)
+            add_stc(b, s_j, _minus_sum(mu * fn, parts, skip=ft_plus[j]), friction.form,
+                    slack, friction.eps, name="sigma_minus" + suffix)
+        speed = [ca.sqrt(s_j * s_j + friction.eps ** 2) for s_j in slip]
+        for k, j in ((k, j) for k in range(len(slip)) for j in range(len(slip)) if k != j):
+            add_stc(b, speed[k] - speed[j], ft_plus[k] + ft_minus[k], friction.form, slack,
+                    friction.eps, name=f"sigma_dominance_{k}_{j}")
     else:
         gamma = b.var("gamma", 1, lb=0.0)
-        add_complementarity(b, mu * fn - ft_plus - ft_minus, gamma, slack)   # (1a)
-        add_complementarity(b, gamma - slip, ft_plus, slack)                 # (1b)
-        add_complementarity(b, gamma + slip, ft_minus, slack)                # (1c)
+        add_complementarity(b, _minus_sum(mu * fn, parts), gamma, slack)   # (1a)
+        for s_j, plus, minus in zip(slip, ft_plus, ft_minus):
+            add_complementarity(b, gamma - s_j, plus, slack)               # (1b)
+            add_complementarity(b, gamma + s_j, minus, slack)              # (1c)
+
+
+def _minus_sum(head, terms, skip=None):
+    """head - t_1 - t_2 - ..., leaving out the term `skip` (compared by identity)."""
+    out = head
+    for t in terms:
+        if t is not skip:
+            out = out - t
+    return out

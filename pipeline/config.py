@@ -15,7 +15,7 @@ import fnmatch
 import itertools
 import re
 from pathlib import Path
-from typing import Annotated, Any, Union
+from typing import Annotated, Any, Literal, Union
 
 import yaml
 from pydantic import Field, ValidationError, model_validator
@@ -98,6 +98,11 @@ class ReportConfig(Strict):
     time_shift_s: float = Field(0.01, gt=0, description="shift of the shifted geometric mean, s")
     metrics: list[str] = []
     baseline: str | None = None
+    pairs: list[tuple[str, str]] = Field(
+        [], description="further (condition, condition) pairs to test on the same trials")
+    layout: Literal["rows", "table1"] = Field(
+        "rows", description="table1: also the paper's Table 1 layout, conditions as columns, "
+                            "times over solver-converged and over successful runs")
     paper: dict[str, dict[str, float]] = {}
     paper_note: str = ""
 
@@ -122,6 +127,10 @@ class Experiment(Strict):
         if self.report.baseline is not None and self.report.baseline not in names:
             raise ValueError(f"report.baseline {self.report.baseline!r} names no condition; "
                              f"conditions: {', '.join(names)}")
+        unpaired = sorted({n for pair in self.report.pairs for n in pair} - set(names))
+        if unpaired:
+            raise ValueError(f"report.pairs names {', '.join(map(repr, unpaired))}, not among "
+                             f"the conditions: {', '.join(names)}")
         unknown = sorted(set(self.report.paper) - set(names))
         if unknown:
             raise ValueError(f"report.paper names {', '.join(map(repr, unknown))}, not among "

@@ -78,6 +78,64 @@ def condition_table(df: pd.DataFrame, exp: Experiment) -> pd.DataFrame:
     return pd.DataFrame(out)
 
 
+TABLE1_PAPER = (("time_avg_s", "time avg (s)"), ("time_min_s", "time min (s)"),
+                ("time_max_s", "time max (s)"), ("success_rate", "success rate"))
+
+
+def table1_layout(df: pd.DataFrame, exp: Experiment) -> list[str]:
+    """The paper's Table 1 layout: one column per condition; time avg / min / max (s) over the
+    runs the solver reports converged (the paper's statistic) with the paper's figure beside
+    ours, the converged and success rates, and the same times over successful runs."""
+    names = [c.name for c in exp.conditions if (df.condition == c.name).any()]
+    rows: dict[str, list[str]] = {}
+
+    def cell(v: float, rate: bool = False) -> str:
+        return "" if v is None or np.isnan(v) else (f"{100 * v:.0f}%" if rate else f"{v:.2f}")
+
+    for name in names:
+        d = df[df.condition == name]
+        conv = d.solver_success.astype(bool).to_numpy()
+        ok = d.success.astype(bool).to_numpy()
+        paper = exp.report.paper.get(name, {})
+        for label, values, mask in (("converged", d[TIME].to_numpy(float), conv),
+                                    ("successful", d[TIME].to_numpy(float), ok)):
+            t = values[mask]
+            for key, stat in (("avg", np.mean), ("min", np.min), ("max", np.max)):
+                mine = cell(stat(t) if t.size else np.nan)
+                theirs = cell(paper.get(f"time_{key}_s", np.nan)) if label == "converged" else ""
+                rows.setdefault(f"time {key} over {label} runs (s)", []).append(
+                    f"{mine} ({theirs})" if theirs else mine)
+        rows.setdefault("converged rate", []).append(cell(conv.mean(), rate=True))
+        success = paper.get("success_rate", np.nan)
+        rows.setdefault("success rate", []).append(
+            cell(ok.mean(), rate=True) + (f" ({cell(success, rate=True)})"
+                                          if not np.isnan(success) else ""))
+        rows.setdefault("trials", []).append(str(len(d)))
+    header = ["| | " + " | ".join(names) + " |", "|---|" + "---|" * len(names)]
+    body = [f"| {k} | " + " | ".join(v) + " |" for k, v in rows.items()]
+    return ["## As the paper's Table 1", "",
+            "Times are the solver's over the runs it reports converged, as the paper's; the "
+            "paper's figure in brackets (its CPU: AMD Ryzen 7 2700X). Success adds the task's "
+            "checks to the solver's word.", "", *header, *body, ""]
+
+
+def paired_tests(df: pd.DataFrame, exp: Experiment) -> list[str]:
+    """Paired tests of the `report.pairs` on their common trials."""
+    if not exp.report.pairs:
+        return []
+    lines = ["## Paired comparisons (the same goals)", "",
+             "| A | B | trials | success A | success B | exact McNemar p | Wilcoxon p (time, "
+             "failures at the limit) |", "|---|---|---|---|---|---|---|"]
+    for a, b in exp.report.pairs:
+        if not ((df.condition == a).any() and (df.condition == b).any()):
+            continue
+        p_succ, p_time, n = paired(df, a, b, exp.time_limit_s)
+        rate = {c: df[df.condition == c].success.astype(bool).mean() for c in (a, b)}
+        lines.append(f"| {a} | {b} | {n} | {rate[a]:.2f} | {rate[b]:.2f} | {p_succ:.3g} | "
+                     f"{p_time:.3g} |")
+    return lines + [""]
+
+
 def provenance_header(df: pd.DataFrame, exp: Experiment, skipped: dict) -> list[str]:
     first = df.iloc[0]
     versions = ", ".join(f"{c.removeprefix('version_')} {first[c]}" for c in df.columns
@@ -139,6 +197,9 @@ def write_report(exp: Experiment, out_dir: Path) -> tuple[Path, str]:
     failures = df[~df.success.astype(bool)].groupby("condition").failure_reason.agg(
         lambda s: s.str.split(";").str[0].value_counts().head(3).to_dict())
     lines = provenance_header(df, exp, skipped) + ["", _markdown(table), ""]
+    if exp.report.layout == "table1":
+        lines += table1_layout(df, exp)
+    lines += paired_tests(df, exp)
     if len(failures):
         lines += ["## Most common failure reasons", ""]
         lines += [f"- `{c}`: " + "; ".join(f"{k} ({v}x)" for k, v in r.items())

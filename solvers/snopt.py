@@ -44,10 +44,18 @@ def _functions(problem: NlpProblem):
         jac_g = ca.jacobian(problem.g, problem.w)
         grad_f = ca.gradient(problem.f, problem.w)
         f = ca.Function("f", [problem.w, problem.p], [problem.f, grad_f])
-        g = ca.Function("g", [problem.w, problem.p], [problem.g, ca.densify(jac_g)])
+        g = ca.Function("g", [problem.w, problem.p], [problem.g, jac_g])
         rows, cols = jac_g.sparsity().get_triplet()
-        _CACHE[problem.structure_key] = (f, g, list(zip(rows, cols)))
+        _CACHE[problem.structure_key] = (f, g, (np.array(rows, int), np.array(cols, int)))
     return _CACHE[problem.structure_key]
+
+
+def _dense(values: ca.DM, pattern: tuple[np.ndarray, np.ndarray], shape) -> np.ndarray:
+    """A sparse Jacobian as a dense array, scattered from its nonzeros (converting the DM
+    whole cost 9 ms a call on the arm problems, most of SNOPT's time)."""
+    out = np.zeros(shape)
+    out[pattern] = np.asarray(values.nonzeros())
+    return out
 
 
 def major_iterations(print_file: str) -> int:
@@ -79,14 +87,18 @@ def solve(problem: NlpProblem, settings: SolverSettings,
         return InitializeAutoDiff(np.array([float(fv)]),
                                   chain(np.asarray(gf).T, ExtractGradient(z)))[0, 0]
 
+    jac_shape = (problem.g.shape[0], problem.w.shape[0])
+
     def constraint(z):
         v = ExtractValue(z).ravel()
         gv, jg = g_fun(v, p_val)
-        return InitializeAutoDiff(np.asarray(gv), chain(np.asarray(jg), ExtractGradient(z))).ravel()
+        return InitializeAutoDiff(np.asarray(gv), chain(_dense(jg, pattern, jac_shape),
+                                                        ExtractGradient(z))).ravel()
 
     prog.AddCost(cost, w)
     binding = prog.AddConstraint(constraint, problem.lbg, problem.ubg, w)
-    binding.evaluator().SetGradientSparsityPattern(pattern)  # SNOPT then factorises sparsely
+    # SNOPT then factorises sparsely
+    binding.evaluator().SetGradientSparsityPattern(list(zip(*(a.tolist() for a in pattern))))
     prog.AddBoundingBoxConstraint(problem.lbw, problem.ubw, w)
     prog.SetInitialGuess(w, problem.w0)
     opts = SolverOptions()

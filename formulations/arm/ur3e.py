@@ -20,7 +20,6 @@ import numpy as np
 URDF = Path(__file__).with_name("ur3e.urdf")
 JOINTS = ("shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint", "wrist_1_joint",
           "wrist_2_joint", "wrist_3_joint")
-ROOT = "base_link"
 GRAVITY = 9.81  # m/s^2; adam's default is 9.80665
 
 
@@ -38,11 +37,31 @@ class ArmDynamics:
 
 def _computations():
     from adam.casadi import KinDynComputations
-    return KinDynComputations(str(URDF), list(JOINTS), ROOT,
+    return KinDynComputations(str(URDF), list(JOINTS),
                               gravity=np.array([0.0, 0.0, -GRAVITY, 0.0, 0.0, 0.0]))
 
 
 _BASE = (ca.SX.eye(4), ca.SX.zeros(6))  # fixed base: identity pose, at rest
+
+
+@dataclass(frozen=True)
+class JointLimits:
+    """The URDF's limits per joint, in JOINTS order: position (rad), speed (rad/s), torque
+    (N m)."""
+
+    lower: np.ndarray
+    upper: np.ndarray
+    velocity: np.ndarray
+    effort: np.ndarray
+
+
+@lru_cache(maxsize=1)
+def joint_limits() -> JointLimits:
+    import xml.etree.ElementTree as ET
+    joints = {j.get("name"): j.find("limit") for j in ET.parse(URDF).getroot().iter("joint")}
+    table = np.array([[float(joints[n].get(k)) for k in ("lower", "upper", "velocity", "effort")]
+                      for n in JOINTS])
+    return JointLimits(*table.T)
 
 
 @lru_cache(maxsize=1)

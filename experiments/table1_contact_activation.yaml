@@ -1,0 +1,106 @@
+# Table 1, left half (paper section 4.1, "Contact Activation"): a UR3e translates a box on the
+# table to a goal; four contact pairs, the tip against the centre of each vertical face. STC
+# contact activation (5) against all pairs keeping their complementarity (2e), each with IPOPT
+# and SNOPT, 100 goals. Dynamic pushing: N h = 1 s, and the goals (up to x = 1.0 m) lie beyond
+# the arm's reach at push height (about 0.6 m), so the arm must throw the box, which slides to
+# its goal against the ground's friction.
+# Every parameter, tolerance and limit below was declared before the first full run and is the
+# same for every column. The paper does not say which friction model its CA columns use: both
+# use STC friction (8) here, with a CC-friction variant as an extra.
+name: table1_contact_activation
+description: >
+  Translation-only dynamic pushing (N = 20, h = 0.05 s, backward Euler, w1 = 1, w2 = 1e4),
+  from the trivial guess; STC contact activation (5) vs all pairs active, with IPOPT and
+  SNOPT; STC friction (smooth same-sign trigger, eps = 0.01 m/s) on every side.
+seed: 20261217
+trials: 100
+time_limit_s: 120         # per trial (s): above the paper's largest converged time, 87.2 s
+
+task:
+  kind: arm_pushing
+  scene: &scene
+    motion: translation
+    table_height_m: 0.0             # the base stands on the table top
+    tip: {offset_m: 0.05, radius_m: 0.01}
+    box: {side_m: 0.1, mass_kg: 0.6, start_xy_m: [0.5, 0.0], mu_robot: 0.6, mu_ground: 0.2}
+    support_friction: {kind: smooth_coulomb, eps_mps: 0.01}
+    arm:
+      base_xyz_m: [0.0, 0.0, 0.0]
+      base_yaw_rad: 0.0
+      start:                        # the paper gives none: the tip 1 cm behind the -x face
+        tip_xyz_m: [0.43, 0.0, 0.05]
+        tool_axis: [1.0, 0.0, 0.0]
+        seed_q_rad: [-0.47, -0.82, 1.95, -1.14, 1.10, -3.12]   # elbow up, wrist down
+    pairs:                          # the tip against the centre of each vertical face
+      - {face: "-x"}
+      - {face: "+x"}
+      - {face: "-y"}
+      - {face: "+y"}
+  horizon: {n: 20, h: 0.05}
+  limits:
+    final_box_speed: 1.0e-3         # m/s: a smooth Coulomb force never stops the box exactly
+  goal:
+    x: {low: 0.5, high: 1.0}        # m, the box centre
+    y: {low: -0.25, high: 0.25}
+  success:
+    position_tol_m: 1.0e-3
+    angle_tol_rad: 1.0e-3
+    speed_tol: 1.1e-3
+    slack_tol: 1.0e-4
+    complementarity_tol: 1.0e-4     # m N
+    contact_tol_m: 1.0e-3
+    force_tol_n: 1.0e-2
+    slip_threshold_mps: 1.0e-3
+  replay:                           # MuJoCo, its own row of the table (not part of success)
+    plant: {kind: mujoco_arm, timestep_s: 5.0e-4, bandwidth_rad_s: 60.0, damping_ratio: 1.0,
+            box_joints: planned, cone: elliptic}
+    position_tol_m: 0.02
+    angle_tol_rad: 0.05
+    free_box: true                  # the extra: the same replay with a free box
+
+anchors:
+  ipopt: &ipopt {name: ipopt, tol: 1.0e-6, max_iter: 3000}
+  snopt: &snopt {name: snopt, tol: 1.0e-6, max_iter: 3000}
+  stc: &stc {kind: stc, form: smooth, eps: 0.01, slack_weight: 1.0e4}
+  ca: &ca {task: state, form: smooth, eps: 0.01}             # m: the trigger n^T d
+  fixed_mask: &fixed_mask {task: start, form: smooth, eps: 0.01}
+
+conditions:
+  - name: ipopt_with_ca
+    formulation: {kind: arm_cito, friction: *stc, activation: *ca}
+    solver: *ipopt
+  - name: ipopt_without_ca
+    formulation: {kind: arm_cito, friction: *stc}
+    solver: *ipopt
+  - name: snopt_with_ca
+    formulation: {kind: arm_cito, friction: *stc, activation: *ca}
+    solver: *snopt
+  - name: snopt_without_ca
+    formulation: {kind: arm_cito, friction: *stc}
+    solver: *snopt
+  # the ablation: the activation mask computed once from the start position
+  - name: ipopt_fixed_mask
+    formulation: {kind: arm_cito, friction: *stc, activation: *fixed_mask}
+    solver: *ipopt
+  # CC friction on both sides (the extra)
+  - name: ipopt_with_ca_cc_friction
+    formulation: {kind: arm_cito, friction: {kind: cc, slack_weight: 1.0e4}, activation: *ca}
+    solver: *ipopt
+  - name: ipopt_without_ca_cc_friction
+    formulation: {kind: arm_cito, friction: {kind: cc, slack_weight: 1.0e4}}
+    solver: *ipopt
+
+report:
+  baseline: ipopt_without_ca
+  layout: table1
+  pairs: [[ipopt_with_ca, ipopt_without_ca], [snopt_with_ca, snopt_without_ca],
+          [ipopt_with_ca, ipopt_fixed_mask],
+          [ipopt_with_ca_cc_friction, ipopt_without_ca_cc_friction]]
+  time_shift_s: 0.1
+  metrics: [replay_success, replay_final_error, box_final_error_m, phantom_force_max_n, friction_violation_max_n, active_pairs,
+            normal_force_max_n]
+  paper:                            # Table 1, left half (AMD Ryzen 7 2700X)
+    ipopt_with_ca:    {time_avg_s: 5.19,  time_min_s: 1.39, time_max_s: 22.99, success_rate: 0.98}
+    ipopt_without_ca: {time_avg_s: 18.91, time_min_s: 3.92, time_max_s: 74.00, success_rate: 0.37}
+    snopt_with_ca:    {time_avg_s: 24.53, time_min_s: 1.46, time_max_s: 77.89, success_rate: 0.57}
+    snopt_without_ca: {time_avg_s: 27.93, time_min_s: 1.92, time_max_s: 87.18, success_rate: 0.32}

@@ -1,0 +1,84 @@
+# Table 1, right half (paper section 4.1, "Friction Model"): a UR3e pushes a box that turns
+# about a vertical revolute joint through its centre; the one contact pair is the centre of the
+# face towards the robot, which is in line with the box's centre, so the box can only be turned
+# by friction. STC friction (8) against CC friction (1), each with IPOPT and SNOPT, 100 goals.
+# Every parameter, tolerance and limit below was declared before the first full run and is the
+# same for every column.
+name: table1_friction
+description: >
+  Rotation-only dynamic pushing (N = 20, h = 0.05 s, backward Euler, w1 = 1, w2 = 1e4), from
+  the trivial guess; STC friction (smooth same-sign trigger, eps = 0.01 m/s) vs CC friction,
+  with IPOPT and SNOPT.
+seed: 20261216
+trials: 100
+time_limit_s: 120         # per trial (s): above the paper's largest converged time, 94.7 s
+
+task:
+  kind: arm_pushing
+  scene: &scene
+    motion: rotation
+    table_height_m: 0.0             # the base stands on the table top
+    tip: {offset_m: 0.05, radius_m: 0.01}
+    box: {side_m: 0.1, mass_kg: 0.6, start_xy_m: [0.5, 0.0], mu_robot: 0.6, mu_ground: 0.2}
+    arm:
+      base_xyz_m: [0.0, 0.0, 0.0]
+      base_yaw_rad: 0.0
+      start:                        # the paper gives none: the tip 1 cm in front of the face
+        tip_xyz_m: [0.43, 0.0, 0.05]
+        tool_axis: [1.0, 0.0, 0.0]  # the tool pointing at the box
+        seed_q_rad: [-0.47, -0.82, 1.95, -1.14, 1.10, -3.12]   # elbow up, wrist down
+    pairs:
+      - {face: "-x"}                # the centre of the face towards the robot
+  horizon: {n: 20, h: 0.05}         # knots, s
+  limits:
+    final_box_speed: 1.0e-3         # rad/s at the last knot
+  goal:
+    angle: {low: -1.0, high: 1.0}   # rad
+  success: &success
+    position_tol_m: 1.0e-3
+    angle_tol_rad: 1.0e-3
+    speed_tol: 1.1e-3               # the NLP's bound with room for the solver's tolerance
+    slack_tol: 1.0e-4
+    complementarity_tol: 1.0e-4     # m N
+    contact_tol_m: 1.0e-3
+    force_tol_n: 1.0e-2
+    slip_threshold_mps: 1.0e-3
+  replay:                           # MuJoCo, its own row of the table (not part of success)
+    plant: {kind: mujoco_arm, timestep_s: 5.0e-4, bandwidth_rad_s: 60.0, damping_ratio: 1.0,
+            box_joints: planned, cone: elliptic}
+    position_tol_m: 0.02
+    angle_tol_rad: 0.05
+    free_box: true                  # the extra: the same replay with a free box
+
+anchors:
+  ipopt: &ipopt {name: ipopt, tol: 1.0e-6, max_iter: 3000}    # IPOPT's default iteration limit
+  snopt: &snopt {name: snopt, tol: 1.0e-6, max_iter: 3000}    # major iterations
+  stc: &stc {kind: stc, form: smooth, eps: 0.01, slack_weight: 1.0e4}
+  cc: &cc {kind: cc, slack_weight: 1.0e4}
+
+conditions:
+  - name: ipopt_stc
+    formulation: {kind: arm_cito, friction: *stc}
+    solver: *ipopt
+  - name: ipopt_cc
+    formulation: {kind: arm_cito, friction: *cc}
+    solver: *ipopt
+  - name: snopt_stc
+    formulation: {kind: arm_cito, friction: *stc}
+    solver: *snopt
+  - name: snopt_cc
+    formulation: {kind: arm_cito, friction: *cc}
+    solver: *snopt
+
+report:
+  baseline: ipopt_cc
+  layout: table1
+  pairs: [[ipopt_stc, ipopt_cc], [snopt_stc, snopt_cc]]
+  time_shift_s: 0.1
+  metrics: [replay_success, replay_final_error, box_final_error_rad, friction_violation_max_n, normal_force_max_n,
+            friction_split_max_n, phantom_force_max_n]
+  paper:                            # Table 1, right half (AMD Ryzen 7 2700X)
+    ipopt_stc: {time_avg_s: 20.09, time_min_s: 4.39, time_max_s: 50.67, success_rate: 0.99}
+    ipopt_cc:  {time_avg_s: 25.85, time_min_s: 1.96, time_max_s: 94.70, success_rate: 0.90}
+    snopt_stc: {time_avg_s: 6.45,  time_min_s: 0.78, time_max_s: 49.71, success_rate: 0.74}
+    snopt_cc:  {time_avg_s: 18.05, time_min_s: 0.88, time_max_s: 85.52, success_rate: 0.38}

@@ -1,0 +1,230 @@
+"""Contact-implicit trajectory optimisation of the arm pushing the box: the NLP (2) with contact
+activation by STCs (5), distance-triggered activation (6) and friction as STC (8) or CC (1).
+
+Knots k = 0..N, step h (s). Decision variables per stage k = 0..N-1: joint torques tau_k (6,
+N m), per contact pair c the normal force fn_c >= 0 and the tangential parts ft_plus_c,
+ft_minus_c >= 0 along (t1, t2) (N), the pair's slack s_c >= 0, the friction law's slack and
+auxiliaries, then the state at knot k+1: arm q, v (rad, rad/s) and box q_box, v_box (m, m/s or
+rad, rad/s). Backward Euler as (2b), the forces of stage k acting at knot k+1:
+
+    q_{k+1} = q_k + h v_{k+1}
+    ID(q_{k+1}, v_{k+1}, (v_{k+1} - v_k) / h) = tau_k - J_tip(q_{k+1})^T sum_c F_c
+    box: M_box (v_box_{k+1} - v_box_k) / h = sum_c (generalised F_c) + support friction
+
+with F_c = fn_c n_c + ft_1 t1_c + ft_2 t2_c the force of the tip on the box at the pair's
+point (geometry in formulations.arm.geometry). Cost (2a): w1 sum_k |generalised velocity_{k+1}|^2
++ w2 sum (slacks). Per pair and stage: phi_c >= 0 (2d), phi_c fn_c <= s_c (2e), applied to every
+pair at every knot: where an activation STC forces fn_c = 0 it holds trivially, so a pair
+whose trigger is exactly zero (n^T d = 0: a side face, the box at its goal) keeps (2e), i.e.
+counts as active. The tip's centre stays outside the box grown by the tip radius, the link
+frames above the table, the box at its goal at the last knot with its speed within a bound.
+"""
+from __future__ import annotations
+
+from functools import lru_cache
+from typing import Literal
+
+import casadi as ca
+import numpy as np
+from pydantic import Field
+
+from formulations.arm import geometry as geo
+from formulations.arm.scene import ArmScene
+from formulations.arm.ur3e import JOINTS, dynamics, joint_limits
+from formulations.friction import Friction, add_friction, friction_label
+from formulations.nlp_builder import NlpBuilder
+from formulations.registry import FORMULATIONS, FormulationKind
+from formulations.schema import Strict
+from formulations.stc import add_stc
+from solvers.problems import NlpProblem
+
+
+class Activation(Strict):
+    """Contact activation of the robot-box pairs.
+
+    `task`: 'state' is (5): at knot k a pair whose inward normal n points away from the goal
+    (n^T d_k < 0, d_k from the box's position at knot k to the goal) has zero normal force;
+    'start' is the ablation with d taken once from the start position (a fixed mask); 'none'
+    keeps every pair. `distance_threshold_m`: (6), a pair farther than it has zero normal
+    force. Both STCs in `form` with smoothing width `eps` (m) and the pair's slack.
+    """
+
+    task: Literal["none", "state", "start"] = "none"
+    distance_threshold_m: float | None = Field(None, gt=0)
+    form: Literal["literal", "smooth", "squared", "aux"] = "smooth"
+    eps: float = Field(1e-2, gt=0, description="m")
+
+
+class ArmCitoFormulation(Strict):
+    """The NLP (2) for the arm and the box; weights w1 (joint velocities) and w2 (slacks)."""
+
+    kind: Literal["arm_cito"]
+    friction: Friction
+    activation: Activation = Activation()
+    velocity_weight: float = Field(1.0, ge=0, description="w1")
+    slack_weight: float = Field(1e4, ge=0, description="w2, the L1 weight of the pair slacks")
+
+
+class ArmHorizon(Strict):
+    n: int = Field(20, gt=0)
+    h: float = Field(0.05, gt=0, description="s")
+
+
+class ArmLimits(Strict):
+    """Bounds beyond the URDF's: the final box speed (m/s or rad/s), the normal force (N)."""
+
+    final_box_speed: float = Field(gt=0)
+    normal_force_max_n: float | None = Field(None, gt=0)
+
+
+def _box_mass_matrix(scene: ArmScene) -> np.ndarray:
+    m, a = scene.box.mass_kg, scene.box.side_m
+    return np.eye(2) * m if scene.motion == "translation" else np.array([[m * a * a / 6.0]])
+
+
+def _box_generalised_force(scene: ArmScene, q_box, point, force) -> ca.SX:
+    """The generalised force on the box's coordinates of `force` (3,) applied at `point`."""
+    if scene.motion == "translation":
+        return force[:2]
+    arm = point - geo.box_centre(scene, q_box)
+    return arm[0] * force[1] - arm[1] * force[0]
+
+
+def _support_friction(scene: ArmScene, v_box) -> ca.SX:
+    if scene.motion == "rotation":  # a frictionless revolute joint
+        return ca.SX.zeros(1)
+    b = scene.box
+    speed = ca.sqrt(ca.sumsqr(v_box) + scene.support_friction.eps_mps ** 2)
+    return -b.mu_ground * b.mass_kg * scene.gravity_mps2 * v_box / speed
+
+
+@lru_cache(maxsize=16)
+def symbolic_nlp(cfg: ArmCitoFormulation, scene: ArmScene, horizon: ArmHorizon,
+                 limits: ArmLimits) -> NlpProblem:
+    """The NLP with parameters 'x_init' (the start state) and 'goal' (the box's goal
+    coordinates); built once per structure, every goal reuses it."""
+    n_arm, n_box = len(JOINTS), geo.box_dofs(scene)
+    nx = 2 * n_arm + 2 * n_box
+    lim = joint_limits()
+    x_lb = np.r_[lim.lower, -lim.velocity, np.full(2 * n_box, -np.inf)]
+    x_ub = np.r_[lim.upper, lim.velocity, np.full(2 * n_box, np.inf)]
+    b = NlpBuilder()
+    x_init, goal = b.param("x_init", np.zeros(nx)), b.param("goal", np.zeros(n_box))
+    x_k = b.var("x", nx, lb=x_lb, ub=x_ub)
+    b.equal(x_k - x_init, tag="initial_state")
+    for _ in range(horizon.n):
+        x_next = b.var("x", nx, lb=x_lb, ub=x_ub)
+        _add_stage(b, cfg, scene, horizon.h, limits, x_k, x_next, x_init, goal)
+        b.end_stage()
+        x_k = x_next
+    _, _, q_box, v_box = _split(x_k, n_arm, n_box)
+    b.equal(q_box - goal, tag="goal")
+    b.constrain(v_box, -limits.final_box_speed, limits.final_box_speed, tag="goal_speed")
+    return b.build(structure_key=repr((cfg, scene, horizon, limits)),
+                   meta={"n": horizon.n, "h": horizon.h, "n_arm": n_arm, "n_box": n_box,
+                         "pairs": len(scene.pairs)})
+
+
+def _add_stage(b: NlpBuilder, cfg: ArmCitoFormulation, scene: ArmScene, h: float,
+               limits: ArmLimits, x_k, x_next, x_init, goal) -> None:
+    """Step k -> k+1: torques, forces and slacks, backward Euler, contact and clearance."""
+    n_arm, n_box = len(JOINTS), geo.box_dofs(scene)
+    lim = joint_limits()
+    mu = scene.box.mu_robot
+    fn_max = limits.normal_force_max_n or np.inf
+    tau = b.var("tau", n_arm, lb=-lim.effort, ub=lim.effort)
+    q0, v0, qb0, vb0 = _split(x_k, n_arm, n_box)
+    q1, v1, qb1, vb1 = _split(x_next, n_arm, n_box)
+    start_box = x_init[2 * n_arm:2 * n_arm + n_box]
+    p_tip, j_tip = geo.tip(scene, q1)
+    v_tip = j_tip @ v1
+    on_tip = ca.SX.zeros(3)
+    on_box = _support_friction(scene, vb1)
+    for c, pair in enumerate(scene.pairs):
+        fn = b.var(f"fn_{c}", 1, lb=0.0, ub=fn_max)
+        ft_plus = b.var(f"ft_plus_{c}", 2, lb=0.0)
+        ft_minus = b.var(f"ft_minus_{c}", 2, lb=0.0)
+        slack = b.var(f"s_{c}", 1, lb=0.0)
+        b.cost += cfg.slack_weight * slack
+        point, normal, t1, t2 = geo.pair_frame(scene, pair, qb1)
+        ft = ft_plus - ft_minus
+        force = fn * normal + ft[0] * t1 + ft[1] * t2
+        on_tip -= force
+        on_box += _box_generalised_force(scene, qb1, point, force)
+        phi = geo.pair_distance(scene, pair, q1, qb1)
+        b.at_least(phi)                                   # (2d)
+        b.at_most(phi * fn - slack)                       # (2e)
+        _add_activation(b, cfg.activation, normal, goal, qb1, start_box, scene, phi, fn, slack)
+        slip_velocity = v_tip - geo.box_point_velocity(scene, qb1, vb1, point)
+        add_friction(b, fn, [ft_plus[0], ft_plus[1]], [ft_minus[0], ft_minus[1]],
+                     [ca.dot(t1, slip_velocity), ca.dot(t2, slip_velocity)], mu, cfg.friction)
+    b.equal(q1 - q0 - h * v1, tag="arm_position")
+    b.equal(dynamics().inverse_dynamics(q1, v1, (v1 - v0) / h) - tau - j_tip.T @ on_tip,
+            tag="arm_dynamics")
+    b.equal(qb1 - qb0 - h * vb1, tag="box_position")
+    b.equal(_box_mass_matrix(scene) @ (vb1 - vb0) / h - on_box, tag="box_dynamics")
+    b.at_least(geo.box_exterior(scene, q1, qb1))
+    b.at_least(p_tip[2] - scene.table_height_m - scene.tip.radius_m)
+    for link in scene.arm.link_clearance:
+        b.at_least(geo.frame_position(scene, link.frame, q1)[2] - scene.table_height_m
+                   - link.clearance_m)
+    b.cost += cfg.velocity_weight * (ca.sumsqr(v1) + ca.sumsqr(vb1))
+
+
+def _split(x, n_arm: int, n_box: int):
+    return (x[:n_arm], x[n_arm:2 * n_arm], x[2 * n_arm:2 * n_arm + n_box],
+            x[2 * n_arm + n_box:])
+
+
+def _add_activation(b: NlpBuilder, act: Activation, normal, goal, q_box, start_box,
+                    scene: ArmScene, phi, fn, slack) -> None:
+    """The activation STCs of one pair at one knot (see Activation)."""
+    if act.task != "none":
+        if scene.motion != "translation":
+            raise ValueError("activation.task needs the translation task (a goal position)")
+        origin = q_box if act.task == "state" else start_box
+        towards_goal = normal[0] * (goal[0] - origin[0]) + normal[1] * (goal[1] - origin[1])
+        add_stc(b, towards_goal, fn, act.form, slack, act.eps, name="sigma_task")   # (5b)
+    if act.distance_threshold_m is not None:
+        add_stc(b, act.distance_threshold_m - phi, fn, act.form, slack, act.eps,
+                name="sigma_distance")                                            # (6b)
+
+
+def build(cfg: ArmCitoFormulation, scene: ArmScene, horizon: ArmHorizon, limits: ArmLimits,
+          x_init: np.ndarray, goal: np.ndarray) -> NlpProblem:
+    """The NLP of one trial from the trivial guess: every knot at the start state (the arm
+    still, the box at rest where it starts), zero torques, forces and slacks."""
+    base = symbolic_nlp(cfg, scene, horizon, limits)
+    guess = {"x": np.repeat(np.asarray(x_init, float)[:, None], horizon.n + 1, axis=1)}
+    return base.with_values({"x_init": x_init, "goal": goal}, guess)
+
+
+def plan(problem: NlpProblem, solution: np.ndarray) -> dict[str, np.ndarray]:
+    """Named trajectories of a solution: 'q', 'v' (6, N+1), 'q_box', 'v_box' (n_box, N+1),
+    'tau' (6, N), and per pair c 'fn_c' (N,), 'ft_c' (2, N) (net along t1, t2), 's_c' (N,)."""
+    sol = problem.decode(solution)
+    n_arm, n_box = problem.meta["n_arm"], problem.meta["n_box"]
+    x = sol["x"]
+    out = {"q": x[:n_arm], "v": x[n_arm:2 * n_arm], "q_box": x[2 * n_arm:2 * n_arm + n_box],
+           "v_box": x[2 * n_arm + n_box:], "tau": sol["tau"]}
+    for c in range(problem.meta["pairs"]):
+        out[f"fn_{c}"] = np.atleast_1d(sol[f"fn_{c}"])
+        out[f"ft_plus_{c}"] = sol[f"ft_plus_{c}"].reshape(2, -1)
+        out[f"ft_minus_{c}"] = sol[f"ft_minus_{c}"].reshape(2, -1)
+        out[f"ft_{c}"] = out[f"ft_plus_{c}"] - out[f"ft_minus_{c}"]
+        out[f"s_{c}"] = np.atleast_1d(sol[f"s_{c}"])
+    out["friction_slack"] = np.atleast_1d(sol.get("slack", np.zeros(0)))
+    return out
+
+
+def label(cfg: ArmCitoFormulation) -> str:
+    act = cfg.activation
+    parts = [f"arm_cito/{friction_label(cfg.friction)}"]
+    if act.task != "none":
+        parts.append(f"ca-{act.task}")
+    if act.distance_threshold_m is not None:
+        parts.append(f"dist-{act.distance_threshold_m:g}")
+    return "/".join(parts)
+
+FORMULATIONS.register(FormulationKind(name="arm_cito", config=ArmCitoFormulation,
+                                      problem_kind="nlp", build=build, plan=plan, label=label))

@@ -1,0 +1,159 @@
+"""Geometry of the arm-and-box scene as CasADi expressions (scene frame, m): the tip and the
+link frames of the arm on its base, the box's pose from its generalised coordinates, and each
+contact pair's point, inward normal and tangent basis.
+
+The box's coordinates q_box are (x, y) of its centre in the translation task and its angle
+about z (rad) in the rotation task, where the centre stays at `box.start_xy_m`.
+"""
+from __future__ import annotations
+
+import casadi as ca
+import numpy as np
+
+from formulations.arm.scene import ArmScene, ContactPair
+from formulations.arm.ur3e import JOINTS, frame_kinematics, joint_limits, tip_kinematics
+
+OUTWARD = {"-x": (-1.0, 0.0), "+x": (1.0, 0.0), "-y": (0.0, -1.0), "+y": (0.0, 1.0)}
+
+
+def box_dofs(scene: ArmScene) -> int:
+    return 2 if scene.motion == "translation" else 1
+
+
+def _yaw(angle) -> ca.SX:
+    c, s = ca.cos(angle), ca.sin(angle)
+    return ca.vertcat(ca.horzcat(c, -s, 0), ca.horzcat(s, c, 0), ca.horzcat(0, 0, 1))
+
+
+def base_pose(scene: ArmScene) -> tuple[np.ndarray, np.ndarray]:
+    """(R (3, 3), t (3,)) of the robot's base frame in the scene frame."""
+    yaw = scene.arm.base_yaw_rad
+    c, s = np.cos(yaw), np.sin(yaw)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]), np.array(scene.arm.base_xyz_m)
+
+
+def tip(scene: ArmScene, q) -> tuple[ca.SX, ca.SX]:
+    """(position (3,), linear-velocity Jacobian (3, 6)) of the tip's centre at q."""
+    pos, jac = tip_kinematics(scene.tip.offset_m)
+    r, t = base_pose(scene)
+    return r @ pos(q) + t, r @ jac(q)
+
+
+def frame_position(scene: ArmScene, frame: str, q) -> ca.SX:
+    """The origin of a link frame of the URDF at q (3,)."""
+    r, t = base_pose(scene)
+    return r @ frame_kinematics(frame)[0](q) + t
+
+
+def tool_axis(scene: ArmScene, q) -> ca.SX:
+    """tool0's z axis at q (unit, scene frame): the direction from the flange to the tip."""
+    r, _ = base_pose(scene)
+    p0 = frame_kinematics("tool0")[0](q)
+    p1 = tip_kinematics(1.0)[0](q)
+    return r @ (p1 - p0)
+
+
+def box_centre(scene: ArmScene, q_box) -> ca.SX:
+    z = scene.table_height_m + 0.5 * scene.box.side_m
+    if scene.motion == "translation":
+        return ca.vertcat(q_box[0], q_box[1], z)
+    return ca.DM([*scene.box.start_xy_m, z])
+
+
+def box_angle(scene: ArmScene, q_box):
+    return q_box[0] if scene.motion == "rotation" else 0.0
+
+
+def box_point_velocity(scene: ArmScene, q_box, v_box, point) -> ca.SX:
+    """Velocity (3,) of the box's material point at `point` (m/s)."""
+    if scene.motion == "translation":
+        return ca.vertcat(v_box[0], v_box[1], 0)
+    arm = point - box_centre(scene, q_box)
+    return ca.vertcat(-v_box[0] * arm[1], v_box[0] * arm[0], 0)
+
+
+def pair_frame(scene: ArmScene, pair: ContactPair, q_box) -> tuple[ca.SX, ca.SX, ca.SX, ca.SX]:
+    """(point, inward normal n, horizontal tangent t1, vertical tangent t2 = +z), each (3,).
+    n is the direction in which the face can push the box; t1 = z x n."""
+    rot = _yaw(box_angle(scene, q_box))
+    ox, oy = OUTWARD[pair.face]
+    outward = rot @ ca.DM([ox, oy, 0.0])
+    t1 = rot @ ca.DM([oy, -ox, 0.0])  # z x (-outward)
+    half = 0.5 * scene.box.side_m
+    point = (box_centre(scene, q_box) + half * outward + pair.lateral_m * t1
+             + ca.DM([0.0, 0.0, pair.vertical_m]))
+    return point, -outward, t1, ca.DM([0.0, 0.0, 1.0])
+
+
+def pair_distance(scene: ArmScene, pair: ContactPair, q, q_box) -> ca.SX:
+    """phi (m): the distance from the tip sphere's surface to the pair's point (>= 0 when the
+    sphere does not contain the point)."""
+    d = tip(scene, q)[0] - pair_frame(scene, pair, q_box)[0]
+    return ca.sqrt(ca.sumsqr(d) + 1e-12) - scene.tip.radius_m
+
+
+def box_exterior(scene: ArmScene, q, q_box, order: int = 8) -> ca.SX:
+    """A smooth measure of the tip's centre outside the box grown by the tip radius: the
+    `order`-norm of its offset from the box centre in the box frame over (side / 2 + radius),
+    minus 1. Zero on the grown box's faces at their centres, >= 0 outside the grown box; the
+    norm rounds the corners inwards (a corner region of size ~ (2^(1/order) - 1) of the
+    half side stays allowed)."""
+    rot = _yaw(box_angle(scene, q_box))
+    offset = rot.T @ (tip(scene, q)[0] - box_centre(scene, q_box))
+    scale = 0.5 * scene.box.side_m + scene.tip.radius_m
+    return ca.sum1((offset / scale) ** order) ** (1.0 / order) - 1.0
+
+
+def start_configuration(scene: ArmScene) -> np.ndarray:
+    """The arm's start configuration (rad): the tip at `arm.start.tip_xyz_m` exactly, tool0's
+    z axis towards `arm.start.tool_axis` and q near `arm.start.seed_q_rad`, by a small IPOPT
+    solve from the seed within
+    the joint limits. Raises ValueError naming the keys when the tip cannot be put there."""
+    start = scene.arm.start
+    q = ca.SX.sym("q", len(JOINTS))
+    axis = np.asarray(start.tool_axis, float)
+    axis = axis / np.linalg.norm(axis)
+    seed = np.asarray(start.seed_q_rad, float)
+    cost = 10.0 * ca.sumsqr(tool_axis(scene, q) - axis) + 1e-3 * ca.sumsqr(q - seed)
+    nlp = {"x": q, "f": cost, "g": tip(scene, q)[0] - np.asarray(start.tip_xyz_m)}
+    solver = ca.nlpsol("start_ik", "ipopt", nlp, {"ipopt.print_level": 0, "print_time": False,
+                                                   "ipopt.sb": "yes", "ipopt.tol": 1e-12})
+    limits = joint_limits()
+    sol = solver(x0=seed, lbx=limits.lower, ubx=limits.upper, lbg=0, ubg=0)
+    q_start = np.asarray(sol["x"]).ravel()
+    miss = float(np.linalg.norm(np.asarray(sol["g"]).ravel()))
+    if miss > 1e-6:
+        raise ValueError(f"arm.start.tip_xyz_m {list(start.tip_xyz_m)} is out of the arm's reach "
+                         f"from arm.base_xyz_m {list(scene.arm.base_xyz_m)} (the nearest tip "
+                         f"position from arm.start.seed_q_rad misses it by {miss:.3f} m)")
+    return q_start
+
+
+SKELETON = ("base_link", "shoulder_link", "upper_arm_link", "forearm_link", "wrist_1_link",
+            "wrist_2_link", "wrist_3_link", "tool0")
+"""The link frames whose origins, joined in order and then to the tip, draw the arm."""
+
+
+def knot_function(scene: ArmScene) -> ca.Function:
+    """Numeric geometry of one knot: (q, v, q_box, v_box) -> tip (3,), skeleton (3, 9) (the
+    SKELETON frames' origins, then the tip), and per pair (columns) phi (1, P), slip along
+    (t1, t2) (2, P), point (3, P), inward normal (3, P), t1 (3, P); box exterior measure."""
+    q, v = ca.SX.sym("q", len(JOINTS)), ca.SX.sym("v", len(JOINTS))
+    q_box, v_box = ca.SX.sym("q_box", box_dofs(scene)), ca.SX.sym("v_box", box_dofs(scene))
+    p_tip, j_tip = tip(scene, q)
+    v_tip = j_tip @ v
+    cols = {"phi": [], "slip": [], "point": [], "normal": [], "t1": []}
+    for pair in scene.pairs:
+        point, normal, t1, t2 = pair_frame(scene, pair, q_box)
+        rel = v_tip - box_point_velocity(scene, q_box, v_box, point)
+        cols["phi"].append(pair_distance(scene, pair, q, q_box))
+        cols["slip"].append(ca.vertcat(ca.dot(t1, rel), ca.dot(t2, rel)))
+        cols["point"].append(point)
+        cols["normal"].append(normal)
+        cols["t1"].append(t1)
+    skeleton = ca.horzcat(*[frame_position(scene, f, q) for f in SKELETON], p_tip)
+    outs = [p_tip, skeleton] + [ca.horzcat(*cols[k]) for k in cols] + [
+        box_exterior(scene, q, q_box)]
+    return ca.Function("knot_geometry", [q, v, q_box, v_box], outs,
+                       ["q", "v", "q_box", "v_box"],
+                       ["tip", "skeleton", *cols, "exterior"])

@@ -1,0 +1,214 @@
+"""The arm pushing task (Table 1): contact activation and distance triggers on hand-made cases,
+the friction law on a tangent basis, solved plans judged independently of their formulation,
+the MuJoCo replay, SNOPT against IPOPT, config errors and the recording."""
+from pathlib import Path
+
+import casadi as ca
+import numpy as np
+import pytest
+
+from formulations.arm import geometry as geo
+from formulations.arm.cito import Activation, _add_activation, build, plan
+from formulations.arm.ur3e import dynamics
+from formulations.friction import STCFriction, add_friction
+from formulations.nlp_builder import NlpBuilder
+from pipeline.config import ConfigError, load_experiment
+from pipeline.sampling import trial_rng
+from pipeline.tasks import arm_pushing
+from plants.arm_box_mujoco import ArmReplayParams
+from solvers.registry import get_solver
+
+ROOT = Path(__file__).resolve().parents[1]
+TRANSLATION = ROOT / "experiments" / "table1_contact_activation.yaml"
+ROTATION = ROOT / "experiments" / "table1_friction.yaml"
+
+
+@pytest.fixture(scope="module")
+def translation():
+    return load_experiment(TRANSLATION)
+
+
+@pytest.fixture(scope="module")
+def rotation():
+    return load_experiment(ROTATION)
+
+
+def _feasible(b: NlpBuilder, values: dict[str, float]) -> bool:
+    """Whether the builder's constraints hold at the named scalar values of its variables."""
+    problem = b.build(structure_key="test")
+    w = problem.encode({k: np.atleast_1d(v) for k, v in values.items()})
+    g = np.asarray(ca.Function("g", [problem.w, problem.p], [problem.g])(w, problem.p_value)).ravel()
+    return bool(np.all(g >= problem.lbg - 1e-12) and np.all(g <= problem.ubg + 1e-12))
+
+
+def _activation_allows(scene, face: str, goal, task: str, fn: float) -> bool:
+    """Whether a normal force fn at the pair on `face` passes the activation STC (literal, no
+    slack) with the box at its start and the goal at `goal`."""
+    pair = next(p for p in scene.pairs if p.face == face)
+    b = NlpBuilder()
+    f = b.var("fn", 1)
+    q_box = ca.DM(scene.box.start_xy_m)
+    _, normal, _, _ = geo.pair_frame(scene, pair, q_box)
+    _add_activation(b, Activation(task=task, form="literal"), normal, ca.DM(goal), q_box, q_box,
+                    scene, ca.DM(0.0), f, 0)
+    return _feasible(b, {"fn": fn})
+
+
+def test_activation_towards_plus_x_keeps_only_the_face_whose_normal_is_plus_x(translation):
+    scene = translation.condition("ipopt_with_ca").task.scene
+    goal = np.array(scene.box.start_xy_m) + [0.3, 0.0]        # d = +x
+    allowed = {face: _activation_allows(scene, face, goal, "state", 1.0)
+               for face in ("-x", "+x", "-y", "+y")}
+    # the -x face pushes along +x; the side faces have n^T d = 0 and stay active (2e applies)
+    assert allowed == {"-x": True, "+x": False, "-y": True, "+y": True}
+    assert _activation_allows(scene, "+x", goal, "state", 0.0)  # a zero force is always allowed
+    # without activation no pair is restricted
+    assert _activation_allows(scene, "+x", goal, "none", 1.0)
+
+
+def test_distance_trigger_forbids_force_beyond_the_threshold(translation):
+    scene = translation.condition("ipopt_with_ca").task.scene
+    act = Activation(distance_threshold_m=0.02, form="literal")
+    for phi, ok in ((0.05, False), (0.01, True)):
+        b = NlpBuilder()
+        fn = b.var("fn", 1)
+        _add_activation(b, act, ca.DM([1, 0, 0]), ca.DM([0, 0]), ca.DM([0, 0]), ca.DM([0, 0]),
+                        scene, ca.DM(phi), fn, 0)
+        assert _feasible(b, {"fn": 1.0}) is ok
+
+
+def test_stc_friction_on_a_tangent_basis_puts_the_force_on_the_slip_vertex():
+    """Slipping along +t1: the force on the body is mu fn along +t1 and nothing else."""
+    mu, fn = 0.6, 2.0
+    for ft1, ft2, ok in ((mu * fn, 0.0, True), (0.5 * mu * fn, 0.0, False),
+                         (0.5 * mu * fn, 0.5 * mu * fn, False)):
+        b = NlpBuilder()
+        names = ("fn", "fp1", "fp2", "fm1", "fm2")
+        v = {n: b.var(n, 1) for n in names}
+        add_friction(b, v["fn"], [v["fp1"], v["fp2"]], [v["fm1"], v["fm2"]],
+                     [ca.DM(0.1), ca.DM(0.0)], mu, STCFriction(kind="stc", form="literal"))
+        assert _feasible(b, {"fn": fn, "fp1": ft1, "fp2": ft2, "fm1": 0.0, "fm2": 0.0}) is ok
+
+
+@pytest.fixture(scope="module")
+def rotation_plan(rotation, tmp_path_factory):
+    cond = rotation.condition("ipopt_cc")
+    sample = arm_pushing.sample(cond.task, trial_rng(rotation.seed, 0))
+    return cond, sample, arm_pushing.run(cond, sample, 120)
+
+
+def test_a_solved_rotation_plan_holds_coulombs_law_at_every_knot(rotation_plan):
+    cond, sample, out = rotation_plan
+    m = out.metrics
+    assert m["solver_success"] and m["success"], m["failure_reason"]
+    assert m["friction_violation_max_n"] <= cond.task.success.force_tol_n
+    assert m["box_final_error_rad"] <= cond.task.success.angle_tol_rad
+
+
+@pytest.mark.parametrize("ft, slip, violation", [
+    ((6.0, 0.0), (0.1, 0.0), 0.0),       # sliding along +t1: the vertex +mu fn t1
+    ((-6.0, 0.0), (0.1, 0.0), 12.0),     # against the slip
+    ((3.0, 3.0), (0.1, 0.0), 3.0),       # on the boundary, but off the slip's vertex
+    ((3.0, 3.0), (0.1, 0.1), 0.0),       # equal slips: anywhere on the edge between them
+    ((2.0, -1.0), (0.0, 0.0), 0.0),      # sticking: inside the pyramid
+    ((5.0, 2.0), (0.0, 0.0), 1.0),       # sticking, outside the pyramid
+])
+def test_the_friction_check_is_coulombs_law_on_the_pyramid(ft, slip, violation):
+    fn = np.array([[10.0]])
+    got = arm_pushing.friction_violation(fn, np.array(ft).reshape(1, 2, 1),
+                                         np.array(slip).reshape(1, 2, 1),
+                                         np.ones((1, 1), bool), 0.6, 1e-3)
+    assert got.item() == pytest.approx(violation)
+
+
+def test_a_solved_translation_plan_has_no_phantom_force(translation):
+    cond = translation.condition("ipopt_with_ca")
+    sample = {"goal_x": 0.656, "goal_y": -0.038}
+    out = arm_pushing.run(cond, sample, 120)
+    m, t = out.metrics, out.trajectories
+    assert m["solver_success"], m["failure_reason"]
+    assert m["phantom_force_max_n"] <= cond.task.success.force_tol_n
+    # recomputed here: no pair farther than the contact tolerance carries a force
+    far = t["phi"][:, 1:] > cond.task.success.contact_tol_m
+    forces = np.array([np.hypot(t[f"fn_{c}"], np.linalg.norm(t[f"ft_{c}"], axis=0))
+                       for c in range(4)])
+    assert forces[far].max(initial=0.0) <= cond.task.success.force_tol_n
+    assert m["active_pairs"] >= 1
+
+
+def test_the_mujoco_replay_of_a_free_motion_plan_ends_where_the_plan_does(rotation):
+    """A hand-made plan: the arm pans away from the box and back without touching it, with
+    the torques of its own backward Euler steps; the replay tracks it and the box stays."""
+    task = rotation.condition("ipopt_cc").task
+    x0 = arm_pushing.start_state(task)
+    n, h = task.horizon.n, task.horizon.h
+    t = np.arange(n + 1) * h
+    q = x0[:6, None] + np.outer([0.3, 0.0, 0.0, 0.1, 0.2, 0.0], np.sin(np.pi * t / t[-1]) ** 2)
+    v = np.c_[np.zeros(6), np.diff(q, axis=1) / h]
+    inv = dynamics().inverse_dynamics
+    tau = np.array([np.asarray(inv(q[:, k + 1], v[:, k + 1], (v[:, k + 1] - v[:, k]) / h)).ravel()
+                    for k in range(n)]).T
+    traj = {"q": q, "v": v, "tau": tau, "q_box": np.zeros((1, n + 1))}
+    m, x = arm_pushing.replay(task, ArmReplayParams(), traj, x0, np.zeros(1))
+    assert np.abs(x[:6, -1] - q[:, -1]).max() < 5e-3
+    assert m["final_error"] < 1e-9  # the box was never touched
+    assert m["joint_error_max_rad"] < 5e-3
+
+
+def test_snopt_agrees_with_ipopt_from_the_converged_point(rotation, rotation_plan):
+    pytest.importorskip("pydrake")
+    cond, sample, out = rotation_plan
+    task = cond.task
+    problem = build(cond.formulation, task.scene, task.horizon, task.limits,
+                    arm_pushing.start_state(task), arm_pushing.goal_of(task, sample))
+    ipopt = get_solver("ipopt").solve(problem, cond.solver, 120)
+    snopt_cfg = rotation.condition("snopt_cc").solver
+    snopt = get_solver("snopt").solve(problem.started_from(ipopt.solution), snopt_cfg, 120)
+    assert snopt.success, snopt.status
+    # IPOPT stops inside the complementarity products (slacks ~1e-6 at weight 1e4, ~1e-2 of
+    # the objective), SNOPT's active set on them: the optima agree to 1%
+    assert snopt.objective == pytest.approx(ipopt.objective, rel=1e-2)
+    assert np.abs(plan(problem, snopt.solution)["q_box"][:, -1]
+                  - plan(problem, ipopt.solution)["q_box"][:, -1]).max() < 1e-5
+
+
+def _edited(tmp_path, source: Path, old: str, new: str) -> Path:
+    text = source.read_text()
+    assert old in text
+    path = tmp_path / source.name
+    path.write_text(text.replace(old, new, 1))
+    return path
+
+
+def test_an_unknown_face_is_refused_by_name(tmp_path):
+    with pytest.raises(ConfigError) as exc:
+        load_experiment(_edited(tmp_path, ROTATION, '- {face: "-x"}', '- {face: "-z"}'))
+    assert any("pairs" in e and "face" in e for e in exc.value.errors)
+
+
+def test_activation_on_the_rotation_task_is_refused(tmp_path):
+    path = _edited(tmp_path, ROTATION, "formulation: {kind: arm_cito, friction: *stc}",
+                   "formulation: {kind: arm_cito, friction: *stc, activation: {task: state}}")
+    with pytest.raises(ConfigError) as exc:
+        load_experiment(path)
+    assert any("activation.task" in e and "translation" in e for e in exc.value.errors)
+
+
+def test_a_start_out_of_reach_is_reported_with_its_keys(tmp_path):
+    path = _edited(tmp_path, TRANSLATION, "tip_xyz_m: [0.43, 0.0, 0.05]",
+                   "tip_xyz_m: [0.95, 0.0, 0.05]")
+    with pytest.raises(ConfigError) as exc:
+        load_experiment(path)
+    assert any("arm.start.tip_xyz_m" in e and "reach" in e for e in exc.value.errors)
+
+
+def test_a_recording_holds_the_arm_the_box_and_the_forces(rotation_plan, tmp_path):
+    import rerun.chunk as rrc
+    cond, _, out = rotation_plan
+    path = tmp_path / "plan.rrd"
+    cond.task_kind.record(path, "test", out.trajectories)
+    entities = {c.entity_path for c in rrc.RrdReader(str(path)).store().stream().to_chunks()}
+    for entity in ("/world/arm", "/world/box", "/world/tip", "/world/force/pair_0",
+                   "/world/replay/arm", "/world/replay/box", "/series/normal_force",
+                   "/series/torque"):
+        assert entity in entities, (entity, sorted(entities))
