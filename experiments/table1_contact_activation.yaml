@@ -59,7 +59,12 @@ task:
     free_box: true                  # the extra: the same replay with a free box
 
 anchors:
-  ipopt: &ipopt {name: ipopt, tol: 1.0e-6, max_iter: 3000}
+  # IPOPT with its adaptive barrier update, on every IPOPT column: in a trial of 5 rotation
+  # goals before any full run, the default monotone update took median 565 (STC) and ~300 (CC)
+  # iterations, the adaptive one 177 and 89, every solve converged either way; the *_monotone
+  # columns keep IPOPT's defaults, on both sides
+  ipopt: &ipopt {name: ipopt, tol: 1.0e-6, max_iter: 3000, options: {mu_strategy: adaptive}}
+  ipopt_monotone: &ipopt_monotone {name: ipopt, tol: 1.0e-6, max_iter: 3000}
   snopt: &snopt {name: snopt, tol: 1.0e-6, max_iter: 3000}
   stc: &stc {kind: stc, form: smooth, eps: 0.01, slack_weight: 1.0e4}
   ca: &ca {task: state, form: smooth, eps: 0.01}             # m: the trigger n^T d
@@ -78,6 +83,12 @@ conditions:
   - name: snopt_without_ca
     formulation: {kind: arm_cito, friction: *stc}
     solver: *snopt
+  - name: ipopt_monotone_with_ca
+    formulation: {kind: arm_cito, friction: *stc, activation: *ca}
+    solver: *ipopt_monotone
+  - name: ipopt_monotone_without_ca
+    formulation: {kind: arm_cito, friction: *stc}
+    solver: *ipopt_monotone
   # the ablation: the activation mask computed once from the start position
   - name: ipopt_fixed_mask
     formulation: {kind: arm_cito, friction: *stc, activation: *fixed_mask}
@@ -94,7 +105,7 @@ report:
   baseline: ipopt_without_ca
   layout: table1
   pairs: [[ipopt_with_ca, ipopt_without_ca], [snopt_with_ca, snopt_without_ca],
-          [ipopt_with_ca, ipopt_fixed_mask],
+          [ipopt_with_ca, ipopt_fixed_mask], [ipopt_monotone_with_ca, ipopt_monotone_without_ca],
           [ipopt_with_ca_cc_friction, ipopt_without_ca_cc_friction]]
   time_shift_s: 0.1
   metrics: [replay_success, replay_final_error, box_final_error_m, phantom_force_max_n, friction_violation_max_n, active_pairs,

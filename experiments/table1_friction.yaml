@@ -51,7 +51,12 @@ task:
     free_box: true                  # the extra: the same replay with a free box
 
 anchors:
-  ipopt: &ipopt {name: ipopt, tol: 1.0e-6, max_iter: 3000}    # IPOPT's default iteration limit
+  # IPOPT with its adaptive barrier update, on every IPOPT column: in a trial of 5 rotation
+  # goals before any full run, the default monotone update took median 565 (STC) and ~300 (CC)
+  # iterations, the adaptive one 177 and 89, every solve converged either way; the *_monotone
+  # columns keep IPOPT's defaults, on both sides
+  ipopt: &ipopt {name: ipopt, tol: 1.0e-6, max_iter: 3000, options: {mu_strategy: adaptive}}
+  ipopt_monotone: &ipopt_monotone {name: ipopt, tol: 1.0e-6, max_iter: 3000}    # IPOPT's default iteration limit
   snopt: &snopt {name: snopt, tol: 1.0e-6, max_iter: 3000}    # major iterations
   stc: &stc {kind: stc, form: smooth, eps: 0.01, slack_weight: 1.0e4}
   cc: &cc {kind: cc, slack_weight: 1.0e4}
@@ -63,6 +68,12 @@ conditions:
   - name: ipopt_cc
     formulation: {kind: arm_cito, friction: *cc}
     solver: *ipopt
+  - name: ipopt_monotone_stc
+    formulation: {kind: arm_cito, friction: *stc}
+    solver: *ipopt_monotone
+  - name: ipopt_monotone_cc
+    formulation: {kind: arm_cito, friction: *cc}
+    solver: *ipopt_monotone
   - name: snopt_stc
     formulation: {kind: arm_cito, friction: *stc}
     solver: *snopt
@@ -73,7 +84,7 @@ conditions:
 report:
   baseline: ipopt_cc
   layout: table1
-  pairs: [[ipopt_stc, ipopt_cc], [snopt_stc, snopt_cc]]
+  pairs: [[ipopt_stc, ipopt_cc], [snopt_stc, snopt_cc], [ipopt_monotone_stc, ipopt_monotone_cc]]
   time_shift_s: 0.1
   metrics: [replay_success, replay_final_error, box_final_error_rad, friction_violation_max_n, normal_force_max_n,
             friction_split_max_n, phantom_force_max_n]

@@ -17,7 +17,8 @@ point (geometry in formulations.arm.geometry). Cost (2a): w1 sum_k |generalised 
 pair at every knot: where an activation STC forces fn_c = 0 it holds trivially, so a pair
 whose trigger is exactly zero (n^T d = 0: a side face, the box at its goal) keeps (2e), i.e.
 counts as active. The tip's centre stays outside the box grown by the tip radius, the link
-frames above the table, the box at its goal at the last knot with its speed within a bound.
+frames above the table, the box at its goal at the last knot with its speed (the norm of
+its velocity) within a bound.
 """
 from __future__ import annotations
 
@@ -71,7 +72,8 @@ class ArmHorizon(Strict):
 
 
 class ArmLimits(Strict):
-    """Bounds beyond the URDF's: the final box speed (m/s or rad/s), the normal force (N)."""
+    """Bounds beyond the URDF's: the box's speed at the last knot (the norm of its velocity,
+    m/s or rad/s), the normal force (N)."""
 
     final_box_speed: float = Field(gt=0)
     normal_force_max_n: float | None = Field(None, gt=0)
@@ -119,7 +121,7 @@ def symbolic_nlp(cfg: ArmCitoFormulation, scene: ArmScene, horizon: ArmHorizon,
         x_k = x_next
     _, _, q_box, v_box = _split(x_k, n_arm, n_box)
     b.equal(q_box - goal, tag="goal")
-    b.constrain(v_box, -limits.final_box_speed, limits.final_box_speed, tag="goal_speed")
+    b.at_most(ca.sumsqr(v_box) - limits.final_box_speed ** 2)  # the box's speed
     return b.build(structure_key=repr((cfg, scene, horizon, limits)),
                    meta={"n": horizon.n, "h": horizon.h, "n_arm": n_arm, "n_box": n_box,
                          "pairs": len(scene.pairs)})
