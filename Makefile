@@ -7,12 +7,13 @@ STAMP  := $(VENV)/.installed
 EXPERIMENTS := experiments/qs_planning.yaml experiments/fig3_line.yaml experiments/fig3_eight.yaml \
                experiments/fig3_eight_tracking.yaml experiments/fig3_line_mujoco.yaml \
                experiments/fig3_eight_mujoco.yaml experiments/table1_contact_activation.yaml \
-               experiments/table1_friction.yaml
+               experiments/table1_friction.yaml experiments/table1_start_faces.yaml \
+               experiments/contact_candidates.yaml
 EXP ?= qs_planning
 RUN_FLAGS ?=
 BENCH_FLAGS ?=
 
-.PHONY: setup test test-all qs-planning fig3 fig3-h003 fig3-mujoco fig4 table1 reproduce report reference bench view check clean
+.PHONY: setup test test-all qs-planning fig3 fig3-h003 fig3-mujoco fig4 table1 table1-start-faces candidates reproduce report reference bench view check clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -58,11 +59,19 @@ table1: setup                     ## Table 1: UR3e dynamic pushing, contact acti
 	$(PY) -m pipeline run experiments/table1_friction.yaml $(RUN_FLAGS) || exit 1; \
 	echo "make table1: total $$(( $$(date +%s) - start )) s"
 
+table1-start-faces: setup         ## Table 1's translation task with the tip starting beside a side face
+	$(PY) -m pipeline run experiments/table1_start_faces.yaml $(RUN_FLAGS)
+
+candidates: setup                 ## time and success against the number of contact candidates (results/candidates.png)
+	$(PY) -m pipeline run experiments/contact_candidates.yaml $(RUN_FLAGS)
+	$(PY) -m pipeline.figures candidates experiments/contact_candidates.yaml
+
 reproduce: setup                  ## every implemented table and figure, then results/REPORT.md
 	@start=$$(date +%s); \
 	for f in $(EXPERIMENTS); do $(PY) -m pipeline run $$f $(RUN_FLAGS) || exit 1; done; \
 	$(PY) -m pipeline.figures fig3 experiments/fig3_line.yaml experiments/fig3_eight.yaml; \
 	$(PY) -m pipeline.figures fig4 experiments/fig3_eight.yaml; \
+	$(PY) -m pipeline.figures candidates experiments/contact_candidates.yaml; \
 	$(PY) -m pipeline.summary $(EXPERIMENTS); \
 	echo "make reproduce: total $$(( $$(date +%s) - start )) s"
 

@@ -2,10 +2,12 @@
 
     python -m pipeline.figures fig3 experiments/fig3_line.yaml experiments/fig3_eight.yaml
     python -m pipeline.figures fig4 experiments/fig3_eight.yaml
+    python -m pipeline.figures candidates experiments/contact_candidates.yaml
 
 Fig. 3: per controller, the distribution of compute time per control step and of tracking
 error (line: mean error per episode; eight: error at every control step). Fig. 4(a): the
-eight's reference and executed paths per controller.
+eight's reference and executed paths per controller. Candidates: success rate, solve time and
+active pairs against the number of contact candidates, per solver and contact activation.
 """
 from __future__ import annotations
 
@@ -98,11 +100,50 @@ def fig4(eight_yaml: str) -> list[Path]:
     return _save(fig, "fig4a")
 
 
+def candidates(yaml_path: str) -> list[Path]:
+    """Success rate, median solve time over converged runs (bars: min to max) and mean active
+    pairs per trial against the number of candidate pairs; one line per (solver, activation)."""
+    exp = load_experiment(yaml_path)
+    table = load_table(RESULTS / exp.name)
+    lines: dict[str, list[tuple]] = {}
+    for c in exp.conditions:
+        d = table[table.condition == c.name]
+        if d.empty:
+            continue
+        conv = d.solver_success.astype(bool)
+        t = d.solver_time_s[conv].to_numpy(float)
+        key = f"{c.solver.name}, activation {c.formulation.activation.task}"
+        lines.setdefault(key, []).append((
+            len(c.task.scene.pairs), d.success.astype(bool).mean(),
+            *((np.median(t), t.min(), t.max()) if t.size else (np.nan,) * 3),
+            d.active_pairs.mean()))
+    fig, axes = plt.subplots(1, 3, figsize=(13, 3.8))
+    for key, pts in lines.items():
+        n, rate, med, lo, hi, active = np.array(sorted(pts)).T
+        axes[0].plot(n, rate, marker="o", label=key)
+        axes[1].errorbar(n, med, yerr=[med - lo, hi - med], marker="o", capsize=3, label=key)
+        axes[2].plot(n, active, marker="o", label=key)
+    for ax, label in zip(axes, ("success rate", "solve time, converged runs (s)",
+                                "pairs with a force, mean per trial")):
+        ax.set_xscale("log", base=2)
+        ax.set_xlabel("contact candidates")
+        ax.set_ylabel(label)
+    axes[1].set_yscale("log")
+    axes[0].legend(fontsize=8)
+    fig.suptitle(f"{exp.name}: {int(table.groupby('condition').size().min())} goals a point")
+    fig.tight_layout()
+    return _save(fig, "candidates")
+
+
+FIGURES = {"fig3": lambda a: fig3(*a[:2]), "fig4": lambda a: fig4(a[0]),
+           "candidates": lambda a: candidates(a[0])}
+
+
 def main(argv: list[str]) -> int:
-    if not argv or argv[0] not in ("fig3", "fig4"):
+    if not argv or argv[0] not in FIGURES:
         print(__doc__)
         return 2
-    paths = fig3(*argv[1:3]) if argv[0] == "fig3" else fig4(argv[1])
+    paths = FIGURES[argv[0]](argv[1:])
     print("written: " + ", ".join(str(p) for p in paths))
     return 0
 

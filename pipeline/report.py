@@ -82,7 +82,7 @@ TABLE1_PAPER = (("time_avg_s", "time avg (s)"), ("time_min_s", "time min (s)"),
                 ("time_max_s", "time max (s)"), ("success_rate", "success rate"))
 
 
-def table1_layout(df: pd.DataFrame, exp: Experiment) -> list[str]:
+def table1_layout(df: pd.DataFrame, exp: Experiment, heading: str = "##") -> list[str]:
     """The paper's Table 1 layout: one column per condition; time avg / min / max (s) over the
     runs the solver reports converged (the paper's statistic) with the paper's figure beside
     ours, the converged and success rates, and the same times over successful runs."""
@@ -113,7 +113,7 @@ def table1_layout(df: pd.DataFrame, exp: Experiment) -> list[str]:
         rows.setdefault("trials", []).append(str(len(d)))
     header = ["| | " + " | ".join(names) + " |", "|---|" + "---|" * len(names)]
     body = [f"| {k} | " + " | ".join(v) + " |" for k, v in rows.items()]
-    return ["## As the paper's Table 1", "",
+    return [f"{heading} As the paper's Table 1", "",
             "Times are the solver's over the runs it reports converged, as the paper's; the "
             "paper's figure in brackets (its CPU: AMD Ryzen 7 2700X). Success adds the task's "
             "checks to the solver's word.", "", *header, *body, ""]

@@ -10,7 +10,7 @@ import numpy as np
 
 from pipeline.cli import RESULTS
 from pipeline.config import load_experiment
-from pipeline.report import condition_table, write_report
+from pipeline.report import condition_table, table1_layout, write_report
 from pipeline.store import ResultsMissing, UnreadableResults, load_table
 
 SHOWN = ("condition", "trials", "success_rate", "time_avg_s", "time_min_s", "time_max_s",
@@ -18,7 +18,8 @@ SHOWN = ("condition", "trials", "success_rate", "time_avg_s", "time_min_s", "tim
 
 
 # the figures `make reproduce` draws, by the experiments whose rows they are drawn from
-FIGURES_FROM = {"fig3_line": ("fig3.png",), "fig3_eight": ("fig3.png", "fig4a.png")}
+FIGURES_FROM = {"fig3_line": ("fig3.png",), "fig3_eight": ("fig3.png", "fig4a.png"),
+                "contact_candidates": ("candidates.png",)}
 
 
 def _cell(v) -> str:
@@ -38,7 +39,8 @@ def section(yaml_path: str) -> list[str]:
     except UnreadableResults as exc:
         print(f"error: {exc}", file=sys.stderr)
         return lines + [f"Not reported: {exc}", ""]
-    table = condition_table(load_table(out_dir), exp)
+    rows = load_table(out_dir)
+    table = condition_table(rows, exp)
     paper_cols = [c for c in table.columns if c.startswith("paper_")]
     cols = list(SHOWN) + [f"{m}_mean" for m in exp.report.metrics] + paper_cols
     figures = [f for f in FIGURES_FROM.get(exp.name, ()) if (RESULTS / f).exists()]
@@ -50,6 +52,8 @@ def section(yaml_path: str) -> list[str]:
         lines.append("| " + " | ".join(_cell(r.get(c, "")) for c in cols) + " |")
     if exp.report.paper_note:
         lines += ["", f"Paper: {exp.report.paper_note.strip()}"]
+    if exp.report.layout == "table1":
+        lines += [""] + table1_layout(rows, exp, heading="###")
     return lines + [""]
 
 

@@ -212,3 +212,49 @@ def test_a_recording_holds_the_arm_the_box_and_the_forces(rotation_plan, tmp_pat
                    "/world/replay/arm", "/world/replay/box", "/series/normal_force",
                    "/series/torque"):
         assert entity in entities, (entity, sorted(entities))
+
+
+def test_a_pair_out_of_reach_is_reported_with_its_face(tmp_path):
+    """The box moved 0.35 m further out: its far face's centre is out of the arm's reach."""
+    path = _edited(tmp_path, TRANSLATION, "start_xy_m: [0.5, 0.0]", "start_xy_m: [0.85, 0.0]")
+    path.write_text(path.read_text().replace("tip_xyz_m: [0.43, 0.0, 0.05]",
+                                             "tip_xyz_m: [0.5, 0.0, 0.05]"))
+    with pytest.raises(ConfigError) as exc:
+        load_experiment(path)
+    assert any("pairs[1] (face +x" in e for e in exc.value.errors), exc.value.errors
+
+
+def test_the_smooth_coulomb_support_friction_slides_the_box_as_mujoco_does(translation):
+    """A box sent at 1 m/s stops after v0^2 / (2 mu g) in MuJoCo (Coulomb friction) and under
+    the plan's box-ground law (smooth Coulomb) integrated finely; at the plan's own step
+    (backward Euler, h = 0.05 s) it stops short by about h v0 / 2, the discretisation's
+    share."""
+    import mujoco
+
+    from formulations.arm.cito import _support_friction
+    from plants.arm_box_mujoco import build_model
+
+    task = translation.condition("ipopt_with_ca").task
+    scene = task.scene
+    v_sym, v0 = ca.SX.sym("v", 2), ca.SX.sym("v0", 2)
+    exact = 1.0 / (2 * scene.box.mu_ground * scene.gravity_mps2)   # v0 = 1 m/s
+
+    def plan_distance(h: float) -> float:
+        residual = ca.Function("r", [v_sym, v0], [scene.box.mass_kg * (v_sym - v0) / h
+                                                  - _support_friction(scene, v_sym)])
+        step = ca.rootfinder("step", "newton", residual)  # implicit in the end velocity
+        v, x = np.array([1.0, 0.0]), 0.0
+        for _ in range(int(round(2.0 / h))):  # 2 s: the box stops after ~0.5 s
+            v = np.asarray(step(v, v)).ravel()
+            x += h * v[0]
+        return x
+
+    model = build_model(scene, ArmReplayParams())
+    data = mujoco.MjData(model)
+    joint = model.joint("box_x")
+    data.qvel[joint.dofadr[0]] = 1.0
+    while data.time < 2.0:
+        mujoco.mj_step(model, data)
+    assert data.qpos[joint.qposadr[0]] == pytest.approx(exact, rel=0.01)
+    assert plan_distance(task.horizon.h / 50) == pytest.approx(exact, rel=0.01)
+    assert plan_distance(task.horizon.h) == pytest.approx(exact - task.horizon.h / 2, rel=0.01)

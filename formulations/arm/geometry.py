@@ -7,6 +7,8 @@ about z (rad) in the rotation task, where the centre stays at `box.start_xy_m`.
 """
 from __future__ import annotations
 
+from functools import lru_cache
+
 import casadi as ca
 import numpy as np
 
@@ -104,29 +106,53 @@ def box_exterior(scene: ArmScene, q, q_box, order: int = 8) -> ca.SX:
     return ca.sum1((offset / scale) ** order) ** (1.0 / order) - 1.0
 
 
+def inverse_kinematics(scene: ArmScene, tip_xyz_m, tool_axis_dir, seed_q: np.ndarray
+                       ) -> tuple[np.ndarray, float]:
+    """(q, miss): the configuration within the joint limits nearest `seed_q` that puts the tip
+    at `tip_xyz_m` with tool0's z axis as close as it gets to `tool_axis_dir` (None: free), by
+    a small IPOPT solve from the seed; `miss` (m) is how far the tip stays from the target."""
+    q = ca.SX.sym("q", len(JOINTS))
+    cost = 1e-3 * ca.sumsqr(q - seed_q)
+    if tool_axis_dir is not None:
+        axis = np.asarray(tool_axis_dir, float)
+        cost += 10.0 * ca.sumsqr(tool_axis(scene, q) - axis / np.linalg.norm(axis))
+    nlp = {"x": q, "f": cost, "g": tip(scene, q)[0] - np.asarray(tip_xyz_m, float)}
+    solver = ca.nlpsol("ik", "ipopt", nlp, {"ipopt.print_level": 0, "print_time": False,
+                                            "ipopt.sb": "yes", "ipopt.tol": 1e-12})
+    limits = joint_limits()
+    sol = solver(x0=seed_q, lbx=limits.lower, ubx=limits.upper, lbg=0, ubg=0)
+    return np.asarray(sol["x"]).ravel(), float(np.linalg.norm(np.asarray(sol["g"]).ravel()))
+
+
 def start_configuration(scene: ArmScene) -> np.ndarray:
     """The arm's start configuration (rad): the tip at `arm.start.tip_xyz_m` exactly, tool0's
-    z axis towards `arm.start.tool_axis` and q near `arm.start.seed_q_rad`, by a small IPOPT
-    solve from the seed within
-    the joint limits. Raises ValueError naming the keys when the tip cannot be put there."""
+    z axis towards `arm.start.tool_axis`, q near `arm.start.seed_q_rad`. Raises ValueError
+    naming the keys when the tip cannot be put there."""
     start = scene.arm.start
-    q = ca.SX.sym("q", len(JOINTS))
-    axis = np.asarray(start.tool_axis, float)
-    axis = axis / np.linalg.norm(axis)
-    seed = np.asarray(start.seed_q_rad, float)
-    cost = 10.0 * ca.sumsqr(tool_axis(scene, q) - axis) + 1e-3 * ca.sumsqr(q - seed)
-    nlp = {"x": q, "f": cost, "g": tip(scene, q)[0] - np.asarray(start.tip_xyz_m)}
-    solver = ca.nlpsol("start_ik", "ipopt", nlp, {"ipopt.print_level": 0, "print_time": False,
-                                                   "ipopt.sb": "yes", "ipopt.tol": 1e-12})
-    limits = joint_limits()
-    sol = solver(x0=seed, lbx=limits.lower, ubx=limits.upper, lbg=0, ubg=0)
-    q_start = np.asarray(sol["x"]).ravel()
-    miss = float(np.linalg.norm(np.asarray(sol["g"]).ravel()))
+    q, miss = inverse_kinematics(scene, start.tip_xyz_m, start.tool_axis,
+                                 np.asarray(start.seed_q_rad, float))
     if miss > 1e-6:
         raise ValueError(f"arm.start.tip_xyz_m {list(start.tip_xyz_m)} is out of the arm's reach "
                          f"from arm.base_xyz_m {list(scene.arm.base_xyz_m)} (the nearest tip "
                          f"position from arm.start.seed_q_rad misses it by {miss:.3f} m)")
-    return q_start
+    return q
+
+
+@lru_cache(maxsize=64)
+def unreachable_pairs(scene: ArmScene) -> tuple[tuple[int, float], ...]:
+    """The contact pairs whose point the tip cannot touch with the box at its start (the tip's
+    centre one radius out along the face's outward normal): (index, miss in m), from the start
+    configuration as the seed."""
+    q0 = start_configuration(scene)
+    q_box = ca.DM(list(scene.box.start_xy_m) if scene.motion == "translation" else [0.0])
+    out = []
+    for i, pair in enumerate(scene.pairs):
+        point, normal, _, _ = pair_frame(scene, pair, q_box)
+        dock = np.asarray(point - scene.tip.radius_m * normal).ravel()
+        _, miss = inverse_kinematics(scene, dock, None, q0)
+        if miss > 1e-6:
+            out.append((i, miss))
+    return tuple(out)
 
 
 SKELETON = ("base_link", "shoulder_link", "upper_arm_link", "forearm_link", "wrist_1_link",

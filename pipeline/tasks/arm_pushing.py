@@ -15,7 +15,7 @@ import numpy as np
 from pydantic import Field, model_validator
 
 from formulations.arm.cito import ArmHorizon, ArmLimits, build, plan
-from formulations.arm.geometry import knot_function, start_configuration
+from formulations.arm.geometry import knot_function, start_configuration, unreachable_pairs
 from formulations.arm.scene import ArmScene
 from formulations.schema import Range, Strict
 from plants.arm_box_mujoco import ArmReplayParams
@@ -281,16 +281,21 @@ def run(condition, sample: dict, time_limit_s: float) -> TrialOutcome:
 
 
 def check(condition) -> None:
-    """The start is reachable; contact activation by the goal needs the translation task."""
+    """The start and every pair's point (with the box at its start) are within the arm's
+    reach; contact activation by the goal needs the translation task."""
     task, form = condition.task, condition.formulation
     if form.activation.task != "none" and task.scene.motion != "translation":
         raise ValueError(f"formulation.activation.task = {form.activation.task!r} needs "
                          f"task.scene.motion = 'translation' (a goal position), not "
                          f"{task.scene.motion!r}")
     try:
-        start_configuration(task.scene)
+        far = unreachable_pairs(task.scene)
     except ValueError as exc:
         raise ValueError(f"task.scene.{exc}") from None
+    if far:
+        raise ValueError("task.scene.pairs: the tip cannot reach " + ", ".join(
+            f"pairs[{i}] (face {task.scene.pairs[i].face}, missed by {miss:.3f} m)"
+            for i, miss in far) + " with the box at box.start_xy_m from arm.base_xyz_m")
 
 
 METRICS = ("solver_success", "solve_wall_time_s", "build_time_s", "box_final_error_m",

@@ -1,0 +1,130 @@
+# What the paper only claims (section 3.2): with STC contact activation "the number of contact
+# pairs would not be an issue", so every detected surface can be a candidate. Table 1's
+# translation task with 4, 8, 16 and 32 candidates between the tip and points of the box's
+# four vertical faces (1, 2, 4 or 8 points a face: the centre; then lateral offsets of +-25 mm;
+# +-12.5 and +-37.5 mm; the same at +-20 mm up and down), with and without activation, IPOPT
+# and SNOPT, on the same goals; `make candidates` draws success, time and active pairs against
+# the candidate count (results/candidates.png/pdf). Everything else as
+# table1_contact_activation.yaml. Walls and obstacles near the path (distance-triggered pairs
+# between the box and the environment) are not in the study: the scene has no environment
+# bodies yet.
+extends: table1_contact_activation.yaml
+name: contact_candidates
+description: >
+  Table 1's translation task with 4 to 32 contact candidates on the box's faces, with and
+  without STC contact activation, IPOPT and SNOPT.
+trials: 20
+
+anchors:                            # as in table1_contact_activation.yaml
+  ipopt: &ipopt {name: ipopt, tol: 1.0e-6, max_iter: 3000, options: {mu_strategy: adaptive}}
+  snopt: &snopt {name: snopt, tol: 1.0e-6, max_iter: 3000}
+  stc: &stc {kind: stc, form: smooth, eps: 0.01, slack_weight: 1.0e4}
+  ca: &ca {task: state, form: smooth, eps: 0.01}
+  none: &none {task: none}
+  # the candidate sets
+  pairs4: &pairs4
+    [{face: "-x"},
+     {face: "+x"},
+     {face: "-y"},
+     {face: "+y"}]
+  pairs8: &pairs8
+    [{face: "-x", lateral_m: -0.025},
+     {face: "-x", lateral_m: 0.025},
+     {face: "+x", lateral_m: -0.025},
+     {face: "+x", lateral_m: 0.025},
+     {face: "-y", lateral_m: -0.025},
+     {face: "-y", lateral_m: 0.025},
+     {face: "+y", lateral_m: -0.025},
+     {face: "+y", lateral_m: 0.025}]
+  pairs16: &pairs16
+    [{face: "-x", lateral_m: -0.0375},
+     {face: "-x", lateral_m: -0.0125},
+     {face: "-x", lateral_m: 0.0125},
+     {face: "-x", lateral_m: 0.0375},
+     {face: "+x", lateral_m: -0.0375},
+     {face: "+x", lateral_m: -0.0125},
+     {face: "+x", lateral_m: 0.0125},
+     {face: "+x", lateral_m: 0.0375},
+     {face: "-y", lateral_m: -0.0375},
+     {face: "-y", lateral_m: -0.0125},
+     {face: "-y", lateral_m: 0.0125},
+     {face: "-y", lateral_m: 0.0375},
+     {face: "+y", lateral_m: -0.0375},
+     {face: "+y", lateral_m: -0.0125},
+     {face: "+y", lateral_m: 0.0125},
+     {face: "+y", lateral_m: 0.0375}]
+  pairs32: &pairs32
+    [{face: "-x", lateral_m: -0.0375, vertical_m: -0.02},
+     {face: "-x", lateral_m: -0.0375, vertical_m: 0.02},
+     {face: "-x", lateral_m: -0.0125, vertical_m: -0.02},
+     {face: "-x", lateral_m: -0.0125, vertical_m: 0.02},
+     {face: "-x", lateral_m: 0.0125, vertical_m: -0.02},
+     {face: "-x", lateral_m: 0.0125, vertical_m: 0.02},
+     {face: "-x", lateral_m: 0.0375, vertical_m: -0.02},
+     {face: "-x", lateral_m: 0.0375, vertical_m: 0.02},
+     {face: "+x", lateral_m: -0.0375, vertical_m: -0.02},
+     {face: "+x", lateral_m: -0.0375, vertical_m: 0.02},
+     {face: "+x", lateral_m: -0.0125, vertical_m: -0.02},
+     {face: "+x", lateral_m: -0.0125, vertical_m: 0.02},
+     {face: "+x", lateral_m: 0.0125, vertical_m: -0.02},
+     {face: "+x", lateral_m: 0.0125, vertical_m: 0.02},
+     {face: "+x", lateral_m: 0.0375, vertical_m: -0.02},
+     {face: "+x", lateral_m: 0.0375, vertical_m: 0.02},
+     {face: "-y", lateral_m: -0.0375, vertical_m: -0.02},
+     {face: "-y", lateral_m: -0.0375, vertical_m: 0.02},
+     {face: "-y", lateral_m: -0.0125, vertical_m: -0.02},
+     {face: "-y", lateral_m: -0.0125, vertical_m: 0.02},
+     {face: "-y", lateral_m: 0.0125, vertical_m: -0.02},
+     {face: "-y", lateral_m: 0.0125, vertical_m: 0.02},
+     {face: "-y", lateral_m: 0.0375, vertical_m: -0.02},
+     {face: "-y", lateral_m: 0.0375, vertical_m: 0.02},
+     {face: "+y", lateral_m: -0.0375, vertical_m: -0.02},
+     {face: "+y", lateral_m: -0.0375, vertical_m: 0.02},
+     {face: "+y", lateral_m: -0.0125, vertical_m: -0.02},
+     {face: "+y", lateral_m: -0.0125, vertical_m: 0.02},
+     {face: "+y", lateral_m: 0.0125, vertical_m: -0.02},
+     {face: "+y", lateral_m: 0.0125, vertical_m: 0.02},
+     {face: "+y", lateral_m: 0.0375, vertical_m: -0.02},
+     {face: "+y", lateral_m: 0.0375, vertical_m: 0.02}]
+
+conditions: []
+grids:
+  - name: "p4-{formulation.activation.task}-{solver.name}"
+    base:
+      task: {scene: {pairs: *pairs4}}
+      formulation: {kind: arm_cito, friction: *stc}
+    axes:
+      formulation.activation: [*ca, *none]
+      solver: [*ipopt, *snopt]
+  - name: "p8-{formulation.activation.task}-{solver.name}"
+    base:
+      task: {scene: {pairs: *pairs8}}
+      formulation: {kind: arm_cito, friction: *stc}
+    axes:
+      formulation.activation: [*ca, *none]
+      solver: [*ipopt, *snopt]
+  - name: "p16-{formulation.activation.task}-{solver.name}"
+    base:
+      task: {scene: {pairs: *pairs16}}
+      formulation: {kind: arm_cito, friction: *stc}
+    axes:
+      formulation.activation: [*ca, *none]
+      solver: [*ipopt, *snopt]
+  - name: "p32-{formulation.activation.task}-{solver.name}"
+    base:
+      task: {scene: {pairs: *pairs32}}
+      formulation: {kind: arm_cito, friction: *stc}
+    axes:
+      formulation.activation: [*ca, *none]
+      solver: [*ipopt, *snopt]
+
+report:
+  baseline: p4-none-ipopt
+  layout: rows
+  pairs: [[p4-state-ipopt, p4-none-ipopt], [p8-state-ipopt, p8-none-ipopt],
+          [p16-state-ipopt, p16-none-ipopt], [p32-state-ipopt, p32-none-ipopt],
+          [p4-state-snopt, p4-none-snopt], [p8-state-snopt, p8-none-snopt],
+          [p16-state-snopt, p16-none-snopt], [p32-state-snopt, p32-none-snopt]]
+  time_shift_s: 0.1
+  metrics: [active_pairs, phantom_force_max_n, box_final_error_m]
+  paper: null                       # the paper gives no figures for this
