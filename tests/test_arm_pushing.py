@@ -90,6 +90,20 @@ def test_stc_friction_on_a_tangent_basis_puts_the_force_on_the_slip_vertex():
         assert _feasible(b, {"fn": fn, "fp1": ft1, "fp2": ft2, "fm1": 0.0, "fm2": 0.0}) is ok
 
 
+def test_cc_friction_on_a_tangent_basis_shares_one_gamma_and_takes_the_same_vertex():
+    """(1) with gamma shared by the directions: slipping along +t1 at 0.1 m/s, gamma = 0.1 and
+    only ft_plus along t1 may carry force."""
+    from formulations.friction import CCFriction
+    mu, fn = 0.6, 2.0
+    for ft1, ft2, ok in ((mu * fn, 0.0, True), (0.5 * mu * fn, 0.5 * mu * fn, False)):
+        b = NlpBuilder()
+        v = {n: b.var(n, 1) for n in ("fn", "fp1", "fp2", "fm1", "fm2")}
+        add_friction(b, v["fn"], [v["fp1"], v["fp2"]], [v["fm1"], v["fm2"]],
+                     [ca.DM(0.1), ca.DM(0.0)], mu, CCFriction(kind="cc", slack_weight=0.0))
+        assert _feasible(b, {"fn": fn, "fp1": ft1, "fp2": ft2, "fm1": 0.0, "fm2": 0.0,
+                             "gamma": 0.1}) is ok
+
+
 @pytest.fixture(scope="module")
 def rotation_plan(rotation, tmp_path_factory):
     cond = rotation.condition("ipopt_cc")
@@ -180,26 +194,18 @@ def _edited(tmp_path, source: Path, old: str, new: str) -> Path:
     return path
 
 
-def test_an_unknown_face_is_refused_by_name(tmp_path):
+@pytest.mark.parametrize("source, old, new, expected", [
+    (ROTATION, '- {face: "-x"}', '- {face: "-z"}', ("pairs", "face")),             # unknown face
+    (ROTATION, "formulation: {kind: arm_cito, friction: *stc}",                    # CA, rotation
+     "formulation: {kind: arm_cito, friction: *stc, activation: {task: state}}",
+     ("activation.task", "translation")),
+    (TRANSLATION, "tip_xyz_m: [0.43, 0.0, 0.05]", "tip_xyz_m: [0.95, 0.0, 0.05]",  # out of reach
+     ("arm.start.tip_xyz_m", "reach")),
+])
+def test_a_bad_scene_is_refused_naming_its_keys(tmp_path, source, old, new, expected):
     with pytest.raises(ConfigError) as exc:
-        load_experiment(_edited(tmp_path, ROTATION, '- {face: "-x"}', '- {face: "-z"}'))
-    assert any("pairs" in e and "face" in e for e in exc.value.errors)
-
-
-def test_activation_on_the_rotation_task_is_refused(tmp_path):
-    path = _edited(tmp_path, ROTATION, "formulation: {kind: arm_cito, friction: *stc}",
-                   "formulation: {kind: arm_cito, friction: *stc, activation: {task: state}}")
-    with pytest.raises(ConfigError) as exc:
-        load_experiment(path)
-    assert any("activation.task" in e and "translation" in e for e in exc.value.errors)
-
-
-def test_a_start_out_of_reach_is_reported_with_its_keys(tmp_path):
-    path = _edited(tmp_path, TRANSLATION, "tip_xyz_m: [0.43, 0.0, 0.05]",
-                   "tip_xyz_m: [0.95, 0.0, 0.05]")
-    with pytest.raises(ConfigError) as exc:
-        load_experiment(path)
-    assert any("arm.start.tip_xyz_m" in e and "reach" in e for e in exc.value.errors)
+        load_experiment(_edited(tmp_path, source, old, new))
+    assert any(all(word in e for word in expected) for e in exc.value.errors), exc.value.errors
 
 
 def test_a_recording_holds_the_arm_the_box_and_the_forces(rotation_plan, tmp_path):
@@ -258,3 +264,23 @@ def test_the_smooth_coulomb_support_friction_slides_the_box_as_mujoco_does(trans
     assert data.qpos[joint.qposadr[0]] == pytest.approx(exact, rel=0.01)
     assert plan_distance(task.horizon.h / 50) == pytest.approx(exact, rel=0.01)
     assert plan_distance(task.horizon.h) == pytest.approx(exact - task.horizon.h / 2, rel=0.01)
+
+
+def test_the_final_box_speed_is_bounded_as_a_norm(translation):
+    """The NLP's bound is on the speed the check reads (|v|), not per component: a final
+    velocity of (0.9, 0.9) mm/s (speed 1.27 mm/s) breaks a 1 mm/s bound."""
+    task = translation.condition("ipopt_with_ca").task
+    cond = translation.condition("ipopt_with_ca")
+    x0 = arm_pushing.start_state(task)
+    problem = build(cond.formulation, task.scene, task.horizon, task.limits, x0,
+                    np.array([0.7, 0.0]))
+    x = np.repeat(x0[:, None], task.horizon.n + 1, axis=1)
+    x[-2:, -1] = 0.9 * task.limits.final_box_speed
+    w = problem.encode({"x": x})
+    g = np.asarray(ca.Function("g", [problem.w, problem.p], [problem.g])(
+        w, problem.p_value)).ravel()
+    assert g[-1] > problem.ubg[-1]  # the last row: the final speed
+    x[-2:, -1] = 0.7 * task.limits.final_box_speed
+    g = np.asarray(ca.Function("g", [problem.w, problem.p], [problem.g])(
+        problem.encode({"x": x}), problem.p_value)).ravel()
+    assert g[-1] <= problem.ubg[-1]

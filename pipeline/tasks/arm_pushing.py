@@ -21,7 +21,7 @@ from formulations.schema import Range, Strict
 from plants.arm_box_mujoco import ArmReplayParams
 from plants.registry import PLANTS
 from pipeline.tasks.arm_recording import record_arm
-from pipeline.tasks.outcome import TrialOutcome
+from pipeline.tasks.outcome import TrialOutcome, solve_columns
 from pipeline.tasks.registry import TASKS, TaskKind
 from solvers.registry import get_solver
 
@@ -258,11 +258,7 @@ def run(condition, sample: dict, time_limit_s: float) -> TrialOutcome:
     reasons = judge(task, res, m)
     unit = "rad" if task.scene.motion == "rotation" else "m"
     metrics = {
-        "success": not reasons, "failure_reason": "; ".join(reasons), "status": res.status,
-        "solver_success": res.success, "solver_time_s": res.solver_time_s,
-        "solve_wall_time_s": res.wall_time_s, "build_time_s": res.extras.get("build_time_s", 0.0),
-        "iterations": res.iterations, "objective": res.objective,
-        "constraint_violation": res.constraint_violation,
+        **solve_columns(res, reasons),
         **{k: v for k, v in m.items() if k != "box_final_error"},
         "box_final_error_m": m["box_final_error"] if unit == "m" else float("nan"),
         "box_final_error_rad": m["box_final_error"] if unit == "rad" else float("nan"),

@@ -14,3 +14,14 @@ class TrialOutcome:
     metrics: dict
     trajectories: dict[str, np.ndarray] = field(default_factory=dict)
     solver_log: str = ""
+
+
+def solve_columns(res, reasons: list[str]) -> dict:
+    """The row columns every planning trial reports about its solve (`res`, a SolveResult)
+    and its verdict: success when no `reasons` (the failed checks' messages) remain."""
+    return {"success": not reasons, "failure_reason": "; ".join(reasons), "status": res.status,
+            "solver_success": res.success, "solver_time_s": res.solver_time_s,
+            "solve_wall_time_s": res.wall_time_s,
+            "build_time_s": res.extras.get("build_time_s", 0.0),
+            "iterations": res.iterations, "objective": res.objective,
+            "constraint_violation": res.constraint_violation}

@@ -20,7 +20,7 @@ from formulations.pusher_slider.nlp import plan as nlp_plan
 from formulations.pusher_slider.scene import (Horizon, PushingLimits, TrackingWeights,
                                               check_contact_limit)
 from formulations.schema import Range, Strict
-from pipeline.tasks.outcome import TrialOutcome
+from pipeline.tasks.outcome import TrialOutcome, solve_columns
 from pipeline.tasks.pushing.recording import record_pushing
 from pipeline.tasks.registry import TASKS, TaskKind
 from plants.exact_plant import ExactPlant, execute_step
@@ -165,11 +165,7 @@ def run(condition, sample: dict, time_limit_s: float) -> TrialOutcome:
                f"friction law violated by {viol.max():.2e} N > {s.friction_tol} N")]
     reasons = [msg for ok, msg in checks if not ok]
     metrics = {
-        "success": not reasons, "failure_reason": "; ".join(reasons), "status": res.status,
-        "solver_success": res.success, "solver_time_s": res.solver_time_s,
-        "solve_wall_time_s": res.wall_time_s, "build_time_s": res.extras.get("build_time_s", 0.0),
-        "iterations": res.iterations, "objective": res.objective,
-        "constraint_violation": res.constraint_violation,
+        **solve_columns(res, reasons),
         "final_position_error_m": pos_err, "final_orientation_error_rad": ang_err,
         "plan_final_position_error_m": plan_pos_err,
         "friction_violation_max_n": float(viol.max()),
