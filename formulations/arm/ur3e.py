@@ -35,10 +35,19 @@ class ArmDynamics:
     inverse_dynamics: ca.Function
 
 
+@lru_cache(maxsize=1)
 def _computations():
     from adam.casadi import KinDynComputations
-    return KinDynComputations(str(URDF), list(JOINTS),
-                              gravity=np.array([0.0, 0.0, -GRAVITY, 0.0, 0.0, 0.0]))
+    from urdf_parser_py.xml_reflection import core
+
+    report = core.on_error
+    # the URDF's <mujoco> block is for MuJoCo; the URDF parser reports every unknown tag
+    core.on_error = lambda message: None if 'Unknown tag "mujoco"' in message else report(message)
+    try:
+        return KinDynComputations(str(URDF), list(JOINTS),
+                                  gravity=np.array([0.0, 0.0, -GRAVITY, 0.0, 0.0, 0.0]))
+    finally:
+        core.on_error = report
 
 
 _BASE = (ca.SX.eye(4), ca.SX.zeros(6))  # fixed base: identity pose, at rest
