@@ -58,6 +58,11 @@ def _dense(values: ca.DM, pattern: tuple[np.ndarray, np.ndarray], shape) -> np.n
     return out
 
 
+def _unit(d: np.ndarray, i: int, n: int) -> bool:
+    """Whether d is the i-th unit vector of length n."""
+    return d.size == n and d[i] == 1.0 and np.count_nonzero(d) == 1
+
+
 def major_iterations(print_file: str) -> int:
     """SNOPT's major iteration count from its print file's summary (-1 if it has none)."""
     found = re.findall(r"No\. of major iterations\s+(\d+)", print_file)
@@ -75,25 +80,32 @@ def solve(problem: NlpProblem, settings: SolverSettings,
     prog = MathematicalProgram()
     w = prog.NewContinuousVariables(problem.w.shape[0], "w")
 
-    eye = np.eye(problem.w.shape[0])
+    n = problem.w.shape[0]
+    seeded: list[bool] = []  # the first call's seed was the identity (checked in full)
 
-    def chain(jac: np.ndarray, dz: np.ndarray) -> np.ndarray:
-        # Drake seeds the decision variables with the identity; skip the product then
-        return jac if dz.shape == eye.shape and np.array_equal(dz, eye) else jac @ dz
+    def chain(jac: np.ndarray, z) -> np.ndarray:
+        """jac (rows, n) times dz/dw. Drake's SNOPT wrapper seeds the decision variables with
+        the identity: checked in full once a solve, then at three entries (extracting the
+        whole n x n seed at every call was 10% of SNOPT's time), and the product skipped."""
+        if seeded and all(_unit(z[i].derivatives(), i, n) for i in (0, n // 2, n - 1)):
+            return jac
+        dz = ExtractGradient(z)
+        if dz.shape == (n, n) and np.array_equal(dz, np.eye(n)):
+            seeded.append(True)
+            return jac
+        return jac @ dz
 
     def cost(z):
         v = ExtractValue(z).ravel()
         fv, gf = f_fun(v, p_val)
-        return InitializeAutoDiff(np.array([float(fv)]),
-                                  chain(np.asarray(gf).T, ExtractGradient(z)))[0, 0]
+        return InitializeAutoDiff(np.array([float(fv)]), chain(np.asarray(gf).T, z))[0, 0]
 
     jac_shape = (problem.g.shape[0], problem.w.shape[0])
 
     def constraint(z):
         v = ExtractValue(z).ravel()
         gv, jg = g_fun(v, p_val)
-        return InitializeAutoDiff(np.asarray(gv), chain(_dense(jg, pattern, jac_shape),
-                                                        ExtractGradient(z))).ravel()
+        return InitializeAutoDiff(np.asarray(gv), chain(_dense(jg, pattern, jac_shape), z)).ravel()
 
     prog.AddCost(cost, w)
     binding = prog.AddConstraint(constraint, problem.lbg, problem.ubg, w)
