@@ -4,7 +4,9 @@ The parent (a thread of the local executor, or a Dask task) sends a TrialSpec; t
 redirects its stdout/stderr (where solvers print) to the trial's log file, runs the trial and
 sends the row back. A trial that raises becomes a failed row with the traceback; one whose
 child dies (segfault, kill) or runs past its limit becomes a failed row with the reason and
-the log so far, and the child is replaced for the next trial. A child whose parent dies
+the log so far, and the child is replaced for the next trial. A new child says when it has
+imported the project; the trial's clock starts after that, so start-up on a loaded machine
+does not eat a trial's time limit. A child whose parent dies
 (the run killed with SIGKILL or SIGTERM) ends within half a second, mid-trial.
 
 Run as `python -m pipeline.sandbox`: requests arrive on stdin, replies leave on the original
@@ -29,6 +31,7 @@ THREAD_VARS = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS",
                "VECLIB_MAXIMUM_THREADS", "NUMEXPR_NUM_THREADS")
 LOG_TAIL_CHARS = 4000
 PARENT_VAR = "STC_CIP_SANDBOX_PARENT"  # the pid the child must outlive no longer than 0.5 s
+STARTUP_LIMIT_S = 300.0  # a child that has not imported the project by then is broken
 
 
 def _send(fd: int, obj) -> None:
@@ -83,13 +86,26 @@ class Sandbox:
         self.worker_label = worker_label
         self.proc: subprocess.Popen | None = None
 
-    def _start(self) -> None:
+    def _command(self) -> list[str]:
+        return [sys.executable, "-m", "pipeline.sandbox"]
+
+    def _start(self) -> str | None:
+        """Start the child and wait until it has imported what trials need (its start-up is
+        not the trial's time); None when ready, else why it is not."""
         env = dict(os.environ, **{v: "1" for v in THREAD_VARS})
         root = str(Path(__file__).resolve().parent.parent)
         env["PYTHONPATH"] = root + os.pathsep + env.get("PYTHONPATH", "")
         env[PARENT_VAR] = str(os.getpid())
-        self.proc = subprocess.Popen([sys.executable, "-m", "pipeline.sandbox"], cwd=root,
-                                     stdin=subprocess.PIPE, stdout=subprocess.PIPE, env=env)
+        self.proc = subprocess.Popen(self._command(), cwd=root, stdin=subprocess.PIPE,
+                                     stdout=subprocess.PIPE, env=env)
+        try:
+            reply = _recv(self.proc.stdout.fileno(), deadline=time.monotonic() + STARTUP_LIMIT_S)
+        except TimeoutError:
+            reply = None
+        if reply == ("ready", None):
+            return None
+        self.close()
+        return f"the trial's process did not start within {STARTUP_LIMIT_S} s"
 
     def close(self) -> None:
         if self.proc is not None:
@@ -98,10 +114,12 @@ class Sandbox:
             self.proc = None
 
     def run(self, spec: TrialSpec) -> dict:
-        if self.proc is None or self.proc.poll() is not None:
-            self._start()
         log = Path(spec.out_dir) / "logs" / f"{spec.condition_name}__trial{spec.trial:04d}.log"
         log.parent.mkdir(parents=True, exist_ok=True)
+        if self.proc is None or self.proc.poll() is not None:
+            why = self._start()
+            if why is not None:
+                return failed_row(spec, self.executor, self.worker_label, "crashed", why, 0.0, "")
         worker = f"{self.worker_label}/pid{self.proc.pid}"
         t0 = time.monotonic()
         _send(self.proc.stdin.fileno(), (spec, str(log), self.executor, worker))
@@ -147,6 +165,7 @@ def _serve() -> None:
     os.dup2(2, 1)  # nothing printed outside a trial may reach the reply channel
     request_fd = sys.stdin.fileno()
     saved_out, saved_err = os.dup(1), os.dup(2)
+    _send(reply_fd, ("ready", None))
     while True:
         msg = _recv(request_fd)
         if msg is None:

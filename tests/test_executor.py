@@ -112,3 +112,16 @@ def test_dask_and_local_give_same_rows(tmp_path):
     pd.testing.assert_frame_equal(a[cols].reset_index(drop=True), b[cols].reset_index(drop=True),
                                   check_exact=False, rtol=1e-9)
     assert np.all(a.success.to_numpy() == b.success.to_numpy())
+
+
+def test_a_slow_starting_trial_process_does_not_eat_the_trials_time_limit(tmp_path, monkeypatch):
+    """A child that takes 3 s to start (a loaded machine importing the project) still runs a
+    0.2 s trial within its 2 s limit: the clock starts when the child is ready."""
+    from pipeline.sandbox import Sandbox
+    slow = [sys.executable, "-c", "import runpy, time; time.sleep(3); "
+                                  "runpy.run_module('pipeline.sandbox', run_name='__main__')"]
+    monkeypatch.setattr(Sandbox, "_command", lambda self: slow)
+    exp = load_experiment(DATA / "probe.yaml")
+    run_experiment(exp, tmp_path / "probe", trials=1, workers=1, only="ok", quiet=True)
+    row = load_table(tmp_path / "probe").iloc[0]
+    assert row.status == "ok" and row.success, row.failure_reason
