@@ -123,9 +123,11 @@ def candidates(yaml_path: str) -> list[Path]:
         axes[0].plot(n, rate, marker="o", label=key)
         axes[1].errorbar(n, med, yerr=[med - lo, hi - med], marker="o", capsize=3, label=key)
         axes[2].plot(n, active, marker="o", label=key)
+    counts = sorted({len(c.task.scene.pairs) for c in exp.conditions})
     for ax, label in zip(axes, ("success rate", "solve time, converged runs (s)",
                                 "pairs with a force, mean per trial")):
         ax.set_xscale("log", base=2)
+        ax.set_xticks(counts, [str(n) for n in counts])
         ax.set_xlabel("contact candidates")
         ax.set_ylabel(label)
     axes[1].set_yscale("log")
