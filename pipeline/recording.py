@@ -1,10 +1,23 @@
-"""Reading Rerun recordings back into numpy (tests, figures): scalar series and line strips.
-Each task kind writes its own recordings (e.g. pipeline.tasks.pushing.recording)."""
+"""Rerun recordings: the scalar-series writer the task kinds' recordings share, and reading
+recordings back into numpy (tests, figures): scalar series and line strips. Each task kind
+writes its own recordings (pipeline.tasks.pushing.recording, pipeline.tasks.arm_recording)."""
 from __future__ import annotations
 
 from pathlib import Path
 
 import numpy as np
+
+
+def log_series(rec, entity: str, index, values: np.ndarray, names: list[str], colors,
+               step: bool) -> None:
+    """Scalar lines `names` of one entity: values (lines, T) over `index` (a TimeColumn),
+    drawn as steps (held until the next value) when `step`."""
+    import rerun as rr
+    rec.log(entity, rr.SeriesLines(names=names, colors=colors,
+                                   interpolation_mode="StepAfter" if step else None),
+            static=True)
+    rec.send_columns(entity, indexes=[index],
+                     columns=rr.Scalars.columns(scalars=np.asarray(values, float).T))
 
 
 def read_series(path: Path) -> dict[str, tuple[np.ndarray, np.ndarray]]:

@@ -124,10 +124,12 @@ def inverse_kinematics(scene: ArmScene, tip_xyz_m, tool_axis_dir, seed_q: np.nda
     return np.asarray(sol["x"]).ravel(), float(np.linalg.norm(np.asarray(sol["g"]).ravel()))
 
 
+@lru_cache(maxsize=64)
 def start_configuration(scene: ArmScene) -> np.ndarray:
-    """The arm's start configuration (rad): the tip at `arm.start.tip_xyz_m` exactly, tool0's
-    z axis towards `arm.start.tool_axis`, q near `arm.start.seed_q_rad`. Raises ValueError
-    naming the keys when the tip cannot be put there."""
+    """The arm's start configuration (rad, read-only, solved once per scene): the tip at
+    `arm.start.tip_xyz_m` exactly, tool0's z axis towards `arm.start.tool_axis`, q near
+    `arm.start.seed_q_rad`. Raises ValueError naming the keys when the tip cannot be put
+    there."""
     start = scene.arm.start
     q, miss = inverse_kinematics(scene, start.tip_xyz_m, start.tool_axis,
                                  np.asarray(start.seed_q_rad, float))
@@ -135,6 +137,7 @@ def start_configuration(scene: ArmScene) -> np.ndarray:
         raise ValueError(f"arm.start.tip_xyz_m {list(start.tip_xyz_m)} is out of the arm's reach "
                          f"from arm.base_xyz_m {list(scene.arm.base_xyz_m)} (the nearest tip "
                          f"position from arm.start.seed_q_rad misses it by {miss:.3f} m)")
+    q.flags.writeable = False  # cached: one array for every caller
     return q
 
 
@@ -160,6 +163,7 @@ SKELETON = ("base_link", "shoulder_link", "upper_arm_link", "forearm_link", "wri
 """The link frames whose origins, joined in order and then to the tip, draw the arm."""
 
 
+@lru_cache(maxsize=64)
 def knot_function(scene: ArmScene) -> ca.Function:
     """Numeric geometry of one knot: (q, v, q_box, v_box) -> tip (3,), skeleton (3, 9) (the
     SKELETON frames' origins, then the tip), and per pair (columns) phi (1, P), slip along

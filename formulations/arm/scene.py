@@ -13,9 +13,6 @@ from pydantic import Field, model_validator
 
 from formulations.schema import Strict
 
-FACES = ("-x", "+x", "-y", "+y")
-"""The box's vertical faces by their outward normal in the box frame."""
-
 
 class Tip(Strict):
     """The pusher tip: a sphere of `radius_m` centred `offset_m` from tool0 along tool0's z."""

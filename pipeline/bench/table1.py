@@ -15,22 +15,22 @@ from pipeline.sampling import trial_rng
 from pipeline.tasks import arm_pushing
 from solvers.registry import unavailable_reason
 
-PAPER_TIME = {  # Table 1, average time over converged runs (s)
-    "ipopt_with_ca": 5.19, "ipopt_without_ca": 18.91, "snopt_with_ca": 24.53,
-    "snopt_without_ca": 27.93, "ipopt_stc": 20.09, "ipopt_cc": 25.85, "snopt_stc": 6.45,
-    "snopt_cc": 18.05}
 RATIOS = (("ipopt_with_ca", "ipopt_without_ca"), ("snopt_with_ca", "snopt_without_ca"),
           ("ipopt_stc", "ipopt_cc"), ("snopt_stc", "snopt_cc"))
 YAMLS = ("table1_contact_activation.yaml", "table1_friction.yaml")
+"""The Table 1 experiments; their columns are the conditions with a `report.paper` entry (the
+paper's figures, copied into the YAML once)."""
 
 
 def run(n_goals: int) -> None:
     print(f"\n## 5. Table 1's columns, {n_goals} goals each, side by side (solver time; the "
           "MuJoCo replay not timed)\n")
     stats: dict[str, dict] = {}
+    paper: dict[str, float] = {}
     for name in YAMLS:
         exp = load_experiment(f"experiments/{name}")
-        conds = [c for c in exp.conditions if c.name in PAPER_TIME
+        paper.update({c: v["time_avg_s"] for c, v in exp.report.paper.items()})
+        conds = [c for c in exp.conditions if c.name in exp.report.paper
                  and not unavailable_reason(c.solver.name)]
         rows: dict[str, list] = {c.name: [] for c in conds}
         for i in range(n_goals):
@@ -48,9 +48,9 @@ def run(n_goals: int) -> None:
     print("|---|---|---|---|---|---|")
     for cname, s in stats.items():
         print(f"| {cname} | {s['success']:.2f} | {s['converged']:.2f} | {s['avg']:.2f} | "
-              f"{s['median']:.2f} | {PAPER_TIME[cname]:.2f} |")
+              f"{s['median']:.2f} | {paper[cname]:.2f} |")
     print("\n| ratio (avg over converged) | ours | paper |\n|---|---|---|")
     for a, b in RATIOS:
         if a in stats and b in stats:
             print(f"| {a} / {b} | {stats[a]['avg'] / stats[b]['avg']:.2f} | "
-                  f"{PAPER_TIME[a] / PAPER_TIME[b]:.2f} |")
+                  f"{paper[a] / paper[b]:.2f} |")

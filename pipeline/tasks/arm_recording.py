@@ -18,6 +18,7 @@ import rerun as rr
 import rerun.blueprint as rrb
 
 from formulations.arm.ur3e import JOINTS
+from pipeline.recording import log_series
 
 FORCE_SCALE_M_PER_N = 0.01
 PAIR_COLORS = [[220, 60, 60], [60, 160, 60], [60, 90, 220], [200, 140, 30], [150, 60, 200],
@@ -41,14 +42,6 @@ def blueprint(rotation: bool) -> rrb.Blueprint:
             rrb.Vertical(rrb.TimeSeriesView(origin="series/torque", name="joint torque (N m)"),
                          name="arm")),
         column_shares=[3, 2]), collapse_panels=True)
-
-
-def _series(rec, entity: str, index, values: np.ndarray, names: list[str], colors,
-            step: bool) -> None:
-    rec.log(entity, rr.SeriesLines(names=names, colors=colors,
-                                   interpolation_mode="StepAfter" if step else None), static=True)
-    rec.send_columns(entity, indexes=[index],
-                     columns=rr.Scalars.columns(scalars=np.asarray(values, float).T))
 
 
 def _quaternions_z(angle: np.ndarray) -> np.ndarray:
@@ -112,22 +105,22 @@ def record_arm(path: Path, recording_id: str, traj: dict[str, np.ndarray]) -> No
         sources.append(("replay", traj["replay_q_box"], traj["replay_v_box"], REPLAY))
     for name, q_box, v_box, color in sources:
         if rotation:
-            _series(rec, f"series/box/angle/{name}", times, q_box, [name], [color], False)
+            log_series(rec, f"series/box/angle/{name}", times, q_box, [name], [color], False)
         else:
-            _series(rec, f"series/box/position/{name}", times, q_box, [f"x {name}", f"y {name}"],
+            log_series(rec, f"series/box/position/{name}", times, q_box, [f"x {name}", f"y {name}"],
                     [color, [c // 2 for c in color]], False)
-        _series(rec, f"series/box/speed/{name}", times, np.linalg.norm(v_box, axis=0)[None],
+        log_series(rec, f"series/box/speed/{name}", times, np.linalg.norm(v_box, axis=0)[None],
                 [name], [color], False)
-    _series(rec, "series/torque", steps, traj["tau"], list(JOINTS),
+    log_series(rec, "series/torque", steps, traj["tau"], list(JOINTS),
             PAIR_COLORS[:len(JOINTS)], True)
     colors = [PAIR_COLORS[c % len(PAIR_COLORS)] for c in range(n_pairs)]
     names = [f"pair {c}" for c in range(n_pairs)]
-    _series(rec, "series/normal_force", steps, np.array([traj[f"fn_{c}"] for c in range(n_pairs)]),
+    log_series(rec, "series/normal_force", steps, np.array([traj[f"fn_{c}"] for c in range(n_pairs)]),
             names, colors, True)
-    _series(rec, "series/tangential_force", steps,
+    log_series(rec, "series/tangential_force", steps,
             np.array([np.abs(traj[f"ft_{c}"]).sum(axis=0) for c in range(n_pairs)]),
             [f"|ft|_1 {name}" for name in names], colors, True)
-    _series(rec, "series/slack", steps, traj["slack"][None], ["largest slack"], [[90, 90, 90]],
+    log_series(rec, "series/slack", steps, traj["slack"][None], ["largest slack"], [[90, 90, 90]],
             True)
     rec.disconnect()
 

@@ -28,6 +28,7 @@ import rerun as rr
 import rerun.blueprint as rrb
 
 from formulations.pusher_slider.model import MODE_NAMES
+from pipeline.recording import log_series
 
 PUSHER_RADIUS_M = 0.004  # drawn size of the pusher
 FORCE_SCALE_M_PER_N = 0.05
@@ -84,16 +85,6 @@ def blueprint(traj: dict) -> rrb.Blueprint:
         rrb.Tabs(*tabs), column_shares=[3, 2]), collapse_panels=True)
 
 
-def _series(rec, entity: str, index, values: np.ndarray, names: list[str], colors,
-            step: bool) -> None:
-    """Scalar lines `names` of one entity: values (lines, T) over `index`."""
-    rec.log(entity, rr.SeriesLines(names=names, colors=colors,
-                                   interpolation_mode="StepAfter" if step else None),
-            static=True)
-    rec.send_columns(entity, indexes=[index],
-                     columns=rr.Scalars.columns(scalars=np.asarray(values, float).T))
-
-
 def record_pushing(path: Path, recording_id: str, traj: dict[str, np.ndarray]) -> None:
     """Write `traj` (time_s, x_ref, x_rollout, optional x_plan, u_plan, mode_plan, mode_plant,
     slider_side_m; for episodes x_horizon (steps, 4, N+1), solve_time_s, iterations,
@@ -110,29 +101,29 @@ def record_pushing(path: Path, recording_id: str, traj: dict[str, np.ndarray]) -
         if key not in traj:
             continue
         x, color = traj[key], COLORS[source]
-        _series(rec, f"series/position/{source}", times, x[:2], [f"x {source}", f"y {source}"],
+        log_series(rec, f"series/position/{source}", times, x[:2], [f"x {source}", f"y {source}"],
                 [color, [c // 2 for c in color]], False)
-        _series(rec, f"series/heading/{source}", times, x[2:3], [source], [color], False)
+        log_series(rec, f"series/heading/{source}", times, x[2:3], [source], [color], False)
         if source != "reference":
-            _series(rec, f"series/contact_point/{source}", times, x[3:4], [source], [color],
+            log_series(rec, f"series/contact_point/{source}", times, x[3:4], [source], [color],
                     False)
     u = traj["u_plan"]
-    _series(rec, "series/force", knots, u[:2], ["fn", "ft"], [[200, 60, 60], [60, 160, 60]],
+    log_series(rec, "series/force", knots, u[:2], ["fn", "ft"], [[200, 60, 60], [60, 160, 60]],
             True)
-    _series(rec, "series/slip", knots, u[2:], ["dpy"], [[120, 80, 200]], True)
+    log_series(rec, "series/slip", knots, u[2:], ["dpy"], [[120, 80, 200]], True)
     for source in ("plan", "plant"):
         names = np.array(MODE_NAMES)[np.asarray(traj[f"mode_{source}"], int)]
         rec.send_columns(f"modes/{source}", indexes=[knots],
                          columns=rr.StateChange.columns(state=list(names)))
     if "x_horizon" in traj:
         grey = [[90, 90, 90]]
-        _series(rec, "series/command", knots, traj["pusher_velocity_world"], ["vx", "vy"],
+        log_series(rec, "series/command", knots, traj["pusher_velocity_world"], ["vx", "vy"],
                 [[200, 60, 60], [60, 160, 60]], True)
-        _series(rec, "series/solve_time", knots, 1e3 * traj["solve_time_s"][None],
+        log_series(rec, "series/solve_time", knots, 1e3 * traj["solve_time_s"][None],
                 ["solve time"], grey, True)
-        _series(rec, "series/iterations", knots, traj["iterations"][None], ["iterations"],
+        log_series(rec, "series/iterations", knots, traj["iterations"][None], ["iterations"],
                 grey, True)
-        _series(rec, "series/violation", knots, traj["constraint_violation"][None],
+        log_series(rec, "series/violation", knots, traj["constraint_violation"][None],
                 ["largest constraint violation"], grey, True)
         strips = np.ascontiguousarray(traj["x_horizon"][:, :2].transpose(0, 2, 1))
         rec.send_columns("world/horizon", indexes=[knots],
