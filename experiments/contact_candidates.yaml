@@ -16,8 +16,9 @@ description: >
 trials: 20
 
 anchors:                            # as in table1_contact_activation.yaml
-  ipopt: &ipopt {name: ipopt, tol: 1.0e-6, max_iter: 3000, options: {mu_strategy: adaptive}}
-  snopt: &snopt {name: snopt, tol: 1.0e-6, max_iter: 3000}
+  # derivatives: compiled_stages added after the first runs, as there (see its note)
+  ipopt: &ipopt {name: ipopt, tol: 1.0e-6, max_iter: 3000, derivatives: compiled_stages, options: {mu_strategy: adaptive}}
+  snopt: &snopt {name: snopt, tol: 1.0e-6, max_iter: 3000, derivatives: compiled_stages}
   stc: &stc {kind: stc, form: smooth, eps: 0.01, slack_weight: 1.0e4}
   ca: &ca {task: state, form: smooth, eps: 0.01}
   none: &none {task: none}

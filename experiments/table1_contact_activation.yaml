@@ -59,13 +59,17 @@ task:
     free_box: true                  # the extra: the same replay with a free box
 
 anchors:
+  # derivatives: compiled_stages on every IPOPT and SNOPT column (added 2026-12-16 after the
+  # first runs, for speed alone: the derivatives are CasADi's own to 1e-14, assembled from one
+  # stage's compiled functions, 12 -> 4 ms an IPOPT iteration on the rotation task; rounding
+  # changes the iteration paths, so every column was rerun)
   # IPOPT with its adaptive barrier update, on every IPOPT column: in a trial of 5 rotation
   # goals before any full run, the default monotone update took median 565 (STC) and ~300 (CC)
   # iterations, the adaptive one 177 and 89, every solve converged either way; the *_monotone
   # columns keep IPOPT's defaults, on both sides
-  ipopt: &ipopt {name: ipopt, tol: 1.0e-6, max_iter: 3000, options: {mu_strategy: adaptive}}
-  ipopt_monotone: &ipopt_monotone {name: ipopt, tol: 1.0e-6, max_iter: 3000}
-  snopt: &snopt {name: snopt, tol: 1.0e-6, max_iter: 3000}
+  ipopt: &ipopt {name: ipopt, tol: 1.0e-6, max_iter: 3000, derivatives: compiled_stages, options: {mu_strategy: adaptive}}
+  ipopt_monotone: &ipopt_monotone {name: ipopt, tol: 1.0e-6, max_iter: 3000, derivatives: compiled_stages}
+  snopt: &snopt {name: snopt, tol: 1.0e-6, max_iter: 3000, derivatives: compiled_stages}
   stc: &stc {kind: stc, form: smooth, eps: 0.01, slack_weight: 1.0e4}
   ca: &ca {task: state, form: smooth, eps: 0.01}             # m: the trigger n^T d
   fixed_mask: &fixed_mask {task: start, form: smooth, eps: 0.01}

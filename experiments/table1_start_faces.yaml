@@ -18,7 +18,8 @@ task:
         tool_axis: [0.0, 1.0, 0.0]
         seed_q_rad: [-3.3, -3.19, -0.03, -2.29, 3.04, -2.21]
 anchors:                            # as in table1_contact_activation.yaml
-  ipopt: &ipopt {name: ipopt, tol: 1.0e-6, max_iter: 3000, options: {mu_strategy: adaptive}}
+  # derivatives: compiled_stages added after the first runs, as there (see its note)
+  ipopt: &ipopt {name: ipopt, tol: 1.0e-6, max_iter: 3000, derivatives: compiled_stages, options: {mu_strategy: adaptive}}
   stc: &stc {kind: stc, form: smooth, eps: 0.01, slack_weight: 1.0e4}
   ca: &ca {task: state, form: smooth, eps: 0.01}
 conditions:

@@ -65,6 +65,14 @@ def build_specs(exp: Experiment, conditions: list[Condition], indices: list[int]
     return specs
 
 
+def prepare(conditions: list[Condition], todo: list[TrialSpec]) -> None:
+    """Each task kind's preparation of the conditions that have trials to run."""
+    names = {s.condition_name for s in todo}
+    for c in conditions:
+        if c.name in names and c.task_kind.prepare is not None:
+            c.task_kind.prepare(c)
+
+
 def run_experiment(exp: Experiment, out_dir: Path, *, only: str | None = None,
                    trials: int | None = None, trial: int | None = None, workers: int = 1,
                    executor: str = "local", address: str | None = None, force: bool = False,
@@ -97,6 +105,7 @@ def run_experiment(exp: Experiment, out_dir: Path, *, only: str | None = None,
                         stream=io.StringIO() if quiet else sys.stderr)
     failed = 0
     if todo:
+        prepare(conditions, todo)
         rows = run_local(todo, workers) if executor == "local" else \
             run_dask(todo, workers, address)
         for row in rows:

@@ -20,6 +20,7 @@ from typing import Callable
 import casadi as ca
 import numpy as np
 
+from solvers.compiled_stages import derivative_functions
 from solvers.problems import NlpProblem
 from solvers.native_options import nlp_refusal
 from solvers.registry import SolverBackend, check_optional_settings, register
@@ -116,13 +117,15 @@ def make_solve(name: str, option_map: Callable, carries_state: Callable[[dict], 
         if settings.jit:
             opts.update(JIT_OPTIONS)
         opts.setdefault("calc_lam_p", False)  # the parameters' multipliers: unused, not free
-        key = (name, settings.hessian, repr(sorted(opts.items(), key=str)), problem.structure_key)
+        key = (name, settings.hessian, settings.derivatives, repr(sorted(opts.items(), key=str)), problem.structure_key)
         build_s = 0.0
         if key not in _CACHE:
             t0 = time.perf_counter()
             if settings.hessian == "gauss_newton":
                 opts.pop("convexify_strategy", None)
                 opts.update(hess_lag=gauss_newton_hessian(problem))
+            if settings.derivatives == "compiled_stages":
+                opts.update(derivative_functions(problem))
             scale = ca.SX.sym("objective_scale")  # a parameter: one build serves every scale
             nlp = {"x": problem.w, "p": ca.vertcat(problem.p, scale), "f": scale * problem.f,
                    "g": problem.g}

@@ -17,4 +17,5 @@ def ipopt_options(tol: float, max_iter: int, native: dict, time_limit_s: float |
     return "ipopt", {"ipopt": ipopt, "print_time": False, "record_time": True}
 
 
-register_casadi("ipopt", "ipopt", ipopt_options, optional=(), quiet={"print_level": 0})
+register_casadi("ipopt", "ipopt", ipopt_options, optional=("derivatives",),
+                quiet={"print_level": 0})

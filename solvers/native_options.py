@@ -82,8 +82,9 @@ def probe_problem() -> NlpProblem:
 
 
 def nlp_refusal(solve, settings: SolverSettings) -> str | None:
-    """Solve the probe with `settings` (no JIT) through a backend's `solve`; what it refused."""
-    settings = settings.model_copy(update={"jit": False})
+    """Solve the probe with `settings` (nothing compiled) through a backend's `solve`; what it
+    refused."""
+    settings = settings.model_copy(update={"jit": False, "derivatives": "symbolic"})
     with captured_output() as out:
         try:
             solve(probe_problem(), settings, None)

@@ -11,6 +11,30 @@ import casadi as ca
 import numpy as np
 
 
+@dataclass(frozen=True)
+class StageBlock:
+    """Copies of one stage of an NLP: the stage's constraints g(z; p) and cost f(z; p) in its own
+    variables z, and where each copy sits in the whole problem: copy i takes z = w[w_index[i]]
+    and gives the rows g[g_rows[i]]. Lets a solver compile one stage's derivatives and assemble
+    the whole problem's from them (solvers.compiled_stages)."""
+
+    z: ca.SX
+    p: ca.SX
+    g: ca.SX
+    f: ca.SX
+    w_index: np.ndarray  # (copies, len(z)) int
+    g_rows: np.ndarray  # (copies, len(g)) int
+
+
+@dataclass(frozen=True)
+class StageStructure:
+    """An NLP as stage blocks plus the rest: the rows in no block and `rest_cost`, the part of
+    the cost in no block (f = rest_cost + the blocks' costs)."""
+
+    blocks: tuple[StageBlock, ...]
+    rest_cost: ca.SX
+
+
 @dataclass
 class NlpProblem:
     """A CasADi NLP  min f(w; p)  s.t.  lbw <= w <= ubw,  lbg <= g(w; p) <= ubg, from guess w0.
@@ -18,7 +42,8 @@ class NlpProblem:
     `p` are parameters with values `p_value` (initial state, reference): problems that differ
     only in them share `structure_key`, so a solver built once is reused. `equality[i]` tells
     whether g_i is an equality (Fatrop needs it); `decode` maps a solution vector to named
-    numpy trajectories.
+    numpy trajectories; `stages`, where the builder knows it, is the problem as copies of one
+    stage.
     """
 
     w: ca.SX
@@ -38,6 +63,7 @@ class NlpProblem:
     param_shapes: dict[str, tuple[int, int]]
     row_groups: dict[str, list[np.ndarray]]
     meta: dict = field(default_factory=dict)
+    stages: StageStructure | None = None  # set by builders that repeat a stage template
     lam_x0: np.ndarray | None = None
     lam_g0: np.ndarray | None = None
 

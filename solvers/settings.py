@@ -9,7 +9,9 @@ solver's `hessian` ('exact', or 'gauss_newton': the cost's Hessian alone) and
 `real_time_iteration` (stopping at `max_iter` is a success with the last iterate, a fixed number
 of iterations per control step), and for solvers without NLP scaling of their own
 `objective_scaling` ('gradient': IPOPT's gradient-based rule, see
-solvers.casadi_nlp.objective_scale). `SolverConfig` adds the registered solver's `name`.
+solvers.casadi_nlp.objective_scale), and for IPOPT and SNOPT `derivatives` ('compiled_stages':
+the derivatives assembled from one stage's compiled ones, see solvers.compiled_stages).
+`SolverConfig` adds the registered solver's `name`.
 """
 from __future__ import annotations
 
@@ -32,12 +34,23 @@ class SolverSettings(BaseModel):
     objective_scaling: Literal["none", "gradient"] = Field(
         "none", description="fatrop and sqp: 'gradient' scales the objective by IPOPT's "
         "gradient-based rule, which those solvers lack")
+    derivatives: Literal["symbolic", "compiled_stages"] = Field(
+        "symbolic", description="ipopt and snopt: 'compiled_stages' assembles the problem's "
+        "derivatives from one stage's, compiled (solvers.compiled_stages)")
     options: dict[str, Any] = {}
+
+    @model_validator(mode="after")
+    def _one_compilation(self):
+        if self.jit and self.derivatives == "compiled_stages":
+            raise ValueError("jit and derivatives: compiled_stages both compile the problem; "
+                             "choose one")
+        return self
 
 
 # settings only some backends support (SolverBackend.optional_settings), with their defaults
 OPTIONAL_SETTINGS = {name: SolverSettings.model_fields[name].default
-                     for name in ("hessian", "real_time_iteration", "objective_scaling")}
+                     for name in ("hessian", "real_time_iteration", "objective_scaling",
+                                 "derivatives")}
 
 
 def optional_settings_used(settings: SolverSettings) -> list[str]:

@@ -19,8 +19,9 @@ import numpy as np
 
 from solvers.problems import NlpProblem
 from solvers.casadi_nlp import bound_violation
+from solvers.compiled_stages import derivative_functions
 from solvers.native_options import nlp_refusal
-from solvers.registry import SolverBackend, register
+from solvers.registry import SolverBackend, check_optional_settings, register
 from solvers.result import SolveResult
 from solvers.settings import SolverSettings
 
@@ -39,15 +40,24 @@ def _availability() -> str | None:
     return None
 
 
-def _functions(problem: NlpProblem):
-    if problem.structure_key not in _CACHE:
-        jac_g = ca.jacobian(problem.g, problem.w)
-        grad_f = ca.gradient(problem.f, problem.w)
-        f = ca.Function("f", [problem.w, problem.p], [problem.f, grad_f])
-        g = ca.Function("g", [problem.w, problem.p], [problem.g, jac_g])
-        rows, cols = jac_g.sparsity().get_triplet()
-        _CACHE[problem.structure_key] = (f, g, (np.array(rows, int), np.array(cols, int)))
-    return _CACHE[problem.structure_key]
+def _functions(problem: NlpProblem, derivatives: str):
+    """(f, grad f) and (g, jac g) of (w, p), and the Jacobian's pattern (rows, cols)."""
+    key = (problem.structure_key, derivatives)
+    if key not in _CACHE:
+        if derivatives == "compiled_stages":
+            compiled = derivative_functions(problem)
+            w, p = ca.MX.sym("w", problem.w.shape[0]), ca.MX.sym("p", problem.p.shape[0])
+            unscaled = ca.vertcat(p, 1.0)
+            f = ca.Function("f", [w, p], compiled["grad_f"](w, unscaled))
+            g = ca.Function("g", [w, p], compiled["jac_g"](w, unscaled))
+        else:
+            f = ca.Function("f", [problem.w, problem.p],
+                            [problem.f, ca.gradient(problem.f, problem.w)])
+            g = ca.Function("g", [problem.w, problem.p],
+                            [problem.g, ca.jacobian(problem.g, problem.w)])
+        rows, cols = g.sparsity_out(1).get_triplet()
+        _CACHE[key] = (f, g, (np.array(rows, int), np.array(cols, int)))
+    return _CACHE[key]
 
 
 def _dense(values: ca.DM, pattern: tuple[np.ndarray, np.ndarray], shape) -> np.ndarray:
@@ -75,7 +85,8 @@ def solve(problem: NlpProblem, settings: SolverSettings,
     from pydrake.solvers import CommonSolverOption, MathematicalProgram, SnoptSolver, SolverOptions
 
     t_build = time.perf_counter()
-    f_fun, g_fun, pattern = _functions(problem)
+    check_optional_settings("snopt", settings)
+    f_fun, g_fun, pattern = _functions(problem, settings.derivatives)
     p_val = problem.p_value
     prog = MathematicalProgram()
     w = prog.NewContinuousVariables(problem.w.shape[0], "w")
@@ -147,4 +158,5 @@ def solve(problem: NlpProblem, settings: SolverSettings,
 
 
 register(SolverBackend(name="snopt", problem_kind="nlp", solve=solve, availability=_availability,
+                       optional_settings=frozenset({"derivatives"}),
                        check_options=lambda s: nlp_refusal(solve, s)))

@@ -11,6 +11,9 @@ DATA = Path(__file__).resolve().parent / "data"
 sys.path.insert(0, str(ROOT))
 for var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(var, "1")
+# compiled stage derivatives (solvers.compiled_stages) unoptimised: the same code, 4 s to
+# compile an arm stage instead of 30 s
+os.environ.setdefault("STC_CIP_GCC_OPT", "-O0")
 
 
 @pytest.fixture

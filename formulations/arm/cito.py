@@ -100,25 +100,46 @@ def _support_friction(scene: ArmScene, v_box) -> ca.SX:
     return -b.mu_ground * b.mass_kg * scene.gravity_mps2 * v_box / speed
 
 
+def _state_bounds(scene: ArmScene) -> tuple[np.ndarray, np.ndarray]:
+    n_box = geo.box_dofs(scene)
+    lim = joint_limits()
+    return (np.r_[lim.lower, -lim.velocity, np.full(2 * n_box, -np.inf)],
+            np.r_[lim.upper, lim.velocity, np.full(2 * n_box, np.inf)])
+
+
+def _params(b: NlpBuilder, scene: ArmScene):
+    """The parameters 'x_init' (the start state) and 'goal' (the box's goal coordinates)."""
+    n_box = geo.box_dofs(scene)
+    return (b.param("x_init", np.zeros(2 * len(JOINTS) + 2 * n_box)),
+            b.param("goal", np.zeros(n_box)))
+
+
+def stage_template(cfg: ArmCitoFormulation, scene: ArmScene, horizon: ArmHorizon,
+                   limits: ArmLimits) -> NlpProblem:
+    """One stage k -> k+1 as its own NLP, variables x_k, x_{k+1} and the stage's inputs."""
+    b = NlpBuilder()
+    x_init, goal = _params(b, scene)
+    x_lb, x_ub = _state_bounds(scene)
+    x_k, x_next = b.var("x", x_lb.size, lb=x_lb, ub=x_ub), b.var("x", x_lb.size, lb=x_lb, ub=x_ub)
+    _add_stage(b, cfg, scene, horizon.h, limits, x_k, x_next, x_init, goal)
+    return b.build(structure_key="stage " + repr((cfg, scene, horizon, limits)))
+
+
 @lru_cache(maxsize=16)
 def symbolic_nlp(cfg: ArmCitoFormulation, scene: ArmScene, horizon: ArmHorizon,
                  limits: ArmLimits) -> NlpProblem:
-    """The NLP with parameters 'x_init' (the start state) and 'goal' (the box's goal
-    coordinates); built once per structure, every goal reuses it."""
+    """The NLP with parameters 'x_init' and 'goal': N copies of the stage template, built once
+    per structure, every goal reuses it."""
     n_arm, n_box = len(JOINTS), geo.box_dofs(scene)
-    nx = 2 * n_arm + 2 * n_box
-    lim = joint_limits()
-    x_lb = np.r_[lim.lower, -lim.velocity, np.full(2 * n_box, -np.inf)]
-    x_ub = np.r_[lim.upper, lim.velocity, np.full(2 * n_box, np.inf)]
+    stage = stage_template(cfg, scene, horizon, limits)
+    x_lb, x_ub = _state_bounds(scene)
     b = NlpBuilder()
-    x_init, goal = b.param("x_init", np.zeros(nx)), b.param("goal", np.zeros(n_box))
-    x_k = b.var("x", nx, lb=x_lb, ub=x_ub)
+    x_init, goal = _params(b, scene)
+    x_k = b.var("x", x_lb.size, lb=x_lb, ub=x_ub)
     b.equal(x_k - x_init, tag="initial_state")
     for _ in range(horizon.n):
-        x_next = b.var("x", nx, lb=x_lb, ub=x_ub)
-        _add_stage(b, cfg, scene, horizon.h, limits, x_k, x_next, x_init, goal)
+        x_k = b.repeat(stage, {"x": [x_k]})["x"][1]
         b.end_stage()
-        x_k = x_next
     _, _, q_box, v_box = _split(x_k, n_arm, n_box)
     b.equal(q_box - goal, tag="goal")
     b.at_most(ca.sumsqr(v_box) - limits.final_box_speed ** 2)  # the box's speed

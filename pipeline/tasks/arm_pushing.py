@@ -14,7 +14,7 @@ from typing import Literal
 import numpy as np
 from pydantic import Field, model_validator
 
-from formulations.arm.cito import ArmHorizon, ArmLimits, build, plan
+from formulations.arm.cito import ArmHorizon, ArmLimits, build, plan, symbolic_nlp
 from formulations.arm.geometry import knot_function, start_configuration, unreachable_pairs
 from formulations.arm.scene import ArmScene
 from formulations.schema import Range, Strict
@@ -23,6 +23,7 @@ from plants.registry import PLANTS
 from pipeline.tasks.arm_recording import record_arm
 from pipeline.tasks.outcome import TrialOutcome, solve_columns
 from pipeline.tasks.registry import TASKS, TaskKind
+from solvers.compiled_stages import compile_stages
 from solvers.registry import get_solver
 
 
@@ -294,6 +295,15 @@ def check(condition) -> None:
             for i, miss in far) + " with the box at box.start_xy_m from arm.base_xyz_m")
 
 
+def prepare(condition) -> None:
+    """Compile the problem's stage derivatives once, before the trials (they find them in the
+    cache instead of compiling within their time limit)."""
+    if condition.solver.derivatives == "compiled_stages":
+        task = condition.task
+        compile_stages(symbolic_nlp(condition.formulation, task.scene, task.horizon,
+                                    task.limits))
+
+
 METRICS = ("solver_success", "solve_wall_time_s", "build_time_s", "box_final_error_m",
            "box_final_error_rad", "box_final_speed", "slack_max", "complementarity_max",
            "phantom_force_max_n", "friction_violation_max_n", "normal_force_max_n",
@@ -304,4 +314,5 @@ METRICS = ("solver_success", "solve_wall_time_s", "build_time_s", "box_final_err
 
 TASKS.register(TaskKind(name="arm_pushing", config=ArmPushingTask,
                         formulations=frozenset({"arm_cito"}), sample=sample, run=run,
-                        metrics=METRICS, record=record_arm, check=check))
+                        metrics=METRICS, record=record_arm, check=check,
+                        prepare=prepare))

@@ -5,8 +5,10 @@ A kind declares its config schema (`kind: Literal[name]`, validated as the condi
 from `(experiment seed, trial index)` only), `run(condition, sample, time_limit_s) ->
 TrialOutcome`, `record(path, recording_id, trajectories)` (its Rerun recording, or None),
 the task metrics its rows carry (what `report.metrics` may name), whether its trials are
-episodes (a condition may name an `initial_solver`), and `check(condition)` for what the
-condition's parts must agree on (raise ValueError naming the keys).
+episodes (a condition may name an `initial_solver`), `check(condition)` for what the
+condition's parts must agree on (raise ValueError naming the keys), and `prepare(condition)`,
+run once per condition before its trials, in the runner's process: what every trial would
+otherwise repeat and count in its time (compiling the problem's derivatives).
 """
 from __future__ import annotations
 
@@ -27,6 +29,7 @@ class TaskKind:
     record: Callable | None = None
     episodes: bool = False
     check: Callable | None = None
+    prepare: Callable | None = None
     availability: Callable[[], str | None] = always_available
 
 
