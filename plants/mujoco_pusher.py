@@ -131,6 +131,34 @@ class MujocoPushingPlant(SimulatedPlant):
         py = -math.sin(wrapped) * dx + math.cos(wrapped) * dy
         return np.array([x, y, self._theta, py])
 
+    def block_pose(self) -> np.ndarray:
+        """[x, y, theta] (m, m, rad; world frame) of the box, theta continuous."""
+        return self.state[:3]
+
+    def pusher_xy(self) -> np.ndarray:
+        """The pusher centre's position (m, world frame)."""
+        return self.data.qpos[self._pusher_q:self._pusher_q + 2].copy()
+
+    def place_pusher(self, xy: np.ndarray) -> None:
+        """Put the pusher at rest at `xy` (m, world frame), the box where it is."""
+        self.data.qpos[self._pusher_q:self._pusher_q + 2] = xy
+        self.data.qvel[self.model.joint("pusher_x").dofadr[0]:][:2] = 0.0
+        self._mj.mj_forward(self.model, self.data)
+
+    def apply_impulse(self, point_xy: np.ndarray, impulse_xy: np.ndarray) -> None:
+        """An impulse (N s, world frame, horizontal) on the box at `point_xy` (m, world frame,
+        at the box's mid-height): its velocity jumps as rigid-body dynamics says."""
+        body = self.model.body("slider").id
+        jac_p, jac_r = np.zeros((3, self.model.nv)), np.zeros((3, self.model.nv))
+        point = np.r_[point_xy, self.data.xpos[body][2]]
+        self._mj.mj_jac(self.model, self.data, jac_p, jac_r, point, body)
+        impulse = np.r_[impulse_xy, 0.0]
+        m_inv_jt = np.zeros(self.model.nv)
+        self._mj.mj_solveM(self.model, self.data, m_inv_jt.reshape(1, -1),
+                           (jac_p.T @ impulse).reshape(1, -1))
+        self.data.qvel[:] += m_inv_jt
+        self._mj.mj_forward(self.model, self.data)
+
     def describe(self) -> dict[str, float]:
         """Figures of this plant for the trial's row: its measured limit-surface ratio c (m)."""
         return {"plant_limit_surface_c_m": measure_limit_surface(self.params, self.mparams)["c"]}

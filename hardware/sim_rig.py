@@ -1,0 +1,198 @@
+"""The simulated rig: its own process, its own clock, the rig protocol on DDS (hardware.bus).
+
+    python -m hardware.sim_rig --setup SETUP.json
+
+SETUP.json holds `profile` (a RigProfile), `block_start` [x, y, theta] (m, m, rad),
+`pusher_start` [x, y] (m), `domain`, `namespace`, `origin` (the clock's origin, host seconds)
+and `duration_s` (rig seconds after which it exits). Every `tick_s` of its clock it takes the
+commands that arrived, applies the watchdog, moves the pusher's drive (PusherDrive) towards the
+command and steps MuJoCo (plants.mujoco_pusher, the block on its support grid) over the tick;
+it applies the scripted pushes when due; it captures the block's pose at the tracker's rate
+with noise and drops and publishes it after the tracker's latency, the pusher's pose likewise,
+and its status at STATUS_RATE_HZ. Only the rig knows the true pose: it writes it, with every
+push applied, to `truth` (a .npz) at exit for the recorder, never to the bus.
+
+States: 'idle' (no command received yet, the pusher held still), 'active', 'stopped' (latched:
+the watchdog saw no command for `watchdog_s`, or SIGTERM/SIGINT arrived; the pusher brought to
+rest at the drive's acceleration limit and held there whatever arrives after).
+"""
+from __future__ import annotations
+
+import argparse
+import heapq
+import itertools
+import json
+import math
+import signal
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from hardware.bus import STATUS_RATE_HZ, Bus, take
+from hardware.clock import RigClock
+from hardware.messages import planar_pose, status, velocity
+from hardware.rig_profile import PusherDrive, RigProfile
+from plants.mujoco_pusher import MujocoPushingPlant
+
+
+class DriveState:
+    """The pusher's velocity (m/s, world frame) under PusherDrive's first-order response."""
+
+    def __init__(self, drive: PusherDrive):
+        self.drive = drive
+        self.v = np.zeros(2)
+
+    def update(self, target: np.ndarray, dt: float) -> np.ndarray:
+        d = self.drive
+        target = _clip_norm(np.asarray(target, float), d.speed_max_mps)
+        change = (target - self.v) * (1.0 - math.exp(-dt / d.time_constant_s))
+        self.v = _clip_norm(self.v + _clip_norm(change, d.accel_max_mps2 * dt), d.speed_max_mps)
+        return self.v
+
+
+def _clip_norm(v: np.ndarray, limit: float) -> np.ndarray:
+    n = float(np.hypot(*v))
+    return v * (limit / n) if n > limit else v
+
+
+class SimulatedRig:
+    """One trial's rig (see the module docstring)."""
+
+    def __init__(self, setup: dict):
+        self.profile = RigProfile.model_validate(setup["profile"])
+        p = self.profile
+        self.clock = RigClock(p.time_scale, setup.get("origin"))
+        self.t0 = self.clock.now()
+        self.duration_s = float(setup["duration_s"])
+        self.truth_path = setup.get("truth")
+        start = np.asarray(setup["block_start"], float)
+        self.plant = MujocoPushingPlant(p.block, p.physics, np.r_[start, 0.0])
+        self.plant.place_pusher(np.asarray(setup["pusher_start"], float))
+        self.drive = DriveState(p.pusher)
+        self.rng = np.random.default_rng(p.seed)
+        bus = Bus(int(setup["domain"]), setup["namespace"], loopback=setup.get("loopback", True))
+        self.block_out, self.pusher_out = bus.writer("block_pose"), bus.writer("pusher_pose")
+        self.status_out, self.commands = bus.writer("rig_status"), bus.reader("pusher_command")
+        self.state, self.stop_reason = "idle", ""
+        self.command, self.last_command_t = np.zeros(2), -math.inf
+        self.heartbeat = 0
+        self.pushes = sorted(p.pushes, key=lambda e: e.time_s)
+        self.outbox: list[tuple[float, int, str, object]] = []  # (due, seq, topic, message)
+        self._seq = itertools.count()
+        self.truth: dict[str, list] = {k: [] for k in ("t", "block", "pusher", "v")}
+        self.applied: list[tuple[float, float, float, float, float]] = []
+
+    def stop(self, reason: str) -> None:
+        if self.state != "stopped":
+            self.state, self.stop_reason = "stopped", reason
+
+    def run(self) -> None:
+        p = self.profile
+        tick = p.tick_s
+        next_block, next_pusher, next_status = 0.0, 0.0, 0.0
+        k = 0
+        while True:
+            t = k * tick  # rig seconds since the start
+            if t > self.duration_s:
+                self.stop("duration reached")
+                self._publish_status(t)
+                break
+            self._read_commands(t)
+            if self.state == "active" and t - self.last_command_t > p.watchdog_s:
+                self.stop(f"watchdog: no command for {p.watchdog_s} s")
+            target = self.command if self.state == "active" else np.zeros(2)
+            v = self.drive.update(target, tick)
+            while self.pushes and self.pushes[0].time_s <= t:
+                self._push(t, self.pushes.pop(0))
+            self.plant.command(v)
+            self.plant.advance(tick)
+            t_after = t + tick
+            self._log_truth(t_after, v)
+            if t_after >= next_block:
+                next_block += 1.0 / p.tracker.rate_hz
+                self._capture_block(t_after)
+            if t_after >= next_pusher:
+                next_pusher += 1.0 / p.pusher.feedback_rate_hz
+                self._queue(t_after + p.pusher.feedback_latency_s, "pusher",
+                            planar_pose(self.t0 + t_after, *self.plant.pusher_xy(), 0.0))
+            if t_after >= next_status:
+                next_status += 1.0 / STATUS_RATE_HZ
+                self._publish_status(t_after)
+            self._send_due(t_after)
+            k += 1
+            self.clock.sleep_until(self.t0 + t_after)
+        self._save_truth()
+
+    def _read_commands(self, t: float) -> None:
+        for msg in take(self.commands):
+            _, v = velocity(msg)
+            if not np.all(np.isfinite(v)):
+                self.stop("a command that is not a finite number")
+                continue
+            if self.state == "idle":
+                self.state = "active"
+            self.command, self.last_command_t = v, t
+
+    def _push(self, t: float, push) -> None:
+        d = np.asarray(push.direction, float)
+        d = d / np.hypot(*d)
+        x, y, theta = self.plant.block_pose()
+        c, s = math.cos(theta), math.sin(theta)
+        px, py = push.point_m
+        point = np.array([x + c * px - s * py, y + s * px + c * py])
+        self.plant.apply_impulse(point, push.impulse_ns * d)
+        self.applied.append((t, *point, *(push.impulse_ns * d)))
+
+    def _capture_block(self, t: float) -> None:
+        tr = self.profile.tracker
+        if self.rng.random() < tr.drop_rate:
+            return
+        x, y, theta = self.plant.block_pose()
+        noise = self.rng.normal(0.0, [tr.position_noise_m, tr.position_noise_m, tr.angle_noise_rad])
+        self._queue(t + tr.latency_s, "block",
+                    planar_pose(self.t0 + t, x + noise[0], y + noise[1], theta + noise[2]))
+
+    def _queue(self, due: float, topic: str, msg) -> None:
+        heapq.heappush(self.outbox, (due, next(self._seq), topic, msg))
+
+    def _send_due(self, t: float) -> None:
+        while self.outbox and self.outbox[0][0] <= t + 1e-12:
+            _, _, topic, msg = heapq.heappop(self.outbox)
+            (self.block_out if topic == "block" else self.pusher_out).write(msg)
+
+    def _publish_status(self, t: float) -> None:
+        self.heartbeat += 1
+        self.status_out.write(status(self.t0 + t, self.heartbeat, self.state, self.stop_reason,
+                                     self.profile.time_scale))
+
+    def _log_truth(self, t: float, v: np.ndarray) -> None:
+        self.truth["t"].append(self.t0 + t)
+        self.truth["block"].append(self.plant.block_pose())
+        self.truth["pusher"].append(self.plant.pusher_xy())
+        self.truth["v"].append(np.array(v))
+
+    def _save_truth(self) -> None:
+        if self.truth_path:
+            np.savez(self.truth_path, **{k: np.array(v) for k, v in self.truth.items()},
+                     pushes=np.array(self.applied).reshape(-1, 5),
+                     stop_reason=np.array(self.stop_reason))
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m hardware.sim_rig", description=__doc__.split("\n")[0])
+    ap.add_argument("--setup", required=True, type=Path, help="the trial's setup (JSON)")
+    args = ap.parse_args(argv)
+    rig = SimulatedRig(json.loads(args.setup.read_text()))
+
+    def on_signal(signum, frame):
+        rig.stop(f"signal {signal.Signals(signum).name}")
+        rig.duration_s = 0.0  # the loop publishes the stop and exits
+    signal.signal(signal.SIGTERM, on_signal)
+    signal.signal(signal.SIGINT, on_signal)
+    rig.run()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
