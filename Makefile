@@ -8,12 +8,12 @@ EXPERIMENTS := experiments/qs_planning.yaml experiments/fig3_line.yaml experimen
                experiments/fig3_eight_tracking.yaml experiments/fig3_line_mujoco.yaml \
                experiments/fig3_eight_mujoco.yaml experiments/table1_contact_activation.yaml \
                experiments/table1_friction.yaml experiments/table1_start_faces.yaml \
-               experiments/contact_candidates.yaml
+               experiments/contact_candidates.yaml experiments/hw_line.yaml
 EXP ?= qs_planning
 RUN_FLAGS ?=
 BENCH_FLAGS ?=
 
-.PHONY: setup test test-all qs-planning fig3 fig3-h003 fig3-mujoco fig4 table1 table1-start-faces candidates reproduce report reference bench view check clean
+.PHONY: setup test test-all qs-planning fig3 fig3-h003 fig3-mujoco fig4 table1 table1-start-faces candidates hardware-sim reproduce report reference bench view check clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -65,6 +65,9 @@ table1-start-faces: setup         ## Table 1's translation task with the tip sta
 candidates: setup                 ## time and success against the number of contact candidates (results/candidates.png)
 	$(PY) -m pipeline run experiments/contact_candidates.yaml $(RUN_FLAGS)
 	$(PY) -m pipeline.figures candidates experiments/contact_candidates.yaml
+
+hardware-sim: setup               ## the hardware trials against the simulated rig, in real time (so far: Fig. 4(b)'s line)
+	$(PY) -m pipeline run experiments/hw_line.yaml $(RUN_FLAGS)
 
 reproduce: setup                  ## every implemented table and figure, then results/REPORT.md
 	@start=$$(date +%s); \

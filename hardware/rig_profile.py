@@ -39,7 +39,7 @@ class Tracker(Strict):
 
 
 class ExternalPush(Strict):
-    """An impulse (N s) on the block at `time_s` (rig clock, from the trial's start), applied at
+    """An impulse (N s) on the block `time_s` after the stage begins tracking (rig clock), at
     `point_m` (block frame, m) along `direction` (world frame, normalised here)."""
 
     time_s: float = Field(ge=0)

@@ -7,7 +7,8 @@ SETUP.json holds `profile` (a RigProfile), `block_start` [x, y, theta] (m, m, ra
 and `duration_s` (rig seconds after which it exits). Every `tick_s` of its clock it takes the
 commands that arrived, applies the watchdog, moves the pusher's drive (PusherDrive) towards the
 command and steps MuJoCo (plants.mujoco_pusher, the block on its support grid) over the tick;
-it applies the scripted pushes when due; it captures the block's pose at the tracker's rate
+it applies the scripted pushes when due (their times count from the first stage status saying
+'track', as an operator pushes once the trial runs); it captures the block's pose at the tracker's rate
 with noise and drops and publishes it after the tracker's latency, the pusher's pose likewise,
 and its status at STATUS_RATE_HZ. Only the rig knows the true pose: it writes it, with every
 push applied, to `truth` (a .npz) at exit for the recorder, never to the bus.
@@ -33,6 +34,7 @@ from hardware.bus import STATUS_RATE_HZ, Bus, take
 from hardware.clock import RigClock
 from hardware.messages import planar_pose, status, velocity
 from hardware.rig_profile import PusherDrive, RigProfile
+from hardware.safety import clip_norm
 from plants.mujoco_pusher import MujocoPushingPlant
 
 
@@ -45,15 +47,10 @@ class DriveState:
 
     def update(self, target: np.ndarray, dt: float) -> np.ndarray:
         d = self.drive
-        target = _clip_norm(np.asarray(target, float), d.speed_max_mps)
+        target = clip_norm(np.asarray(target, float), d.speed_max_mps)
         change = (target - self.v) * (1.0 - math.exp(-dt / d.time_constant_s))
-        self.v = _clip_norm(self.v + _clip_norm(change, d.accel_max_mps2 * dt), d.speed_max_mps)
+        self.v = clip_norm(self.v + clip_norm(change, d.accel_max_mps2 * dt), d.speed_max_mps)
         return self.v
-
-
-def _clip_norm(v: np.ndarray, limit: float) -> np.ndarray:
-    n = float(np.hypot(*v))
-    return v * (limit / n) if n > limit else v
 
 
 class SimulatedRig:
@@ -74,6 +71,8 @@ class SimulatedRig:
         bus = Bus(int(setup["domain"]), setup["namespace"], loopback=setup.get("loopback", True))
         self.block_out, self.pusher_out = bus.writer("block_pose"), bus.writer("pusher_pose")
         self.status_out, self.commands = bus.writer("rig_status"), bus.reader("pusher_command")
+        self.stage_states = bus.reader("stage_status")
+        self.track_start: float | None = None  # when the stage said it began tracking
         self.state, self.stop_reason = "idle", ""
         self.command, self.last_command_t = np.zeros(2), -math.inf
         self.heartbeat = 0
@@ -103,7 +102,11 @@ class SimulatedRig:
                 self.stop(f"watchdog: no command for {p.watchdog_s} s")
             target = self.command if self.state == "active" else np.zeros(2)
             v = self.drive.update(target, tick)
-            while self.pushes and self.pushes[0].time_s <= t:
+            if self.track_start is None and any(m.state == "track"
+                                                for m in take(self.stage_states)):
+                self.track_start = t
+            while self.pushes and self.track_start is not None \
+                    and self.pushes[0].time_s <= t - self.track_start:
                 self._push(t, self.pushes.pop(0))
             self.plant.command(v)
             self.plant.advance(tick)
@@ -142,7 +145,7 @@ class SimulatedRig:
         px, py = push.point_m
         point = np.array([x + c * px - s * py, y + s * px + c * py])
         self.plant.apply_impulse(point, push.impulse_ns * d)
-        self.applied.append((t, *point, *(push.impulse_ns * d)))
+        self.applied.append((self.t0 + t, *point, *(push.impulse_ns * d)))
 
     def _capture_block(self, t: float) -> None:
         tr = self.profile.tracker

@@ -65,6 +65,11 @@ def build_specs(exp: Experiment, conditions: list[Condition], indices: list[int]
     return specs
 
 
+def effective_workers(conditions: list[Condition], workers: int) -> int:
+    """`workers`, or 1 if any condition's task kind runs one trial at a time (a rig)."""
+    return 1 if any(c.task_kind.one_at_a_time for c in conditions) else workers
+
+
 def prepare(conditions: list[Condition], todo: list[TrialSpec]) -> None:
     """Each task kind's preparation of the conditions that have trials to run."""
     names = {s.condition_name for s in todo}
@@ -106,6 +111,7 @@ def run_experiment(exp: Experiment, out_dir: Path, *, only: str | None = None,
     failed = 0
     if todo:
         prepare(conditions, todo)
+        workers = effective_workers(conditions, workers)
         rows = run_local(todo, workers) if executor == "local" else \
             run_dask(todo, workers, address)
         for row in rows:

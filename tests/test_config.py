@@ -188,7 +188,7 @@ def test_initial_solver_is_refused_outside_episodes_and_for_another_problem_kind
     p = write(tmp_path, BASE.replace("solver: {name: ipopt}\n  - name: cc",
                                      "solver: {name: ipopt}\n    initial_solver: {name: ipopt}"
                                      "\n  - name: cc"))
-    assert any("initial_solver applies to task kinds whose trials are episodes (qs_mpc)" in e and "conditions.0(stc_smooth-ipopt)" in e
+    assert any("initial_solver applies to task kinds whose trials are episodes (hw_pushing, qs_mpc)" in e and "conditions.0(stc_smooth-ipopt)" in e
                for e in errors_of(p)), errors_of(p)
     mpc = (DATA / "mpc_small.yaml").read_text().replace(
         "initial_solver: {name: ipopt,", "initial_solver: {name: scip,")

@@ -8,7 +8,8 @@ the task metrics its rows carry (what `report.metrics` may name), whether its tr
 episodes (a condition may name an `initial_solver`), `check(condition)` for what the
 condition's parts must agree on (raise ValueError naming the keys), and `prepare(condition)`,
 run once per condition before its trials, in the runner's process: what every trial would
-otherwise repeat and count in its time (compiling the problem's derivatives).
+otherwise repeat and count in its time (compiling the problem's derivatives). A kind whose trials
+drive a rig (`one_at_a_time`) never runs two trials at once, whatever `--workers` says.
 """
 from __future__ import annotations
 
@@ -30,6 +31,7 @@ class TaskKind:
     episodes: bool = False
     check: Callable | None = None
     prepare: Callable | None = None
+    one_at_a_time: bool = False
     availability: Callable[[], str | None] = always_available
 
 

@@ -1,0 +1,71 @@
+# Fig. 4(b) (paper section 4.2, hardware): the NLP-STC controller in real time against a rig,
+# pushing a square metal block along a straight line, with an external push part-way. Run
+# against the simulated rig (hardware.sim_rig) by default. Everything below was declared before
+# the first run.
+name: hw_line
+description: >
+  Straight line of 0.5 m at 0.05 m/s; the paper's controller (h = 0.3 s, N = 35, R reduced to
+  0.1 diag(1, 1, 0.01)) re-solved every 1/30 s (the camera's rate) against the simulated rig
+  (block 0.1 m, 1 kg, ground friction 0.4; tracker 30 Hz, 30 ms latency, 0.3 mm noise), one push.
+seed: 20261216
+trials: 1
+time_limit_s: 300
+
+anchors:
+  ipopt_warm: &ipopt_warm         # as fig3_line.yaml's nlp_stc
+    name: ipopt
+    tol: 1.0e-6
+    max_iter: 1000
+    options: {warm_start_init_point: "yes", mu_init: 1.0e-4, warm_start_bound_push: 1.0e-6,
+              warm_start_mult_bound_push: 1.0e-6, print_level: 0}
+  stc: &stc {kind: qs_nlp, friction: {kind: stc, form: smooth, eps: 0.01, slack_weight: 1000}}
+
+task:
+  kind: hw_pushing
+  slider: {side: 0.1, mass: 1.0, mu_ground: 0.4, mu_pusher: 0.3}   # the controller's model
+  limits: {fn_max: 2.0, dpy_max: 0.1, py_max: 0.045}
+  weights:
+    q: [30.0, 30.0, 1.0, 0.0]           # as the simulations
+    q_n: [6000.0, 6000.0, 200.0, 0.0]
+    r: [0.1, 0.1, 0.001]                # the paper's hardware R = 0.1 diag(1, 1, 0.01)
+  horizon: {n: 35, h: 0.3}
+  reference: {kind: line, length_m: 0.5, speed_mps: 0.05}
+  initial_control: feasible
+  stage:
+    period_s: 0.0333333333          # 30 Hz, the camera's rate (rig clock)
+    standoff_m: 0.02
+    approach_speed_mps: 0.05
+    contact_tol_m: 0.002
+    contact_lost_m: 0.01
+    retract_m: 0.05
+    safety:
+      workspace_x_m: [-0.3, 0.8]
+      workspace_y_m: [-0.3, 0.3]
+      speed_max_mps: 0.2
+      accel_max_mps2: 1.0
+      pose_age_max_s: 0.25
+      solve_failures_max: 5
+      deadline_misses_max: 10
+  rig:
+    kind: sim
+    pusher_start_m: 0.05            # behind the pushed face at the start
+    profile:
+      time_scale: 1.0
+      watchdog_s: 0.2
+      pusher: {time_constant_s: 0.05, speed_max_mps: 0.3, accel_max_mps2: 2.0}
+      tracker: {rate_hz: 30.0, latency_s: 0.03, position_noise_m: 3.0e-4,
+                angle_noise_rad: 5.0e-3, drop_rate: 0.0}
+      pushes:                       # the red arrow of Fig. 4(b): sideways, ahead of the centre
+        - {time_s: 4.0, point_m: [0.02, 0.0], direction: [0.0, 1.0], impulse_ns: 0.3}
+      seed: 1
+  success: {tracking_error_mean_m: 0.02, recovery_band_m: 0.02, recovery_max_s: 3.0}
+
+conditions:
+  - name: nlp_stc
+    formulation: *stc
+    solver: *ipopt_warm
+
+report:
+  metrics: [tracking_error_mean_m, tracking_error_max_m, path_error_mean_m, compute_time_mean_s,
+            compute_time_p99_s, control_rate_hz, deadline_misses, measurement_age_mean_s,
+            estimation_error_mean_m, recovery_time_max_s]

@@ -1,0 +1,55 @@
+"""The stage's state estimate from the rig's measurements: the block's pose from the tracker, the
+contact point py and the gap from the pusher's pose, predicted forward by the measurement's age.
+
+State [x, y, theta, py] as the pusher-slider model defines it (m, m, rad, m; world frame, py the
+pusher centre's coordinate along the pushed face, the face at x = -side/2 of the block frame).
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from formulations.pusher_slider.model import SliderParams, dynamics
+
+PREDICTION_STEP_S = 0.005
+
+
+class Estimator:
+    """Keeps the block's heading continuous across readings and predicts the state forward
+    with the controller's own motion model under the input being applied."""
+
+    def __init__(self, params: SliderParams, pusher_radius_m: float):
+        self.params, self.radius = params, pusher_radius_m
+        self._theta: float | None = None
+
+    def block_frame(self, block: np.ndarray, pusher_xy: np.ndarray) -> np.ndarray:
+        """The pusher's centre in the block's frame (m)."""
+        c, s = math.cos(block[2]), math.sin(block[2])
+        d = np.asarray(pusher_xy, float) - block[:2]
+        return np.array([c * d[0] + s * d[1], -s * d[0] + c * d[1]])
+
+    def gap(self, block: np.ndarray, pusher_xy: np.ndarray) -> float:
+        """Distance (m) from the pusher's surface to the pushed face's plane (< 0: inside)."""
+        return float(-self.block_frame(block, pusher_xy)[0] - 0.5 * self.params.side - self.radius)
+
+    def state(self, block: np.ndarray, pusher_xy: np.ndarray) -> np.ndarray:
+        """[x, y, theta, py] from a block pose [x, y, theta] and the pusher's position."""
+        theta = float(block[2])
+        if self._theta is not None:
+            turn = theta - self._theta
+            theta = self._theta + math.atan2(math.sin(turn), math.cos(turn))
+        self._theta = theta
+        pose = np.array([block[0], block[1], theta])
+        return np.r_[pose, self.block_frame(pose, pusher_xy)[1]]
+
+    def predict(self, x: np.ndarray, u: np.ndarray | None, age_s: float) -> np.ndarray:
+        """x moved on by `age_s` seconds under input u (fn, ft, dpy) (held still without one)."""
+        if u is None or age_s <= 0:
+            return np.array(x, float)
+        x = np.array(x, float)
+        steps = max(1, math.ceil(age_s / PREDICTION_STEP_S))
+        dt = age_s / steps
+        for _ in range(steps):
+            x = x + dt * np.array(dynamics(x, u, self.params, np))
+        return x

@@ -1,0 +1,252 @@
+"""The hardware stage: the receding-horizon pushing controller (pipeline.controller) against a
+rig, in the rig's clock (hardware.clock), through the rig protocol (hardware.bus).
+
+Phases: 'wait' (until both poses arrive), 'approach' (the pusher to `standoff_m` in front of the
+pushed face's centre, then forward until it touches), 'track' (the reference from time 0),
+'regain' (contact lost during tracking: the approach again at the face's centre, then
+tracking resumes along the reference's clock), 'retract' (at the reference's end, the pusher
+back by `retract_m` along the face's normal), then 'done' or 'stopped'. The stage is armed
+before it is built: nothing moves until `run`. The first plan is solved at the end of 'wait',
+before the first command (a cold solve, far longer than a period).
+
+Each control period k (its boundary t_k = start + k period): take the latest poses; check
+safety (hardware.safety); estimate the state and predict it by the block pose's age with the
+input being applied (hardware.estimator); solve with the time left to the deadline t_k +
+period as the solver's limit; send the pusher velocity the plan's first input implies, shaped
+by the safety limits. A failed solve applies the previous plan's input at the elapsed time
+(the controller's fallback) and is counted. A solve that ends past its deadline is still sent
+at once (it is newer than the previous plan), counted as a miss, and the boundaries it ran
+over are skipped. Every step's measurement age, compute time and deadline are recorded.
+"""
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+from pydantic import Field
+
+from formulations.pusher_slider.model import pusher_velocity_world
+from formulations.schema import Strict
+from hardware.bus import STATUS_RATE_HZ, Bus, take
+from hardware.clock import RigClock
+from hardware.estimator import Estimator
+from hardware.messages import planar, status, velocity_command
+from hardware.safety import Safety, SafetyLimits, clip_norm
+
+
+class StageParams(Strict):
+    """Control period (s, rig clock), approach and retract (m, m/s), contact gaps (m), the
+    longest wait for the rig's first poses (s), the first plan's time limit (s, host) and how
+    long zero commands follow a stop (s)."""
+
+    period_s: float = Field(1.0 / 30.0, gt=0)
+    standoff_m: float = Field(0.02, gt=0)
+    approach_speed_mps: float = Field(0.05, gt=0)
+    approach_gain_per_s: float = Field(4.0, gt=0)
+    contact_tol_m: float = Field(0.002, gt=0)
+    contact_lost_m: float = Field(0.01, gt=0)
+    retract_m: float = Field(0.05, ge=0)
+    ready_timeout_s: float = Field(10.0, gt=0)
+    first_plan_limit_s: float = Field(10.0, gt=0)
+    stop_hold_s: float = Field(0.3, ge=0)
+    safety: SafetyLimits
+
+
+class RigLink:
+    """The stage's end of the protocol: the newest block and pusher poses with their stamps,
+    the rig's status, and the command and status writers."""
+
+    def __init__(self, bus: Bus):
+        self._block, self._pusher = bus.reader("block_pose"), bus.reader("pusher_pose")
+        self._rig = bus.reader("rig_status")
+        self._command, self._status = bus.writer("pusher_command"), bus.writer("stage_status")
+        self.block: tuple[float, np.ndarray] | None = None
+        self.pusher: tuple[float, np.ndarray] | None = None
+        self.rig_state, self.rig_reason = "unknown", ""
+        self.received = {"block_pose": 0, "pusher_pose": 0, "rig_status": 0}
+        self.heartbeat = 0
+
+    def poll(self) -> None:
+        for msg in take(self._block):
+            self.block = planar(msg)
+            self.received["block_pose"] += 1
+        for msg in take(self._pusher):
+            stamp, pose = planar(msg)
+            self.pusher = (stamp, pose[:2])
+            self.received["pusher_pose"] += 1
+        for msg in take(self._rig):
+            self.rig_state, self.rig_reason = msg.state, msg.stop_reason
+            self.received["rig_status"] += 1
+
+    def send(self, t: float, v: np.ndarray) -> None:
+        self._command.write(velocity_command(t, *v))
+
+    def publish_status(self, t: float, state: str, reason: str, scale: float) -> None:
+        self.heartbeat += 1
+        self._status.write(status(t, self.heartbeat, state, reason, scale))
+
+
+@dataclass
+class StageLog:
+    """What a run did, one entry per control step (times on the rig clock, s)."""
+
+    steps: dict[str, list] = field(default_factory=lambda: {k: [] for k in (
+        "t", "phase", "age_s", "compute_s", "deadline_met", "solve_ok", "iterations", "x",
+        "x_pred", "x_ref", "u", "v", "gap_m", "pusher_xy", "block_stamp")})
+    track_start: float = math.nan
+    losses: list[float] = field(default_factory=list)  # rig times contact was lost
+    stop_reason: str = ""
+    missed_boundaries: int = 0
+    first_plan_s: float = math.nan
+    first_plan_ok: bool = False
+
+    def add(self, **row) -> None:
+        for k, v in row.items():
+            self.steps[k].append(v)
+
+
+class Stage:
+    """One trial: `controller` (a RecedingHorizonController), `reference(times) -> (states
+    (4, T), inputs)` over `duration_s` of tracking, the controller's slider model and the
+    pusher's radius (m) for the estimate."""
+
+    def __init__(self, params: StageParams, controller, reference, duration_s: float,
+                 slider, pusher_radius_m: float, link: RigLink, clock: RigClock):
+        self.p, self.ctrl, self.reference = params, controller, reference
+        self.duration_s = duration_s
+        self.slider, self.radius = slider, pusher_radius_m
+        self.estimator = Estimator(slider, pusher_radius_m)
+        self.link, self.clock = link, clock
+        self.safety = Safety(params.safety)
+        self.log = StageLog()
+        self.interrupted = False  # set by a SIGINT handler: stops at the next step
+
+    def _face_point(self, block: np.ndarray, offset_m: float) -> np.ndarray:
+        """The world point `offset_m` in front of the pushed face's centre (the pusher's
+        centre there touches the face at offset 0)."""
+        c, s = math.cos(block[2]), math.sin(block[2])
+        bx = -0.5 * self.slider.side - self.radius - offset_m
+        return block[:2] + np.array([c * bx, s * bx])
+
+    def _move_to(self, target: np.ndarray, pusher: np.ndarray, speed: float) -> np.ndarray:
+        return clip_norm(self.p.approach_gain_per_s * (target - pusher), speed)
+
+    def _first_plan(self, x: np.ndarray) -> None:
+        """The episode's first solve (nothing to warm-start from) from the block where it is
+        with the pusher at the face's centre, at the reference's time 0: before the first
+        command (a cold solve can outlast the rig's watchdog), untimed, its time recorded."""
+        h, n = self.ctrl.h, self.ctrl.problem.horizon.n
+        t0 = time.perf_counter()
+        _, res, _, _ = self.ctrl.solve(x, self.reference(h * np.arange(n + 1))[0], 0.0, 0.0,
+                                       self.p.first_plan_limit_s)
+        self.log.first_plan_s = self.clock.scale * (time.perf_counter() - t0)
+        self.log.first_plan_ok = bool(res.success)
+
+    def run(self) -> StageLog:
+        p, clock, link = self.p, self.clock, self.link
+        start = clock.now()
+        phase, k = "wait", 0
+        last_solve_t, u_applied = None, None
+        retract_target = None
+        stop_until = None
+        next_status = start
+        while True:
+            boundary = start + k * p.period_s
+            clock.sleep_until(boundary)
+            link.poll()
+            now = clock.now()
+            if now >= next_status:
+                link.publish_status(now, phase, self.safety.reason or "", clock.scale)
+                next_status += 1.0 / STATUS_RATE_HZ
+            if self.interrupted:
+                self.safety.stop("operator: interrupted")
+            if link.rig_state == "stopped":
+                self.safety.stop(f"rig stopped: {link.rig_reason}")
+            have = link.block is not None and link.pusher is not None
+            if phase == "wait" and not have and now - start > p.ready_timeout_s:
+                self.safety.stop(f"no poses from the rig within {p.ready_timeout_s} s")
+            if self.safety.reason is not None:
+                if stop_until is None:
+                    stop_until, phase = now + p.stop_hold_s, "stopped"
+                    self.log.stop_reason = self.safety.reason
+                link.send(now, self.safety.shape(np.zeros(2), np.zeros(2), p.period_s))
+                if now >= stop_until:
+                    break
+                k += 1
+                continue
+            if not have:
+                k += 1
+                continue
+            block_t, block = link.block
+            pusher_xy = link.pusher[1]
+            age = now - block_t
+            self.safety.check_poses(block[:2], pusher_xy, age)
+            x = self.estimator.state(block, pusher_xy)
+            x_pred = self.estimator.predict(x, u_applied if phase == "track" else None, age)
+            gap = self.estimator.gap(x[:3], pusher_xy)
+            row = dict(t=now, age_s=age, compute_s=0.0, deadline_met=True, solve_ok=True,
+                       iterations=0, x=x, x_pred=x_pred, x_ref=np.full(4, np.nan),
+                       u=np.full(3, np.nan), gap_m=gap, pusher_xy=pusher_xy, block_stamp=block_t)
+            if phase == "wait":  # the first plan before anything moves (the rig is idle)
+                self._first_plan(np.r_[x[:3], 0.0])
+                phase = "approach"
+                k += 1
+                continue
+            if phase in ("approach", "regain"):
+                standoff = self._face_point(x[:3], p.standoff_m)
+                touch = self._face_point(x[:3], 0.0)
+                aligned = np.hypot(*(pusher_xy - standoff)) < 2e-3 or gap < p.standoff_m
+                target = touch if aligned else standoff
+                v = self._move_to(target, pusher_xy, p.approach_speed_mps)
+                if gap < p.contact_tol_m:
+                    if phase == "approach":
+                        self.log.track_start = now
+                    phase, v = "track", np.zeros(2)
+                    last_solve_t = None
+            elif phase == "track":
+                tau = now - self.log.track_start
+                if tau >= self.duration_s:
+                    phase = "retract"
+                    retract_target = self._face_point(x[:3], p.retract_m)
+                    v = np.zeros(2)
+                elif gap > p.contact_lost_m:
+                    phase, v = "regain", np.zeros(2)
+                    self.log.losses.append(now)
+                else:
+                    deadline = boundary + p.period_s
+                    h, n = self.ctrl.h, self.ctrl.problem.horizon.n
+                    x_ref = self.reference(tau + h * np.arange(n + 1))[0]
+                    elapsed = 0.0 if last_solve_t is None else now - last_solve_t
+                    limit = max(clock.host_duration(deadline - clock.now()), 1e-3)
+                    t0 = time.perf_counter()
+                    u0, res, _, _ = self.ctrl.solve(x_pred, x_ref, tau, elapsed, limit)
+                    compute = clock.scale * (time.perf_counter() - t0)
+                    last_solve_t = now
+                    met = clock.now() <= deadline
+                    self.safety.count_solve(bool(res.success))
+                    self.safety.count_deadline(met)
+                    u_applied = u0
+                    v = np.zeros(2) if u0 is None else \
+                        np.array(pusher_velocity_world(x_pred, u0, self.slider, np))
+                    row.update(compute_s=compute, deadline_met=met, solve_ok=bool(res.success),
+                               iterations=res.iterations, x_ref=x_ref[:, 0],
+                               u=np.full(3, np.nan) if u0 is None else u0)
+            elif phase == "retract":
+                v = self._move_to(retract_target, pusher_xy, p.approach_speed_mps)
+                if np.hypot(*(retract_target - pusher_xy)) < 2e-3:
+                    phase, v = "done", np.zeros(2)
+            else:  # done
+                link.send(now, self.safety.shape(np.zeros(2), pusher_xy, p.period_s))
+                break
+            sent = self.safety.shape(v, pusher_xy, p.period_s)
+            link.send(clock.now(), sent)
+            self.log.add(phase=phase, v=sent, **row)
+            k += 1
+            late = math.floor((clock.now() - start) / p.period_s) + 1
+            if late > k:
+                self.log.missed_boundaries += late - k
+                k = late
+        link.publish_status(clock.now(), phase, self.safety.reason or "", clock.scale)
+        return self.log

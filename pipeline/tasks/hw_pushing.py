@@ -1,0 +1,230 @@
+"""Hardware pushing trials (paper section 4.2): one trial is one run of the hardware stage
+(hardware.stage) against a rig, in the rig's clock.
+
+`rig.kind: sim` starts the simulated rig (hardware.sim_rig) as its own process for the trial,
+with the YAML's profile, the block at the reference's start and the pusher `pusher_start_m`
+behind the pushed face's centre, on a DDS domain and a namespace of the trial's own. The
+controller is the receding-horizon controller of the simulated episodes (pipeline.controller)
+with the YAML's formulation and solver. Rows: tracking errors against the reference at the same
+time and against the path (nearest point), from the rig's truth (only the recorder reads it;
+the stage sees the bus alone), the estimate's error, compute times, deadlines, measurement
+ages, recovery after each push, stops and their reasons.
+"""
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+from typing import Literal
+
+import numpy as np
+from pydantic import Field
+
+from formulations.pusher_slider.model import SliderParams
+from formulations.pusher_slider.scene import Horizon, PushingLimits, TrackingWeights
+from formulations.schema import Strict
+from hardware.bus import Bus
+from hardware.clock import RigClock
+from hardware.rig_profile import RigProfile
+from hardware.stage import RigLink, Stage, StageParams
+from pipeline.controller import RecedingHorizonController
+from pipeline.tasks.outcome import TrialOutcome
+from pipeline.tasks.pushing.references import Reference, duration, reference
+from pipeline.tasks.pushing.tracking import tracking_errors
+from pipeline.tasks.registry import TASKS, TaskKind
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+class SimRig(Strict):
+    """The simulated rig: its profile, where the pusher starts (m behind the pushed face's
+    centre, along its normal), the DDS domain and the namespace's prefix."""
+
+    kind: Literal["sim"] = "sim"
+    profile: RigProfile = RigProfile()
+    pusher_start_m: float = Field(0.05, gt=0)
+    domain: int = Field(42, ge=0, le=232)
+    namespace: str = "stc_sim"
+
+
+class HwSuccess(Strict):
+    """A trial succeeds when it completes the path with no safety stop, its mean tracking error
+    is within `tracking_error_mean_m` (m) and the block is back within `recovery_band_m` (m) of
+    the reference within `recovery_max_s` (s) after every push."""
+
+    tracking_error_mean_m: float = Field(gt=0)
+    recovery_band_m: float = Field(0.02, gt=0)
+    recovery_max_s: float = Field(3.0, gt=0)
+
+
+class HwPushingTask(Strict):
+    """The controller's model and weights (`slider`, `limits`, `weights`, `horizon`, as the
+    simulated episodes), the reference, the stage and the rig."""
+
+    kind: Literal["hw_pushing"]
+    slider: SliderParams
+    limits: PushingLimits = PushingLimits()
+    weights: TrackingWeights
+    horizon: Horizon = Horizon()
+    reference: Reference
+    initial_control: Literal["feasible", "trivial"] = "feasible"
+    stage: StageParams
+    rig: SimRig
+    success: HwSuccess
+    record: bool = True
+
+
+def sample(task, rng: np.random.Generator) -> dict:
+    """A hardware trial draws nothing: the rig's profile holds its seed."""
+    return {}
+
+
+def _controller(condition) -> RecedingHorizonController:
+    task = condition.task
+    n, h = task.horizon.n, task.horizon.h
+
+    def u_nominal(t: float) -> np.ndarray:
+        u = reference(task.reference, t + h * np.arange(n), task.slider)[1]
+        return u if task.initial_control == "feasible" else np.zeros_like(u)
+    bound = np.array([np.inf, np.inf, np.inf, task.limits.py_max])
+    return RecedingHorizonController(condition.formulation, task, condition.solver, u_nominal,
+                                     -bound, bound, initial_solver=condition.initial_solver)
+
+
+def _start_rig(task: HwPushingTask, clock: RigClock, folder: Path, rig_s: float):
+    start = reference(task.reference, np.array([0.0]), task.slider)[0][:3, 0]
+    c, s = np.cos(start[2]), np.sin(start[2])
+    behind = 0.5 * task.rig.profile.block.side + task.rig.profile.physics.pusher_radius_m \
+        + task.rig.pusher_start_m
+    setup = {"profile": task.rig.profile.model_dump(mode="json"),
+             "block_start": start.tolist(),
+             "pusher_start": [start[0] - c * behind, start[1] - s * behind],
+             "domain": task.rig.domain, "namespace": f"{task.rig.namespace}_{os.getpid()}",
+             "origin": clock.origin, "duration_s": rig_s, "truth": str(folder / "truth.npz")}
+    (folder / "setup.json").write_text(json.dumps(setup))
+    proc = subprocess.Popen([sys.executable, "-m", "hardware.sim_rig", "--setup",
+                             str(folder / "setup.json")], cwd=ROOT)
+    return proc, setup
+
+
+def run(condition, sample: dict, time_limit_s: float) -> TrialOutcome:
+    task = condition.task
+    clock = RigClock(task.rig.profile.time_scale)
+    moving_s = duration(task.reference)
+    rig_s = moving_s + task.stage.ready_timeout_s + 30.0  # the approach and retract included
+    with tempfile.TemporaryDirectory(prefix="stc_cip_rig_") as tmp:
+        folder = Path(tmp)
+        proc, setup = _start_rig(task, clock, folder, rig_s)
+        try:
+            link = RigLink(Bus(setup["domain"], setup["namespace"]))
+            stage = Stage(task.stage, _controller(condition),
+                          lambda t: reference(task.reference, t, task.slider), moving_s,
+                          task.slider, task.rig.profile.physics.pusher_radius_m, link, clock)
+            log = stage.run()
+        finally:
+            proc.send_signal(signal.SIGTERM)
+            proc.wait(timeout=60)
+        truth = dict(np.load(folder / "truth.npz"))
+    return _outcome(task, log, truth, link)
+
+
+def _outcome(task: HwPushingTask, log, truth: dict, link: RigLink) -> TrialOutcome:
+    st = {k: np.array(v) for k, v in log.steps.items()}
+    track = st["phase"] == "track"
+    solved = track & (st["iterations"] > 0)
+    t0 = log.track_start
+    tt = truth["t"]
+    in_track = (tt >= t0) & (tt <= t0 + duration(task.reference)) if np.isfinite(t0) else \
+        np.zeros_like(tt, bool)
+    ref = reference(task.reference, tt[in_track] - t0, task.slider)[0]
+    block = truth["block"][in_track].T
+    err = tracking_errors(block, ref) if in_track.any() else np.zeros(0)
+    path = reference(task.reference, np.linspace(0, duration(task.reference), 2000),
+                     task.slider)[0][:2]
+    nearest = np.min(np.hypot(block[0][:, None] - path[0][None], block[1][:, None]
+                              - path[1][None]), axis=1) if in_track.any() else np.zeros(0)
+    # the estimate (predicted to the step's time) against the truth then
+    est_err = np.array([np.hypot(*(x[:2] - truth["block"][min(np.searchsorted(tt, t),
+                                                                 len(tt) - 1)][:2]))
+                        for x, t in zip(st["x_pred"], st["t"])])
+    recoveries = _recoveries(truth, tt[in_track], err, task.success.recovery_band_m)
+    compute = st["compute_s"][solved] if solved.any() else np.zeros(0)
+    mean_err = _mean(err)
+    completed = log.stop_reason == "" and np.isfinite(t0)
+    s = task.success
+    checks = [(completed, f"stopped: {log.stop_reason}" if log.stop_reason else
+               "did not complete the path"),
+              (mean_err <= s.tracking_error_mean_m,
+               f"mean tracking error {mean_err:.4f} m > {s.tracking_error_mean_m} m"),
+              (all(r <= s.recovery_max_s for r in recoveries),
+               f"recovery {max(recoveries, default=0):.2f} s > {s.recovery_max_s} s")]
+    reasons = [msg for ok, msg in checks if not ok]
+    steps = int(solved.sum())
+    metrics = {
+        "success": not reasons, "failure_reason": "; ".join(reasons),
+        "status": "stopped" if log.stop_reason else "completed",
+        "tracking_error_mean_m": mean_err,
+        "tracking_error_max_m": float(err.max()) if err.size else float("nan"),
+        "path_error_mean_m": _mean(nearest),
+        "compute_time_mean_s": _mean(compute),
+        "compute_time_p99_s": float(np.percentile(compute, 99)) if compute.size
+        else float("nan"),
+        "control_rate_hz": float((steps - 1) / np.ptp(st["t"][solved])) if steps > 1 else 0.0,
+        "first_plan_time_s": log.first_plan_s,
+        "control_steps": steps,
+        "deadline_misses": int(np.sum(~st["deadline_met"][solved])) if steps else 0,
+        "missed_boundaries": log.missed_boundaries,
+        "solve_failures": int(np.sum(~st["solve_ok"][solved])) if steps else 0,
+        "measurement_age_mean_s": _mean(st["age_s"][track]) if track.any() else float("nan"),
+        "estimation_error_mean_m": _mean(est_err),
+        "recovery_time_max_s": float(max(recoveries, default=float("nan"))),
+        "contact_losses": len(log.losses),
+        "stops": log.stop_reason,
+        "messages_block_pose": link.received["block_pose"],
+        "solver_time_s": float(np.nansum(st["compute_s"])), "iterations":
+            int(np.sum(st["iterations"])), "objective": float("nan"),
+        "constraint_violation": float("nan"),
+    }
+    ref_all = reference(task.reference, np.clip(tt - t0, 0, None) if np.isfinite(t0)
+                        else np.zeros_like(tt), task.slider)[0]
+    trajectories = {"time_s": tt - tt[0], "x_ref": ref_all, "block_true": truth["block"].T,
+                    "pusher_true": truth["pusher"].T, "pushes": truth["pushes"],
+                    "step_time_s": st["t"] - tt[0] if len(st["t"]) else np.zeros(0),
+                    "compute_time_s": st["compute_s"], "measurement_age_s": st["age_s"]}
+    return TrialOutcome(metrics=metrics, trajectories=trajectories)
+
+
+def _mean(a: np.ndarray) -> float:
+    return float(np.mean(a)) if np.size(a) else float("nan")
+
+
+def _recoveries(truth: dict, times: np.ndarray, err: np.ndarray, band: float) -> list[float]:
+    """Seconds from each push until the block is back within `band` of the reference (the
+    rest of the trial if it never is)."""
+    out = []
+    for push in truth["pushes"]:
+        after = times >= push[0]
+        if not after.any():
+            continue
+        e, t = err[after], times[after]
+        left = np.flatnonzero(e > band)
+        if left.size == 0:
+            out.append(0.0)
+            continue
+        back = np.flatnonzero((e <= band) & (np.arange(e.size) > left[0]))
+        out.append(float(t[back[0]] - push[0]) if back.size else float(t[-1] - push[0]))
+    return out
+
+
+METRICS = ("first_plan_time_s", "tracking_error_mean_m", "tracking_error_max_m", "path_error_mean_m",
+           "compute_time_mean_s", "compute_time_p99_s", "control_rate_hz", "control_steps",
+           "deadline_misses", "missed_boundaries", "solve_failures", "measurement_age_mean_s",
+           "estimation_error_mean_m", "recovery_time_max_s", "contact_losses")
+
+TASKS.register(TaskKind(name="hw_pushing", config=HwPushingTask,
+                        formulations=frozenset({"qs_nlp", "qs_miqp"}), sample=sample, run=run,
+                        metrics=METRICS, episodes=True, one_at_a_time=True))

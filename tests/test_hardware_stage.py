@@ -1,0 +1,132 @@
+"""The hardware stage: its safety limits on hand-made cases, its estimate, and short trials
+against the simulated rig in separate processes over loopback DDS, the rig's clock slowed
+(no timing is asserted: a loaded machine misses deadlines, and what the stage does then is
+what is checked)."""
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from formulations.pusher_slider.model import SliderParams
+from hardware.estimator import Estimator
+from hardware.safety import Safety, SafetyLimits
+from pipeline.config import load_experiment
+from pipeline.tasks import hw_pushing
+
+ROOT = Path(__file__).resolve().parents[1]
+LIMITS = SafetyLimits(workspace_x_m=(-0.3, 0.8), workspace_y_m=(-0.3, 0.3), speed_max_mps=0.2,
+                      accel_max_mps2=1.0, pose_age_max_s=0.25, solve_failures_max=3,
+                      deadline_misses_max=3)
+
+
+@pytest.mark.parametrize("act, reason", [
+    (lambda s: s.check_poses(np.array([0.9, 0.0]), np.zeros(2), 0.0), "workspace: the block"),
+    (lambda s: s.check_poses(np.zeros(2), np.array([0.0, -0.4]), 0.0), "workspace: the pusher"),
+    (lambda s: s.check_poses(np.zeros(2), np.zeros(2), 0.3), "stale pose"),
+    (lambda s: [s.count_solve(False) for _ in range(3)], "solver: 3 failed"),
+    (lambda s: [s.count_deadline(False) for _ in range(3)], "deadline: 3 missed"),
+    (lambda s: s.shape(np.array([0.2, 0.0]), np.array([0.795, 0.0]), 0.1),
+     "workspace: the command"),
+])
+def test_every_safety_stop_fires_on_its_cause(act, reason):
+    safety = Safety(LIMITS)
+    act(safety)
+    assert safety.reason is not None and safety.reason.startswith(reason)
+    np.testing.assert_array_equal(safety.shape(np.array([0.1, 0.0]), np.zeros(2), 0.1), 0.0)
+
+
+def test_failures_and_misses_stop_only_when_they_come_in_a_row():
+    safety = Safety(LIMITS)
+    for ok in (False, False, True, False, False, True):
+        safety.count_solve(ok)
+        safety.count_deadline(ok)
+    assert safety.reason is None
+
+
+def test_commands_are_held_to_the_speed_and_acceleration_limits():
+    safety, period = Safety(LIMITS), 0.05
+    sent = [safety.shape(np.array([3.0, 4.0]), np.zeros(2), period) for _ in range(10)]
+    speeds = np.hypot(*np.array(sent).T)
+    assert np.all(np.diff(np.r_[0.0, speeds]) <= LIMITS.accel_max_mps2 * period + 1e-12)
+    assert speeds[-1] == pytest.approx(LIMITS.speed_max_mps)
+    assert safety.clipped == 10 and safety.reason is None
+
+
+def test_the_estimate_reads_the_contact_point_and_the_gap_in_the_block_frame():
+    est = Estimator(SliderParams(side=0.1, mass=1.0, mu_ground=0.4), pusher_radius_m=0.005)
+    block = np.array([0.2, 0.1, np.pi / 2])  # the pushed face (-x of the block) faces -y
+    pusher = np.array([0.2 - 0.01, 0.1 - 0.05 - 0.005 - 0.003])
+    x = est.state(block, pusher)
+    np.testing.assert_allclose(x, [0.2, 0.1, np.pi / 2, 0.01], atol=1e-12)
+    assert est.gap(x[:3], pusher) == pytest.approx(0.003)
+    # the heading stays continuous across the +-pi cut
+    assert est.state(np.array([0, 0, np.pi - 0.01]), pusher)[2] == pytest.approx(np.pi - 0.01)
+    assert est.state(np.array([0, 0, -np.pi + 0.01]), pusher)[2] == pytest.approx(np.pi + 0.01)
+    # held still without an input; moved along the push with one
+    np.testing.assert_array_equal(est.predict(x, None, 0.1), x)
+    moved = est.predict(np.zeros(4), np.array([0.5, 0.0, 0.0]), 0.1)
+    assert moved[0] > 0 and abs(moved[1]) < 1e-12
+
+
+def _condition(**changes):
+    """hw_line.yaml's condition with its rig slowed to a quarter and a 5 cm line, the task's
+    fields changed by `changes` (dotted paths: values)."""
+    cond = load_experiment(ROOT / "experiments" / "hw_line.yaml").condition("nlp_stc")
+    task = cond.task.model_dump()
+    task["reference"] = {"kind": "line", "length_m": 0.05, "speed_mps": 0.05}
+    task["rig"]["profile"]["time_scale"] = 0.25
+    task["rig"]["profile"]["pushes"] = []
+    for path, value in changes.items():
+        node = task
+        *parents, last = path.split(".")
+        for key in parents:
+            node = node[key]
+        node[last] = value
+    return cond.model_copy(update={"task": type(cond.task).model_validate(task)})
+
+
+def test_a_short_line_against_the_simulated_rig_completes_and_tracks():
+    out = hw_pushing.run(_condition(), {}, 300)
+    m = out.metrics
+    assert m["success"], m["failure_reason"]
+    assert m["control_steps"] > 5 and m["tracking_error_mean_m"] < 0.02
+    assert m["estimation_error_mean_m"] < 0.005
+    # the block went along the line (the controller lags it, as the README says of its cost)
+    assert out.trajectories["block_true"][0, -1] > 0.025
+
+
+def test_the_controller_sees_the_tracker_not_the_truth():
+    """With 5 mm of tracker noise the stage's estimate is 5 mm off the truth: the rig's true
+    pose never reaches it."""
+    out = hw_pushing.run(_condition(**{"rig.profile.tracker.position_noise_m": 0.005,
+                                       "rig.profile.tracker.latency_s": 0.0,
+                                       "success.tracking_error_mean_m": 1.0}), {}, 300)
+    assert out.metrics["estimation_error_mean_m"] > 0.003
+
+
+def test_a_stale_pose_stops_the_trial_before_anything_is_pushed():
+    out = hw_pushing.run(_condition(**{"rig.profile.tracker.latency_s": 0.5}), {}, 300)
+    assert not out.metrics["success"]
+    assert out.metrics["stops"].startswith("stale pose")
+    assert out.metrics["control_steps"] == 0
+
+
+def test_missed_deadlines_are_counted_answered_and_stop_the_trial_when_repeated():
+    """A period no solve fits in: every solve runs out of time, the previous plan's input is
+    sent instead (the pusher keeps pushing), the misses and the skipped boundaries are counted,
+    and the stage stops after deadline_misses_max of them in a row."""
+    out = hw_pushing.run(_condition(**{"stage.period_s": 0.001,
+                                       "stage.safety.solve_failures_max": 1000}), {}, 300)
+    m = out.metrics
+    assert m["stops"] == "deadline: 10 missed in a row"
+    assert m["deadline_misses"] == 10 and m["missed_boundaries"] > 0
+    pusher = out.trajectories["pusher_true"]
+    assert np.ptp(pusher[0]) > 0.01  # the approach and the plan's inputs moved it
+
+
+def test_rig_trials_run_one_at_a_time_whatever_the_workers():
+    from pipeline.runner import effective_workers
+    hw = load_experiment(ROOT / "experiments" / "hw_line.yaml").conditions
+    planning = load_experiment(ROOT / "experiments" / "qs_planning.yaml").conditions
+    assert effective_workers(hw, 2) == 1
+    assert effective_workers(planning, 2) == 2
