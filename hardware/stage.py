@@ -32,6 +32,7 @@ from formulations.schema import Strict
 from hardware.bus import STATUS_RATE_HZ, Bus, take
 from hardware.clock import RigClock
 from hardware.estimator import Estimator
+from hardware.mcap_log import McapLog
 from hardware.messages import planar, status, velocity_command
 from hardware.safety import Safety, SafetyLimits, clip_norm
 
@@ -56,9 +57,11 @@ class StageParams(Strict):
 
 class RigLink:
     """The stage's end of the protocol: the newest block and pusher poses with their stamps,
-    the rig's status, and the command and status writers."""
+    the rig's status, and the command and status writers; every message received and sent
+    goes to `log` (an MCAP file) at the rig clock's time."""
 
-    def __init__(self, bus: Bus):
+    def __init__(self, bus: Bus, clock: RigClock, log: McapLog | None = None):
+        self.clock, self.log = clock, log
         self._block, self._pusher = bus.reader("block_pose"), bus.reader("pusher_pose")
         self._rig = bus.reader("rig_status")
         self._command, self._status = bus.writer("pusher_command"), bus.writer("stage_status")
@@ -68,24 +71,42 @@ class RigLink:
         self.received = {"block_pose": 0, "pusher_pose": 0, "rig_status": 0}
         self.heartbeat = 0
 
+    def _logged(self, topic: str, msgs: list) -> list:
+        if self.log is not None:
+            now = self.clock.now()
+            for msg in msgs:
+                self.log.write(topic, msg, now)
+        self.received[topic] += len(msgs)
+        return msgs
+
     def poll(self) -> None:
-        for msg in take(self._block):
+        for msg in self._logged("block_pose", take(self._block)):
             self.block = planar(msg)
-            self.received["block_pose"] += 1
-        for msg in take(self._pusher):
+        for msg in self._logged("pusher_pose", take(self._pusher)):
             stamp, pose = planar(msg)
             self.pusher = (stamp, pose[:2])
-            self.received["pusher_pose"] += 1
-        for msg in take(self._rig):
+        for msg in self._logged("rig_status", take(self._rig)):
             self.rig_state, self.rig_reason = msg.state, msg.stop_reason
-            self.received["rig_status"] += 1
+
+    def record_step(self, now: float, boundary: float, start: float, phase: str,
+                    status: str) -> None:
+        """The control step's record (the log's, for a replay)."""
+        if self.log is not None:
+            self.log.write_step({"now": now, "boundary": boundary, "start": start,
+                                 "phase": phase, "status": status}, now)
+
+    def _write(self, writer, topic: str, msg) -> None:
+        writer.write(msg)
+        if self.log is not None:
+            self.log.write(topic, msg, self.clock.now())
 
     def send(self, t: float, v: np.ndarray) -> None:
-        self._command.write(velocity_command(t, *v))
+        self._write(self._command, "pusher_command", velocity_command(t, *v))
 
     def publish_status(self, t: float, state: str, reason: str, scale: float) -> None:
         self.heartbeat += 1
-        self._status.write(status(t, self.heartbeat, state, reason, scale))
+        self._write(self._status, "stage_status",
+                    status(t, self.heartbeat, state, reason, scale))
 
 
 @dataclass
@@ -113,15 +134,23 @@ class Stage:
     pusher's radius (m) for the estimate."""
 
     def __init__(self, params: StageParams, controller, reference, duration_s: float,
-                 slider, pusher_radius_m: float, link: RigLink, clock: RigClock):
+                 slider, pusher_radius_m: float, link: RigLink, clock: RigClock,
+                 limit_solves: bool = True):
         self.p, self.ctrl, self.reference = params, controller, reference
         self.duration_s = duration_s
         self.slider, self.radius = slider, pusher_radius_m
         self.estimator = Estimator(slider, pusher_radius_m)
         self.link, self.clock = link, clock
+        self.limit_solves = limit_solves  # False: no deadline as the limit (a replay)
         self.safety = Safety(params.safety)
         self.log = StageLog()
         self.interrupted = False  # set by a SIGINT handler: stops at the next step
+        self.start = math.nan  # set by run (or a replay)
+        self.phase = "wait"
+        self.last_solve_t: float | None = None
+        self.u_applied: np.ndarray | None = None
+        self.retract_target: np.ndarray | None = None
+        self.stop_until: float | None = None
 
     def _face_point(self, block: np.ndarray, offset_m: float) -> np.ndarray:
         """The world point `offset_m` in front of the pushed face's centre (the pusher's
@@ -145,108 +174,123 @@ class Stage:
         self.log.first_plan_ok = bool(res.success)
 
     def run(self) -> StageLog:
+        """The trial in real time on the rig's clock: a step at every period's boundary."""
         p, clock, link = self.p, self.clock, self.link
-        start = clock.now()
-        phase, k = "wait", 0
-        last_solve_t, u_applied = None, None
-        retract_target = None
-        stop_until = None
-        next_status = start
+        self.start = clock.now()
+        k, next_status = 0, self.start
         while True:
-            boundary = start + k * p.period_s
+            boundary = self.start + k * p.period_s
             clock.sleep_until(boundary)
             link.poll()
             now = clock.now()
             if now >= next_status:
-                link.publish_status(now, phase, self.safety.reason or "", clock.scale)
+                link.publish_status(now, self.phase, self.safety.reason or "", clock.scale)
                 next_status += 1.0 / STATUS_RATE_HZ
-            if self.interrupted:
-                self.safety.stop("operator: interrupted")
-            if link.rig_state == "stopped":
-                self.safety.stop(f"rig stopped: {link.rig_reason}")
-            have = link.block is not None and link.pusher is not None
-            if phase == "wait" and not have and now - start > p.ready_timeout_s:
-                self.safety.stop(f"no poses from the rig within {p.ready_timeout_s} s")
-            if self.safety.reason is not None:
-                if stop_until is None:
-                    stop_until, phase = now + p.stop_hold_s, "stopped"
-                    self.log.stop_reason = self.safety.reason
-                link.send(now, self.safety.shape(np.zeros(2), np.zeros(2), p.period_s))
-                if now >= stop_until:
-                    break
-                k += 1
-                continue
-            if not have:
-                k += 1
-                continue
-            block_t, block = link.block
-            pusher_xy = link.pusher[1]
-            age = now - block_t
-            self.safety.check_poses(block[:2], pusher_xy, age)
-            x = self.estimator.state(block, pusher_xy)
-            x_pred = self.estimator.predict(x, u_applied if phase == "track" else None, age)
-            gap = self.estimator.gap(x[:3], pusher_xy)
-            row = dict(t=now, age_s=age, compute_s=0.0, deadline_met=True, solve_ok=True,
-                       iterations=0, x=x, x_pred=x_pred, x_ref=np.full(4, np.nan),
-                       u=np.full(3, np.nan), gap_m=gap, pusher_xy=pusher_xy, block_stamp=block_t)
-            if phase == "wait":  # the first plan before anything moves (the rig is idle)
-                self._first_plan(np.r_[x[:3], 0.0])
-                phase = "approach"
-                k += 1
-                continue
-            if phase in ("approach", "regain"):
-                standoff = self._face_point(x[:3], p.standoff_m)
-                touch = self._face_point(x[:3], 0.0)
-                aligned = np.hypot(*(pusher_xy - standoff)) < 2e-3 or gap < p.standoff_m
-                target = touch if aligned else standoff
-                v = self._move_to(target, pusher_xy, p.approach_speed_mps)
-                if gap < p.contact_tol_m:
-                    if phase == "approach":
-                        self.log.track_start = now
-                    phase, v = "track", np.zeros(2)
-                    last_solve_t = None
-            elif phase == "track":
-                tau = now - self.log.track_start
-                if tau >= self.duration_s:
-                    phase = "retract"
-                    retract_target = self._face_point(x[:3], p.retract_m)
-                    v = np.zeros(2)
-                elif gap > p.contact_lost_m:
-                    phase, v = "regain", np.zeros(2)
-                    self.log.losses.append(now)
-                else:
-                    deadline = boundary + p.period_s
-                    h, n = self.ctrl.h, self.ctrl.problem.horizon.n
-                    x_ref = self.reference(tau + h * np.arange(n + 1))[0]
-                    elapsed = 0.0 if last_solve_t is None else now - last_solve_t
-                    limit = max(clock.host_duration(deadline - clock.now()), 1e-3)
-                    t0 = time.perf_counter()
-                    u0, res, _, _ = self.ctrl.solve(x_pred, x_ref, tau, elapsed, limit)
-                    compute = clock.scale * (time.perf_counter() - t0)
-                    last_solve_t = now
-                    met = clock.now() <= deadline
-                    self.safety.count_solve(bool(res.success))
-                    self.safety.count_deadline(met)
-                    u_applied = u0
-                    v = np.zeros(2) if u0 is None else \
-                        np.array(pusher_velocity_world(x_pred, u0, self.slider, np))
-                    row.update(compute_s=compute, deadline_met=met, solve_ok=bool(res.success),
-                               iterations=res.iterations, x_ref=x_ref[:, 0],
-                               u=np.full(3, np.nan) if u0 is None else u0)
-            elif phase == "retract":
-                v = self._move_to(retract_target, pusher_xy, p.approach_speed_mps)
-                if np.hypot(*(retract_target - pusher_xy)) < 2e-3:
-                    phase, v = "done", np.zeros(2)
-            else:  # done
-                link.send(now, self.safety.shape(np.zeros(2), pusher_xy, p.period_s))
+            if not self.step(now, boundary):
                 break
-            sent = self.safety.shape(v, pusher_xy, p.period_s)
-            link.send(clock.now(), sent)
-            self.log.add(phase=phase, v=sent, **row)
             k += 1
-            late = math.floor((clock.now() - start) / p.period_s) + 1
+            late = math.floor((clock.now() - self.start) / p.period_s) + 1
             if late > k:
                 self.log.missed_boundaries += late - k
                 k = late
-        link.publish_status(clock.now(), phase, self.safety.reason or "", clock.scale)
+        link.publish_status(clock.now(), self.phase, self.safety.reason or "", clock.scale)
         return self.log
+
+    def step(self, now: float, boundary: float) -> bool:
+        """One control step at rig time `now` (the poses polled just before) of the period
+        starting at `boundary`; False once the trial is over. The clock is read once more, when
+        the command goes out (its stamp, and whether the deadline was met), so a replay that
+        gives the same poses and the same two times makes the same decisions."""
+        status = self._step(now, boundary)
+        self.link.record_step(now, boundary, self.start, self.phase, status)
+        return status != "over"
+
+    def _send(self, v: np.ndarray, pusher_xy: np.ndarray) -> tuple[np.ndarray, float]:
+        sent = self.safety.shape(v, pusher_xy, self.p.period_s)
+        done = self.clock.now()
+        self.link.send(done, sent)
+        return sent, done
+
+    def _step(self, now: float, boundary: float) -> str:
+        p, link = self.p, self.link
+        if self.interrupted:
+            self.safety.stop("operator: interrupted")
+        if link.rig_state == "stopped":
+            self.safety.stop(f"rig stopped: {link.rig_reason}")
+        have = link.block is not None and link.pusher is not None
+        if self.phase == "wait" and not have and now - self.start > p.ready_timeout_s:
+            self.safety.stop(f"no poses from the rig within {p.ready_timeout_s} s")
+        if self.safety.reason is not None:
+            if self.stop_until is None:
+                self.stop_until, self.phase = now + p.stop_hold_s, "stopped"
+                self.log.stop_reason = self.safety.reason
+            self._send(np.zeros(2), np.zeros(2))
+            return "over" if now >= self.stop_until else "stopping"
+        if not have:
+            return "waiting"
+        block_t, block = link.block
+        pusher_xy = link.pusher[1]
+        age = now - block_t
+        self.safety.check_poses(block[:2], pusher_xy, age)
+        x = self.estimator.state(block, pusher_xy)
+        x_pred = self.estimator.predict(x, self.u_applied if self.phase == "track" else None, age)
+        gap = self.estimator.gap(x[:3], pusher_xy)
+        row = dict(t=now, age_s=age, compute_s=0.0, deadline_met=True, solve_ok=True,
+                   iterations=0, x=x, x_pred=x_pred, x_ref=np.full(4, np.nan),
+                   u=np.full(3, np.nan), gap_m=gap, pusher_xy=pusher_xy, block_stamp=block_t)
+        status = "moved"
+        if self.phase == "wait":  # the first plan before anything moves (the rig is idle)
+            self._first_plan(np.r_[x[:3], 0.0])
+            self.phase = "approach"
+            return "planned"
+        if self.phase in ("approach", "regain"):
+            standoff = self._face_point(x[:3], p.standoff_m)
+            touch = self._face_point(x[:3], 0.0)
+            aligned = np.hypot(*(pusher_xy - standoff)) < 2e-3 or gap < p.standoff_m
+            v = self._move_to(touch if aligned else standoff, pusher_xy, p.approach_speed_mps)
+            if gap < p.contact_tol_m:
+                if self.phase == "approach":
+                    self.log.track_start = now
+                self.phase, v = "track", np.zeros(2)
+                self.last_solve_t = None
+        elif self.phase == "track":
+            tau = now - self.log.track_start
+            if tau >= self.duration_s:
+                self.phase = "retract"
+                self.retract_target = self._face_point(x[:3], p.retract_m)
+                v = np.zeros(2)
+            elif gap > p.contact_lost_m:
+                self.phase, v = "regain", np.zeros(2)
+                self.log.losses.append(now)
+            else:
+                deadline = boundary + p.period_s
+                h, n = self.ctrl.h, self.ctrl.problem.horizon.n
+                x_ref = self.reference(tau + h * np.arange(n + 1))[0]
+                elapsed = 0.0 if self.last_solve_t is None else now - self.last_solve_t
+                limit = max(self.clock.host_duration(deadline - now), 1e-3) \
+                    if self.limit_solves else p.first_plan_limit_s
+                t0 = time.perf_counter()
+                u0, res, _, _ = self.ctrl.solve(x_pred, x_ref, tau, elapsed, limit)
+                compute = self.clock.scale * (time.perf_counter() - t0)
+                self.last_solve_t, self.u_applied = now, u0
+                v = np.zeros(2) if u0 is None else \
+                    np.array(pusher_velocity_world(x_pred, u0, self.slider, np))
+                sent, done = self._send(v, pusher_xy)
+                met = done <= deadline
+                self.safety.count_solve(bool(res.success))
+                self.safety.count_deadline(met)
+                row.update(compute_s=compute, deadline_met=met, solve_ok=bool(res.success),
+                           iterations=res.iterations, x_ref=x_ref[:, 0],
+                           u=np.full(3, np.nan) if u0 is None else u0)
+                self.log.add(phase=self.phase, v=sent, **row)
+                return res.status
+        elif self.phase == "retract":
+            v = self._move_to(self.retract_target, pusher_xy, p.approach_speed_mps)
+            if np.hypot(*(self.retract_target - pusher_xy)) < 2e-3:
+                self.phase, v = "done", np.zeros(2)
+        else:  # done
+            self._send(np.zeros(2), pusher_xy)
+            return "over"
+        sent, _ = self._send(v, pusher_xy)
+        self.log.add(phase=self.phase, v=sent, **row)
+        return status

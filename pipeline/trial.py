@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import os
 import platform
+import shutil
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -100,6 +101,10 @@ def run_trial(spec: TrialSpec, executor: str) -> dict:
         path.parent.mkdir(parents=True, exist_ok=True)
         np.savez(path, **outcome.trajectories)
         row["trajectory_file"] = str(path.relative_to(spec.out_dir))
+    for suffix, made in outcome.attachments.items():
+        kept = recording_path(spec).with_suffix(suffix)
+        shutil.move(made, kept)
+        row[f"attachment{suffix.replace('.', '_')}"] = kept.name
     record = cond.task_kind.record
     if cond.task.record and outcome.trajectories and record is not None:
         path = recording_path(spec)

@@ -9,9 +9,13 @@ import pytest
 
 from formulations.pusher_slider.model import SliderParams
 from hardware.estimator import Estimator
+from hardware.mcap_log import read, ros2msg
+from hardware.replay import replay
+from hardware.messages import PoseStamped, velocity
 from hardware.safety import Safety, SafetyLimits
 from pipeline.config import load_experiment
 from pipeline.tasks import hw_pushing
+from pipeline.tasks.hw_pushing import make_stage
 
 ROOT = Path(__file__).resolve().parents[1]
 LIMITS = SafetyLimits(workspace_x_m=(-0.3, 0.8), workspace_y_m=(-0.3, 0.3), speed_max_mps=0.2,
@@ -93,6 +97,28 @@ def test_a_short_line_against_the_simulated_rig_completes_and_tracks():
     assert m["estimation_error_mean_m"] < 0.005
     # the block went along the line (the controller lags it, as the README says of its cost)
     assert out.trajectories["block_true"][0, -1] > 0.025
+    # every message of the trial is in its MCAP log, decoded with its ROS 2 schema's type
+    logged = list(read(out.attachments[".mcap"]))
+    topics = {t for t, _, _ in logged}
+    assert topics == {"block_pose", "pusher_pose", "rig_status", "pusher_command", "stage_status",
+                      "stage_step"}
+    assert sum(t == "block_pose" for t, _, _ in logged) == m["messages_block_pose"]
+    times = [t for _, t, _ in logged]
+    assert times == sorted(times)
+    commands = [velocity(msg)[1] for t, _, msg in logged if t == "pusher_command"]
+    assert max(np.hypot(*np.array(commands).T)) > 0.01
+    assert "geometry_msgs/Point position" in ros2msg(PoseStamped)
+    # the log replays offline to the same commands (up to a solve the live deadline cut short)
+    cond = _condition()
+    steps = replay(out.attachments[".mcap"],
+                   lambda link, clock: make_stage(cond, link, clock, limit_solves=False),
+                   cond.task.rig.profile.time_scale)
+    limited = next((k for k, st in enumerate(steps) if st["time_limited"]), len(steps))
+    tracked = [st for st in steps[:limited] if st["phase"] == "track"]
+    assert len(tracked) > 5
+    for st in steps[:limited]:
+        np.testing.assert_allclose(st["replayed"], st["logged"], rtol=0, atol=1e-12)
+    out.attachments[".mcap"].unlink()
 
 
 def test_the_controller_sees_the_tracker_not_the_truth():
@@ -130,3 +156,24 @@ def test_rig_trials_run_one_at_a_time_whatever_the_workers():
     planning = load_experiment(ROOT / "experiments" / "qs_planning.yaml").conditions
     assert effective_workers(hw, 2) == 1
     assert effective_workers(planning, 2) == 2
+
+
+@pytest.mark.parametrize("content, expected", [
+    ("x_m,y_m\n0.0,0.0\n", "at least two finite waypoints"),
+    ("x,y\n0.0,0.0\n0.1,0.0\n", "header naming columns x_m and y_m"),
+    ("x_m,y_m\n0.0,0.0\n0.9,0.0\n", "leaves task.stage.safety's workspace"),
+])
+def test_a_bad_path_file_is_refused_before_anything_moves(tmp_path, content, expected):
+    import shutil
+    from pipeline.config import ConfigError
+    for name in ("hw_line.yaml", "hw_letters.yaml"):
+        shutil.copy(ROOT / "experiments" / name, tmp_path / name)
+    (tmp_path / "paths").mkdir()
+    for letter in "neu":
+        shutil.copy(ROOT / "experiments" / "paths" / f"letter_{letter}.csv", tmp_path / "paths")
+    (tmp_path / "paths" / "letter_e.csv").write_text(content)
+    with pytest.raises(ConfigError) as err:
+        load_experiment(tmp_path / "hw_letters.yaml")
+    message = str(err.value)
+    assert expected in message and "nlp_stc_e" in message
+    assert "letter_e.csv" in message or expected.startswith("leaves")  # the path's own file

@@ -29,6 +29,7 @@ from formulations.pusher_slider.scene import Horizon, PushingLimits, TrackingWei
 from formulations.schema import Strict
 from hardware.bus import Bus
 from hardware.clock import RigClock
+from hardware.mcap_log import McapLog
 from hardware.rig_profile import RigProfile
 from hardware.stage import RigLink, Stage, StageParams
 from pipeline.controller import RecedingHorizonController
@@ -95,6 +96,15 @@ def _controller(condition) -> RecedingHorizonController:
                                      -bound, bound, initial_solver=condition.initial_solver)
 
 
+def make_stage(condition, link, clock, limit_solves: bool = True) -> Stage:
+    """The condition's stage on `link` and `clock` (a rig's, or a replay's)."""
+    task = condition.task
+    return Stage(task.stage, _controller(condition),
+                 lambda t: reference(task.reference, t, task.slider), duration(task.reference),
+                 task.slider, task.rig.profile.physics.pusher_radius_m, link, clock,
+                 limit_solves=limit_solves)
+
+
 def _start_rig(task: HwPushingTask, clock: RigClock, folder: Path, rig_s: float):
     start = reference(task.reference, np.array([0.0]), task.slider)[0][:3, 0]
     c, s = np.cos(start[2]), np.sin(start[2])
@@ -116,20 +126,22 @@ def run(condition, sample: dict, time_limit_s: float) -> TrialOutcome:
     clock = RigClock(task.rig.profile.time_scale)
     moving_s = duration(task.reference)
     rig_s = moving_s + task.stage.ready_timeout_s + 30.0  # the approach and retract included
+    log_path = Path(tempfile.mkstemp(prefix="stc_cip_trial_", suffix=".mcap")[1])
     with tempfile.TemporaryDirectory(prefix="stc_cip_rig_") as tmp:
         folder = Path(tmp)
         proc, setup = _start_rig(task, clock, folder, rig_s)
+        log = McapLog(log_path, setup["namespace"])
         try:
-            link = RigLink(Bus(setup["domain"], setup["namespace"]))
-            stage = Stage(task.stage, _controller(condition),
-                          lambda t: reference(task.reference, t, task.slider), moving_s,
-                          task.slider, task.rig.profile.physics.pusher_radius_m, link, clock)
-            log = stage.run()
+            link = RigLink(Bus(setup["domain"], setup["namespace"]), clock, log)
+            steps = make_stage(condition, link, clock).run()
         finally:
             proc.send_signal(signal.SIGTERM)
             proc.wait(timeout=60)
+            log.close()
         truth = dict(np.load(folder / "truth.npz"))
-    return _outcome(task, log, truth, link)
+    outcome = _outcome(task, steps, truth, link)
+    outcome.attachments[".mcap"] = log_path
+    return outcome
 
 
 def _outcome(task: HwPushingTask, log, truth: dict, link: RigLink) -> TrialOutcome:
@@ -220,6 +232,24 @@ def _recoveries(truth: dict, times: np.ndarray, err: np.ndarray, band: float) ->
     return out
 
 
+def check(condition) -> None:
+    """The reference's file reads as a path, and the reference stays inside the stage's
+    workspace (a trial that would end in a workspace stop is refused before anything moves)."""
+    task = condition.task
+    try:
+        moving_s = duration(task.reference)
+    except (ValueError, OSError) as exc:
+        raise ValueError(f"task.reference.file: {exc}") from None
+    ref = reference(task.reference, np.linspace(0.0, moving_s, 500), task.slider)[0]
+    lim = task.stage.safety
+    (x0, x1), (y0, y1) = lim.workspace_x_m, lim.workspace_y_m
+    out = (ref[0] < x0) | (ref[0] > x1) | (ref[1] < y0) | (ref[1] > y1)
+    if out.any():
+        i = int(np.argmax(out))
+        raise ValueError(f"task.reference leaves task.stage.safety's workspace (x {list(lim.workspace_x_m)}, "
+                         f"y {list(lim.workspace_y_m)} m) at ({ref[0, i]:.3f}, {ref[1, i]:.3f}) m")
+
+
 METRICS = ("first_plan_time_s", "tracking_error_mean_m", "tracking_error_max_m", "path_error_mean_m",
            "compute_time_mean_s", "compute_time_p99_s", "control_rate_hz", "control_steps",
            "deadline_misses", "missed_boundaries", "solve_failures", "measurement_age_mean_s",
@@ -227,4 +257,4 @@ METRICS = ("first_plan_time_s", "tracking_error_mean_m", "tracking_error_max_m",
 
 TASKS.register(TaskKind(name="hw_pushing", config=HwPushingTask,
                         formulations=frozenset({"qs_nlp", "qs_miqp"}), sample=sample, run=run,
-                        metrics=METRICS, episodes=True, one_at_a_time=True))
+                        metrics=METRICS, episodes=True, one_at_a_time=True, check=check))

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 
@@ -9,11 +10,13 @@ import numpy as np
 @dataclass
 class TrialOutcome:
     """`metrics` become row columns (must include success and failure_reason); `trajectories`
-    are arrays for the recording (time along the last axis)."""
+    are arrays for the recording (time along the last axis); `attachments` are files the trial
+    made, by suffix ('.mcap'), moved beside its recording."""
 
     metrics: dict
     trajectories: dict[str, np.ndarray] = field(default_factory=dict)
     solver_log: str = ""
+    attachments: dict[str, Path] = field(default_factory=dict)
 
 
 def solve_columns(res, reasons: list[str]) -> dict:

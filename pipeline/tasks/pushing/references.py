@@ -1,7 +1,7 @@
 """Reference trajectories for pusher-slider tracking: poses over time and nominal inputs.
 
-Three kinds: a straight line, an eight of two circles, and a path through waypoints read from
-a CSV file (columns x_m, y_m, world frame), followed at a constant speed.
+Four kinds: a straight line, an eight of two circles, a circle, and a path through waypoints
+read from a CSV file (columns x_m, y_m, world frame), followed at a constant speed.
 
 Poses are world-frame [x, y, theta, py] with py = 0 (central push). The nominal input of a
 path followed at speed v and turn rate omega by a central sticking push is the force whose twist
@@ -40,6 +40,16 @@ class EightReference(Strict):
     angular_velocity_radps: float = Field(gt=0)
 
 
+class CircleReference(Strict):
+    """A circle of `radius_m`, counter-clockwise about (0, R) from the origin heading +x, `laps`
+    times at a uniform angular velocity (rad/s)."""
+
+    kind: Literal["circle"]
+    radius_m: float = Field(gt=0)
+    laps: int = Field(gt=0)
+    angular_velocity_radps: float = Field(gt=0)
+
+
 class PathReference(Strict):
     """Waypoints from a CSV file (header x_m,y_m; world frame, m), followed at `speed_mps`
     with the heading along the path; `file` is relative to the experiment file's folder."""
@@ -49,7 +59,7 @@ class PathReference(Strict):
     speed_mps: float = Field(gt=0)
 
 
-Reference = Annotated[Union[LineReference, EightReference, PathReference],
+Reference = Annotated[Union[LineReference, EightReference, CircleReference, PathReference],
                       Field(discriminator="kind")]
 
 
@@ -57,6 +67,12 @@ def line_pose(t: np.ndarray, length: float, speed: float) -> np.ndarray:
     """(4, T) poses along +x at `speed` m/s, held at the end of `length` m."""
     x = np.minimum(speed * np.asarray(t, float), length)
     return np.vstack([x, np.zeros_like(x), np.zeros_like(x), np.zeros_like(x)])
+
+
+def circle_pose(t: np.ndarray, radius: float, omega: float) -> np.ndarray:
+    """(4, T) poses on a circle counter-clockwise about (0, R) from the origin heading +x."""
+    a = omega * np.asarray(t, float)
+    return np.vstack([radius * np.sin(a), radius * (1 - np.cos(a)), a, np.zeros_like(a)])
 
 
 def eight_pose(t: np.ndarray, radius: float, omega: float) -> np.ndarray:
@@ -131,6 +147,12 @@ def reference(cfg, times: np.ndarray, p: SliderParams) -> tuple[np.ndarray, np.n
         return (eight_pose(np.minimum(times, duration(cfg)), cfg.radius_m, w),
                 sticking_inputs(np.where(moving, w * cfg.radius_m, 0.0),
                                 np.where(moving, sign * w, 0.0), p))
+    if cfg.kind == "circle":
+        w = cfg.angular_velocity_radps
+        moving = times < duration(cfg)
+        return (circle_pose(np.minimum(times, duration(cfg)), cfg.radius_m, w),
+                sticking_inputs(np.where(moving, w * cfg.radius_m, 0.0),
+                                np.where(moving, w, 0.0), p))
     if cfg.kind == "path":
         poses, omega = path_pose(times, data_path(cfg.file), cfg.speed_mps)
         moving = times < duration(cfg)
@@ -144,4 +166,6 @@ def duration(cfg) -> float:
         return cfg.length_m / cfg.speed_mps
     if cfg.kind == "path":
         return float(waypoints(data_path(cfg.file))[0][-1]) / cfg.speed_mps
+    if cfg.kind == "circle":
+        return cfg.laps * 2 * math.pi / cfg.angular_velocity_radps
     return cfg.laps * 4 * math.pi / cfg.angular_velocity_radps

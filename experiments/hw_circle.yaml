@@ -1,0 +1,44 @@
+# Fig. 5 (paper section 4.2, hardware): the circle, radius 0.15 m, 5 laps at 0.3 rad/s,
+# without pushes (Fig. 5(a)) and with them (Fig. 5(b)). The stage, the controller and the rig as
+# hw_line.yaml (extended); declared before the first run.
+extends: hw_line.yaml
+name: hw_circle
+time_limit_s: 600         # a trial is 105 s of tracking at time_scale 1
+description: >
+  Circle of radius 0.15 m, 5 laps at 0.3 rad/s (0.045 m/s), the paper's controller re-solved
+  every 1/30 s against the simulated rig; without and with external pushes.
+anchors:                            # as in hw_line.yaml
+  ipopt_warm: &ipopt_warm
+    name: ipopt
+    tol: 1.0e-6
+    max_iter: 1000
+    options: {warm_start_init_point: "yes", mu_init: 1.0e-4, warm_start_bound_push: 1.0e-6,
+              warm_start_mult_bound_push: 1.0e-6, print_level: 0}
+  stc: &stc {kind: qs_nlp, friction: {kind: stc, form: smooth, eps: 0.01, slack_weight: 1000}}
+
+task:
+  reference: {kind: circle, radius_m: 0.15, laps: 5, angular_velocity_radps: 0.3}
+  stage:
+    safety: {workspace_x_m: [-0.4, 0.4], workspace_y_m: [-0.2, 0.5]}
+  rig:
+    profile:
+      pushes: []
+  success: {tracking_error_mean_m: 0.019}   # the paper's mean error on the circle
+
+conditions:
+  - name: nlp_stc
+    formulation: *stc
+    solver: *ipopt_warm
+  - name: nlp_stc_pushed               # Fig. 5(b): a push outwards in laps 2 and 4
+    formulation: *stc
+    solver: *ipopt_warm
+    task:
+      rig:
+        profile:
+          pushes:
+            - {time_s: 30.0, point_m: [0.0, 0.0], direction: [1.0, 0.0], impulse_ns: 0.3}
+            - {time_s: 75.0, point_m: [0.0, 0.0], direction: [-1.0, 0.0], impulse_ns: 0.3}
+
+report:
+  paper:
+    nlp_stc: {tracking_error_mean_m: 0.019, compute_time_mean_s: 0.0255}

@@ -1,0 +1,50 @@
+# Fig. 6 (paper section 4.2, hardware): the letters "n", "e" and "u", each a path read from a
+# data file in experiments/paths/ (columns x_m, y_m; a user adds a shape by adding a file),
+# followed at 0.04 m/s. The stage, the controller and the rig as hw_line.yaml (extended), no
+# pushes; declared before the first run. Letters 0.15 m wide (n and u 0.2 m tall), strokes
+# joined tangentially (the pushed block turns, it does not reverse).
+extends: hw_line.yaml
+name: hw_letters
+description: >
+  The letters n, e and u at 0.04 m/s, the paper's controller re-solved every 1/30 s against the
+  simulated rig.
+time_limit_s: 600
+
+anchors:                            # as in hw_line.yaml
+  ipopt_warm: &ipopt_warm
+    name: ipopt
+    tol: 1.0e-6
+    max_iter: 1000
+    options: {warm_start_init_point: "yes", mu_init: 1.0e-4, warm_start_bound_push: 1.0e-6,
+              warm_start_mult_bound_push: 1.0e-6, print_level: 0}
+  stc: &stc {kind: qs_nlp, friction: {kind: stc, form: smooth, eps: 0.01, slack_weight: 1000}}
+
+task:
+  reference: {kind: path, file: paths/letter_n.csv, speed_mps: 0.04}
+  stage:
+    safety: {workspace_x_m: [-0.3, 0.5], workspace_y_m: [-0.4, 0.4]}
+  rig:
+    profile:
+      pushes: []
+
+conditions:
+  - name: nlp_stc_n
+    formulation: *stc
+    solver: *ipopt_warm
+    task: {success: {tracking_error_mean_m: 0.0313}}    # the paper's mean error on "n"
+  - name: nlp_stc_e
+    formulation: *stc
+    solver: *ipopt_warm
+    task: {reference: {kind: path, file: paths/letter_e.csv, speed_mps: 0.04},
+           success: {tracking_error_mean_m: 0.0332}}
+  - name: nlp_stc_u
+    formulation: *stc
+    solver: *ipopt_warm
+    task: {reference: {kind: path, file: paths/letter_u.csv, speed_mps: 0.04},
+           success: {tracking_error_mean_m: 0.0310}}
+
+report:
+  paper:
+    nlp_stc_n: {tracking_error_mean_m: 0.0313, compute_time_mean_s: 0.017}
+    nlp_stc_e: {tracking_error_mean_m: 0.0332, compute_time_mean_s: 0.017}
+    nlp_stc_u: {tracking_error_mean_m: 0.0310, compute_time_mean_s: 0.017}

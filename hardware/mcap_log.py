@@ -1,0 +1,94 @@
+"""Every message of a trial in an MCAP file, the ROS 2 bag format: schemas as ros2msg text,
+messages as the CDR bytes DDS carried (cyclonedds serialises ROS 2's XCDR1), so `ros2 bag
+info`, Foxglove and the `mcap` readers open it. Log time is when the stage received or sent
+the message (rig clock, ns); publish time is the message's stamp. A JSON channel
+`/<namespace>/stage_step` holds each control step's times and outcome (hardware.replay runs
+the stage again on them).
+"""
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Iterator
+
+from mcap.reader import make_reader
+from mcap.writer import Writer
+
+from hardware.bus import TOPICS
+from hardware.messages import PoseStamped, Status, TwistStamped, seconds
+
+_TIME = "int32 sec\nuint32 nanosec\n"
+_HEADER = "builtin_interfaces/Time stamp\nstring frame_id\n"
+_SEP = "=" * 80 + "\nMSG: "
+_DEPS = {
+    "PoseStamped": ["std_msgs/Header header\ngeometry_msgs/Pose pose\n",
+                    ("std_msgs/Header", _HEADER), ("builtin_interfaces/Time", _TIME),
+                    ("geometry_msgs/Pose", "geometry_msgs/Point position\n"
+                                           "geometry_msgs/Quaternion orientation\n"),
+                    ("geometry_msgs/Point", "float64 x\nfloat64 y\nfloat64 z\n"),
+                    ("geometry_msgs/Quaternion", "float64 x\nfloat64 y\nfloat64 z\nfloat64 w\n")],
+    "TwistStamped": ["std_msgs/Header header\ngeometry_msgs/Twist twist\n",
+                     ("std_msgs/Header", _HEADER), ("builtin_interfaces/Time", _TIME),
+                     ("geometry_msgs/Twist", "geometry_msgs/Vector3 linear\n"
+                                             "geometry_msgs/Vector3 angular\n"),
+                     ("geometry_msgs/Vector3", "float64 x\nfloat64 y\nfloat64 z\n")],
+    "Status": ["std_msgs/Header header\nuint32 heartbeat\nstring state\nstring stop_reason\n"
+               "float64 time_scale\n",
+               ("std_msgs/Header", _HEADER), ("builtin_interfaces/Time", _TIME)],
+}
+STEP = "stage_step"
+STEP_FIELDS = {"now": {"type": "number"}, "boundary": {"type": "number"},
+               "start": {"type": "number"}, "phase": {"type": "string"},
+               "status": {"type": "string"}}
+SCHEMA_NAMES = {PoseStamped: "geometry_msgs/msg/PoseStamped",
+                TwistStamped: "geometry_msgs/msg/TwistStamped", Status: "stc_cip_msgs/msg/Status"}
+
+
+def ros2msg(cls) -> str:
+    """The ros2msg definition of a message type, its dependencies appended as ROS 2 does."""
+    top, *deps = _DEPS[cls.__name__]
+    return top + "".join(f"{_SEP}{name}\n{text}" for name, text in deps)
+
+
+class McapLog:
+    """An MCAP file of the protocol's topics under `namespace`."""
+
+    def __init__(self, path: Path, namespace: str):
+        self._file = open(path, "wb")
+        self._writer = Writer(self._file)
+        self._writer.start(profile="ros2", library="stc-cip")
+        schemas = {cls: self._writer.register_schema(name, "ros2msg", ros2msg(cls).encode())
+                   for cls, name in SCHEMA_NAMES.items()}
+        self._channels = {topic: self._writer.register_channel(
+            f"/{namespace}/{topic}", "cdr", schemas[cls]) for topic, cls in TOPICS.items()}
+        step_schema = self._writer.register_schema("stage_step", "jsonschema", json.dumps(
+            {"type": "object", "properties": STEP_FIELDS}).encode())
+        self._channels[STEP] = self._writer.register_channel(f"/{namespace}/{STEP}", "json",
+                                                             step_schema)
+        self._seq = 0
+
+    def write(self, topic: str, msg, log_time_s: float) -> None:
+        self._seq += 1
+        self._writer.add_message(self._channels[topic], log_time=int(log_time_s * 1e9),
+                                 data=msg.serialize(),
+                                 publish_time=int(seconds(msg.header.stamp) * 1e9),
+                                 sequence=self._seq)
+
+    def write_step(self, record: dict, log_time_s: float) -> None:
+        self._seq += 1
+        stamp = int(log_time_s * 1e9)
+        self._writer.add_message(self._channels[STEP], log_time=stamp, publish_time=stamp,
+                                 data=json.dumps(record).encode(), sequence=self._seq)
+
+    def close(self) -> None:
+        self._writer.finish()
+        self._file.close()
+
+
+def read(path: Path) -> Iterator[tuple[str, float, object]]:
+    """(topic name without the namespace, log time s, message) of every message, in log order."""
+    with open(path, "rb") as f:
+        for _, channel, message in make_reader(f).iter_messages(log_time_order=True):
+            topic = channel.topic.rsplit("/", 1)[-1]
+            yield topic, message.log_time * 1e-9, json.loads(message.data) if topic == STEP \
+                else TOPICS[topic].deserialize(message.data)
