@@ -8,7 +8,9 @@ EXPERIMENTS := experiments/qs_planning.yaml experiments/fig3_line.yaml experimen
                experiments/fig3_eight_tracking.yaml experiments/fig3_line_mujoco.yaml \
                experiments/fig3_eight_mujoco.yaml experiments/table1_contact_activation.yaml \
                experiments/table1_friction.yaml experiments/table1_start_faces.yaml \
-               experiments/contact_candidates.yaml experiments/hw_line.yaml
+               experiments/contact_candidates.yaml experiments/hw_line.yaml \
+               experiments/hw_circle.yaml experiments/hw_letters.yaml
+HARDWARE := experiments/hw_line.yaml experiments/hw_circle.yaml experiments/hw_letters.yaml
 EXP ?= qs_planning
 RUN_FLAGS ?=
 BENCH_FLAGS ?=
@@ -66,8 +68,9 @@ candidates: setup                 ## time and success against the number of cont
 	$(PY) -m pipeline run experiments/contact_candidates.yaml $(RUN_FLAGS)
 	$(PY) -m pipeline.figures candidates experiments/contact_candidates.yaml
 
-hardware-sim: setup               ## the hardware trials against the simulated rig, in real time (so far: Fig. 4(b)'s line)
-	$(PY) -m pipeline run experiments/hw_line.yaml $(RUN_FLAGS)
+hardware-sim: setup               ## the hardware trials against the simulated rig, in real time (Fig. 4(b), 5, 6; results/hardware.png)
+	@for f in $(HARDWARE); do $(PY) -m pipeline run $$f $(RUN_FLAGS) || exit 1; done
+	$(PY) -m pipeline.figures hardware $(HARDWARE)
 
 reproduce: setup                  ## every implemented table and figure, then results/REPORT.md
 	@start=$$(date +%s); \
@@ -75,6 +78,7 @@ reproduce: setup                  ## every implemented table and figure, then re
 	$(PY) -m pipeline.figures fig3 experiments/fig3_line.yaml experiments/fig3_eight.yaml; \
 	$(PY) -m pipeline.figures fig4 experiments/fig3_eight.yaml; \
 	$(PY) -m pipeline.figures candidates experiments/contact_candidates.yaml; \
+	$(PY) -m pipeline.figures hardware $(HARDWARE); \
 	$(PY) -m pipeline.summary $(EXPERIMENTS); \
 	echo "make reproduce: total $$(( $$(date +%s) - start )) s"
 

@@ -3,11 +3,14 @@
     python -m pipeline.figures fig3 experiments/fig3_line.yaml experiments/fig3_eight.yaml
     python -m pipeline.figures fig4 experiments/fig3_eight.yaml
     python -m pipeline.figures candidates experiments/contact_candidates.yaml
+    python -m pipeline.figures hardware experiments/hw_line.yaml experiments/hw_circle.yaml ...
 
 Fig. 3: per controller, the distribution of compute time per control step and of tracking
 error (line: mean error per episode; eight: error at every control step). Fig. 4(a): the
 eight's reference and executed paths per controller. Candidates: success rate, solve time and
 active pairs against the number of contact candidates, per solver and contact activation.
+Hardware (Fig. 4(b), 5, 6): per trial of the hardware experiments, the reference, the block's
+path and the pusher's (the rig's truth) and the external pushes as arrows.
 """
 from __future__ import annotations
 
@@ -137,8 +140,34 @@ def candidates(yaml_path: str) -> list[Path]:
     return _save(fig, "candidates")
 
 
+def hardware(yaml_paths: list[str]) -> list[Path]:
+    panels = [(f"{name}: {cond}", t) for y in yaml_paths
+              for name, per in [episodes(y)] for cond, trajs in per.items() for t in trajs[:1]]
+    cols = min(max(len(panels), 1), 3)
+    rows = -(-len(panels) // cols) if panels else 1
+    fig, axes = plt.subplots(rows, cols, figsize=(4.2 * cols, 4.2 * rows), squeeze=False)
+    for ax in axes.flat[len(panels):]:
+        ax.set_visible(False)
+    for ax, (title, t) in zip(axes.flat, panels):
+        ax.plot(*t["x_ref"][:2], color="0.2", lw=1.0, label="reference")
+        ax.plot(*t["block_true"][:2], color="tab:blue", lw=1.0, label="block")
+        ax.plot(*t["pusher_true"][:2], color="tab:orange", lw=0.6, label="pusher")
+        for push in np.atleast_2d(t["pushes"]):  # [t, x, y, impulse x, impulse y]
+            if push.size:
+                ax.annotate("", xy=push[1:3], xytext=push[1:3] - 0.2 * push[3:5],
+                            arrowprops={"color": "tab:red", "width": 1.5, "headwidth": 6})
+        ax.set_title(title, fontsize=9)
+        ax.set_aspect("equal")
+        ax.set_xlabel("x (m)")
+        ax.set_ylabel("y (m)")
+        ax.legend(loc="best", fontsize=7)
+    fig.suptitle("hardware trials against the simulated rig: reference, block, pusher, pushes")
+    fig.tight_layout()
+    return _save(fig, "hardware")
+
+
 FIGURES = {"fig3": lambda a: fig3(*a[:2]), "fig4": lambda a: fig4(a[0]),
-           "candidates": lambda a: candidates(a[0])}
+           "candidates": lambda a: candidates(a[0]), "hardware": hardware}
 
 
 def main(argv: list[str]) -> int:

@@ -104,6 +104,7 @@ def run_trial(spec: TrialSpec, executor: str) -> dict:
     for suffix, made in outcome.attachments.items():
         kept = recording_path(spec).with_suffix(suffix)
         shutil.move(made, kept)
+        kept.chmod(0o644)
         row[f"attachment{suffix.replace('.', '_')}"] = kept.name
     record = cond.task_kind.record
     if cond.task.record and outcome.trajectories and record is not None:

@@ -15,7 +15,9 @@ from hardware.messages import PoseStamped, velocity
 from hardware.safety import Safety, SafetyLimits
 from pipeline.config import load_experiment
 from pipeline.tasks import hw_pushing
+from pipeline.recording import read_series
 from pipeline.tasks.hw_pushing import make_stage
+from pipeline.tasks.hw_recording import record_hardware
 
 ROOT = Path(__file__).resolve().parents[1]
 LIMITS = SafetyLimits(workspace_x_m=(-0.3, 0.8), workspace_y_m=(-0.3, 0.3), speed_max_mps=0.2,
@@ -89,7 +91,7 @@ def _condition(**changes):
     return cond.model_copy(update={"task": type(cond.task).model_validate(task)})
 
 
-def test_a_short_line_against_the_simulated_rig_completes_and_tracks():
+def test_a_short_line_against_the_simulated_rig_completes_and_tracks(tmp_path):
     out = hw_pushing.run(_condition(), {}, 300)
     m = out.metrics
     assert m["success"], m["failure_reason"]
@@ -119,6 +121,12 @@ def test_a_short_line_against_the_simulated_rig_completes_and_tracks():
     for st in steps[:limited]:
         np.testing.assert_allclose(st["replayed"], st["logged"], rtol=0, atol=1e-12)
     out.attachments[".mcap"].unlink()
+    # its recording holds the block's path, the compute times and the tracking error
+    record_hardware(tmp_path / "trial.rrd", "test", out.trajectories)
+    series = read_series(tmp_path / "trial.rrd")
+    assert len(series["/series/compute_time"][0]) == len(out.trajectories["step_time_s"])
+    assert np.nanmax(series["/series/tracking_error"][1]) == pytest.approx(
+        m["tracking_error_max_m"], abs=0.01)
 
 
 def test_the_controller_sees_the_tracker_not_the_truth():

@@ -33,6 +33,7 @@ from hardware.mcap_log import McapLog
 from hardware.rig_profile import RigProfile
 from hardware.stage import RigLink, Stage, StageParams
 from pipeline.controller import RecedingHorizonController
+from pipeline.tasks.hw_recording import record_hardware
 from pipeline.tasks.outcome import TrialOutcome
 from pipeline.tasks.pushing.references import Reference, duration, reference
 from pipeline.tasks.pushing.tracking import tracking_errors
@@ -206,7 +207,8 @@ def _outcome(task: HwPushingTask, log, truth: dict, link: RigLink) -> TrialOutco
     trajectories = {"time_s": tt - tt[0], "x_ref": ref_all, "block_true": truth["block"].T,
                     "pusher_true": truth["pusher"].T, "pushes": truth["pushes"],
                     "step_time_s": st["t"] - tt[0] if len(st["t"]) else np.zeros(0),
-                    "compute_time_s": st["compute_s"], "measurement_age_s": st["age_s"]}
+                    "compute_time_s": st["compute_s"], "measurement_age_s": st["age_s"],
+                    "block_side_m": np.array(task.rig.profile.block.side)}
     return TrialOutcome(metrics=metrics, trajectories=trajectories)
 
 
@@ -257,4 +259,5 @@ METRICS = ("first_plan_time_s", "tracking_error_mean_m", "tracking_error_max_m",
 
 TASKS.register(TaskKind(name="hw_pushing", config=HwPushingTask,
                         formulations=frozenset({"qs_nlp", "qs_miqp"}), sample=sample, run=run,
-                        metrics=METRICS, episodes=True, one_at_a_time=True, check=check))
+                        metrics=METRICS, record=record_hardware, episodes=True,
+                        one_at_a_time=True, check=check))

@@ -1,0 +1,66 @@
+"""The Rerun recording of a hardware trial (task kind hw_pushing).
+
+Entities (world frame, m; rig seconds from the rig's start on the timeline `time`):
+world/block (the block's footprint, the rig's truth, at 50 Hz), world/pusher (a disc),
+world/reference and world/path (the reference and the block's path), world/pushes (the external
+pushes as arrows, 0.2 m per N s); series/tracking_error (m), series/compute_time (ms per
+control step) and series/measurement_age (ms), per control step.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import rerun as rr
+import rerun.blueprint as rrb
+
+from pipeline.recording import log_series
+from pipeline.tasks.pushing.recording import COLORS, footprint
+
+SAMPLE_HZ = 50.0
+ARROW_M_PER_NS = 0.2
+
+
+def record_hardware(path: Path, recording_id: str, traj: dict[str, np.ndarray]) -> None:
+    rec = rr.RecordingStream("stc_cip", recording_id=recording_id)
+    points = np.hstack([traj["x_ref"][:2], traj["block_true"][:2], traj["pusher_true"]])
+    margin = float(traj["block_side_m"])
+    lo, hi = points.min(axis=1) - margin, points.max(axis=1) + margin
+    bounds = rrb.VisualBounds2D(x_range=[lo[0], hi[0]], y_range=[-hi[1], -lo[1]])  # y flipped
+    rec.save(str(path), default_blueprint=rrb.Blueprint(rrb.Horizontal(
+        rrb.Spatial2DView(origin="/", contents="world/**", name="top-down, world frame (m)",
+                          visual_bounds=bounds),
+        rrb.Vertical(rrb.TimeSeriesView(origin="series/tracking_error", name="tracking error (m)"),
+                     rrb.TimeSeriesView(origin="series/compute_time", name="compute time (ms)"),
+                     rrb.TimeSeriesView(origin="series/measurement_age",
+                                        name="measurement age (ms)")),
+        column_shares=[3, 2]), collapse_panels=True))
+    rec.log("world", rr.Transform3D(scale=[1.0, -1.0, 1.0]), static=True)  # y up on screen
+    t, block, pusher = traj["time_s"], traj["block_true"], traj["pusher_true"]
+    keep = np.unique(np.searchsorted(t, np.arange(0.0, t[-1], 1.0 / SAMPLE_HZ)))
+    times = rr.TimeColumn("time", duration=t[keep])
+    side = float(traj["block_side_m"])
+    outlines = np.stack([footprint(block[:, i], side) for i in keep])
+    rec.send_columns("world/block", indexes=[times], columns=rr.LineStrips2D.columns(
+        strips=outlines).partition([1] * len(keep)))
+    rec.send_columns("world/pusher", indexes=[times], columns=rr.Points2D.columns(
+        positions=pusher[:, keep].T).partition([1] * len(keep)))
+    rec.log("world/pusher", rr.Points2D.from_fields(radii=0.005, colors=[[230, 140, 30]]),
+            static=True)
+    rec.log("world/reference", rr.LineStrips2D([traj["x_ref"][:2].T],
+                                               colors=[COLORS["reference"]]), static=True)
+    rec.log("world/path", rr.LineStrips2D([block[:2].T], colors=[COLORS["plant"]]), static=True)
+    pushes = np.atleast_2d(traj["pushes"]).reshape(-1, 5)
+    if len(pushes):
+        rec.log("world/pushes", rr.Arrows2D(origins=pushes[:, 1:3] - ARROW_M_PER_NS * pushes[:, 3:5],
+                                            vectors=ARROW_M_PER_NS * pushes[:, 3:5],
+                                            colors=[[220, 40, 40]]), static=True)
+    steps = rr.TimeColumn("time", duration=traj["step_time_s"])
+    grey = [[90, 90, 90]]
+    log_series(rec, "series/compute_time", steps, 1e3 * traj["compute_time_s"][None],
+               ["compute time"], grey, True)
+    log_series(rec, "series/measurement_age", steps, 1e3 * traj["measurement_age_s"][None],
+               ["measurement age"], grey, True)
+    err = np.hypot(*(block[:2, keep] - traj["x_ref"][:2, keep]))
+    log_series(rec, "series/tracking_error", times, err[None], ["tracking error"],
+               [COLORS["plant"]], False)
