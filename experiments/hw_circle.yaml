@@ -21,8 +21,9 @@ task:
   stage:
     safety: {workspace_x_m: [-0.4, 0.4], workspace_y_m: [-0.2, 0.5]}
   rig:
-    profile:
-      pushes: []
+    sim:
+      profile:
+        pushes: []
   success: {tracking_error_mean_m: 0.019}   # the paper's mean error on the circle
 
 conditions:
@@ -34,10 +35,11 @@ conditions:
     solver: *ipopt_warm
     task:
       rig:
-        profile:
-          pushes:
-            - {time_s: 30.0, point_m: [0.0, 0.0], direction: [1.0, 0.0], impulse_ns: 0.3}
-            - {time_s: 75.0, point_m: [0.0, 0.0], direction: [-1.0, 0.0], impulse_ns: 0.3}
+        sim:
+          profile:
+            pushes:
+              - {time_s: 30.0, point_m: [0.0, 0.0], direction: [1.0, 0.0], impulse_ns: 0.3}
+              - {time_s: 75.0, point_m: [0.0, 0.0], direction: [-1.0, 0.0], impulse_ns: 0.3}
 
 report:
   paper:

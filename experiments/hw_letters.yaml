@@ -24,8 +24,9 @@ task:
   stage:
     safety: {workspace_x_m: [-0.3, 0.5], workspace_y_m: [-0.4, 0.4]}
   rig:
-    profile:
-      pushes: []
+    sim:
+      profile:
+        pushes: []
 
 conditions:
   - name: nlp_stc_n

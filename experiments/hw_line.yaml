@@ -47,17 +47,21 @@ task:
       solve_failures_max: 5
       deadline_misses_max: 10
   rig:
-    kind: sim
-    pusher_start_m: 0.05            # behind the pushed face at the start
-    profile:
-      time_scale: 1.0
-      watchdog_s: 0.2
-      pusher: {time_constant_s: 0.05, speed_max_mps: 0.3, accel_max_mps2: 2.0}
-      tracker: {rate_hz: 30.0, latency_s: 0.03, position_noise_m: 3.0e-4,
-                angle_noise_rad: 5.0e-3, drop_rate: 0.0}
-      pushes:                       # the red arrow of Fig. 4(b): sideways, ahead of the centre
-        - {time_s: 4.0, point_m: [0.02, 0.0], direction: [0.0, 1.0], impulse_ns: 0.3}
-      seed: 1
+    kind: sim                       # or dds (--rig dds): a ROS 2 rig on the network
+    domain: 42
+    namespace: stc
+    dds: {loopback: false, pusher_radius_m: 0.005}
+    sim:
+      pusher_start_m: 0.05          # behind the pushed face at the start
+      profile:
+        time_scale: 1.0
+        watchdog_s: 0.2
+        pusher: {time_constant_s: 0.05, speed_max_mps: 0.3, accel_max_mps2: 2.0}
+        tracker: {rate_hz: 30.0, latency_s: 0.03, position_noise_m: 3.0e-4,
+                  angle_noise_rad: 5.0e-3, drop_rate: 0.0}
+        pushes:                     # the red arrow of Fig. 4(b): sideways, ahead of the centre
+          - {time_s: 4.0, point_m: [0.02, 0.0], direction: [0.0, 1.0], impulse_ns: 0.3}
+        seed: 1
   success: {tracking_error_mean_m: 0.02, recovery_band_m: 0.02, recovery_max_s: 3.0}
 
 conditions:

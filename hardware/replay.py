@@ -103,7 +103,7 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
     cond = load_experiment(args.experiment).condition(args.condition)
     steps = replay(args.log, lambda link, clock: make_stage(cond, link, clock, limit_solves=False),
-                   cond.task.rig.profile.time_scale)
+                   cond.task.rig.time_scale)
     limited = next((k for k, s in enumerate(steps) if s["time_limited"]), len(steps))
     diff = [float(np.max(np.abs(s["logged"] - s["replayed"]))) for s in steps[:limited]]
     print(f"{len(steps)} commands; compared up to the first time-limited solve: {limited}; "

@@ -60,7 +60,7 @@ class SimulatedRig:
         self.profile = RigProfile.model_validate(setup["profile"])
         p = self.profile
         self.clock = RigClock(p.time_scale, setup.get("origin"))
-        self.t0 = self.clock.now()
+        self.t0 = self.clock.now()  # again when the loop starts: the set-up takes a while
         self.duration_s = float(setup["duration_s"])
         self.truth_path = setup.get("truth")
         start = np.asarray(setup["block_start"], float)
@@ -89,6 +89,7 @@ class SimulatedRig:
     def run(self) -> None:
         p = self.profile
         tick = p.tick_s
+        self.t0 = self.clock.now()  # the first stamps are fresh however long the set-up took
         next_block, next_pusher, next_status = 0.0, 0.0, 0.0
         k = 0
         while True:

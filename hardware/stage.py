@@ -114,7 +114,7 @@ class StageLog:
     """What a run did, one entry per control step (times on the rig clock, s)."""
 
     steps: dict[str, list] = field(default_factory=lambda: {k: [] for k in (
-        "t", "phase", "age_s", "compute_s", "deadline_met", "solve_ok", "iterations", "x",
+        "t", "phase", "solved", "age_s", "compute_s", "deadline_met", "solve_ok", "iterations", "x",
         "x_pred", "x_ref", "u", "v", "gap_m", "pusher_xy", "block_stamp")})
     track_start: float = math.nan
     losses: list[float] = field(default_factory=list)  # rig times contact was lost
@@ -235,8 +235,8 @@ class Stage:
         x = self.estimator.state(block, pusher_xy)
         x_pred = self.estimator.predict(x, self.u_applied if self.phase == "track" else None, age)
         gap = self.estimator.gap(x[:3], pusher_xy)
-        row = dict(t=now, age_s=age, compute_s=0.0, deadline_met=True, solve_ok=True,
-                   iterations=0, x=x, x_pred=x_pred, x_ref=np.full(4, np.nan),
+        row = dict(t=now, solved=False, age_s=age, compute_s=0.0, deadline_met=True,
+                   solve_ok=True, iterations=0, x=x, x_pred=x_pred, x_ref=np.full(4, np.nan),
                    u=np.full(3, np.nan), gap_m=gap, pusher_xy=pusher_xy, block_stamp=block_t)
         status = "moved"
         if self.phase == "wait":  # the first plan before anything moves (the rig is idle)
@@ -279,7 +279,8 @@ class Stage:
                 met = done <= deadline
                 self.safety.count_solve(bool(res.success))
                 self.safety.count_deadline(met)
-                row.update(compute_s=compute, deadline_met=met, solve_ok=bool(res.success),
+                row.update(solved=True, compute_s=compute, deadline_met=met,
+                           solve_ok=bool(res.success),
                            iterations=res.iterations, x_ref=x_ref[:, 0],
                            u=np.full(3, np.nan) if u0 is None else u0)
                 self.log.add(phase=self.phase, v=sent, **row)

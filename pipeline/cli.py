@@ -161,6 +161,9 @@ def main(argv: list[str] | None = None) -> int:
                     "results/reference/)")
     ap.add_argument("--rtol", type=positive_float, default=1e-6,
                     help="diff: relative tolerance of floating-point columns (default 1e-6)")
+    ap.add_argument("--rig", choices=["sim", "dds"],
+                    help="hardware experiments: run against the simulated rig or the rig on "
+                         "DDS (the YAML's rig section gives its domain and namespace)")
     ap.add_argument("--skip-unavailable", action="store_true",
                     help="run conditions whose solvers are available, report the rest skipped")
     try:
@@ -182,6 +185,13 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     try:
         exp = load_experiment(args.file)
+        if args.rig:
+            kinds = {c.task.kind for c in exp.conditions} - {"hw_pushing"}
+            if kinds:
+                print(f"error: --rig applies to hardware experiments (task kind hw_pushing), "
+                      f"not {', '.join(sorted(kinds))}", file=sys.stderr)
+                return 2
+            exp = load_experiment(args.file, {"rig": {"kind": args.rig}})
     except ConfigError as exc:
         print(f"{args.file}: {len(exc.errors)} error(s):", file=sys.stderr)
         for e in exc.errors:

@@ -288,14 +288,18 @@ def _apply_condition_changes(conditions: list, changes: Any, where: str,
     return out
 
 
-def load_experiment(path: str | Path) -> Experiment:
-    """Read, expand and validate one experiment YAML; raise ConfigError listing every error."""
+def load_experiment(path: str | Path, task_override: dict | None = None) -> Experiment:
+    """Read, expand and validate one experiment YAML; raise ConfigError listing every error.
+    `task_override` is deep-merged into the task (before the conditions' own changes), as the
+    command line's `--rig` does."""
     path = Path(path)
     raw = _read_raw(path)
     errors: list[str] = []
     task = raw.pop("task", None)
     if task is None:
         errors.append(f"{path}: task: required key missing")
+    elif task_override:
+        task = _deep_merge(task, task_override)
     conditions = list(raw.pop("conditions", None) or [])
     for gi, grid in enumerate(raw.pop("grids", None) or []):
         conditions += _expand_grid(grid, f"{path}: grids.{gi}", errors)

@@ -105,7 +105,9 @@ def run_experiment(exp: Experiment, out_dir: Path, *, only: str | None = None,
                        trial_indices(exp, None, None), out_dir)
     keys = list(dict.fromkeys([s.key for s in full] + [s.key for s in specs]))
     damaged = store.set_aside_damaged(keys)
-    todo = [s for s in specs if force or not store.has(s.key)]
+    fresh = {c.name for c in conditions
+             if c.task_kind.cacheable is not None and not c.task_kind.cacheable(c)}
+    todo = [s for s in specs if force or s.condition_name in fresh or not store.has(s.key)]
     progress = Progress(exp.name, len(specs), len(specs) - len(todo),
                         stream=io.StringIO() if quiet else sys.stderr)
     failed = 0

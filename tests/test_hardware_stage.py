@@ -80,8 +80,8 @@ def _condition(**changes):
     cond = load_experiment(ROOT / "experiments" / "hw_line.yaml").condition("nlp_stc")
     task = cond.task.model_dump()
     task["reference"] = {"kind": "line", "length_m": 0.05, "speed_mps": 0.05}
-    task["rig"]["profile"]["time_scale"] = 0.25
-    task["rig"]["profile"]["pushes"] = []
+    task["rig"]["sim"]["profile"]["time_scale"] = 0.25
+    task["rig"]["sim"]["profile"]["pushes"] = []
     for path, value in changes.items():
         node = task
         *parents, last = path.split(".")
@@ -114,7 +114,7 @@ def test_a_short_line_against_the_simulated_rig_completes_and_tracks(tmp_path):
     cond = _condition()
     steps = replay(out.attachments[".mcap"],
                    lambda link, clock: make_stage(cond, link, clock, limit_solves=False),
-                   cond.task.rig.profile.time_scale)
+                   cond.task.rig.time_scale)
     limited = next((k for k, st in enumerate(steps) if st["time_limited"]), len(steps))
     tracked = [st for st in steps[:limited] if st["phase"] == "track"]
     assert len(tracked) > 5
@@ -132,14 +132,14 @@ def test_a_short_line_against_the_simulated_rig_completes_and_tracks(tmp_path):
 def test_the_controller_sees_the_tracker_not_the_truth():
     """With 5 mm of tracker noise the stage's estimate is 5 mm off the truth: the rig's true
     pose never reaches it."""
-    out = hw_pushing.run(_condition(**{"rig.profile.tracker.position_noise_m": 0.005,
-                                       "rig.profile.tracker.latency_s": 0.0,
+    out = hw_pushing.run(_condition(**{"rig.sim.profile.tracker.position_noise_m": 0.005,
+                                       "rig.sim.profile.tracker.latency_s": 0.0,
                                        "success.tracking_error_mean_m": 1.0}), {}, 300)
     assert out.metrics["estimation_error_mean_m"] > 0.003
 
 
 def test_a_stale_pose_stops_the_trial_before_anything_is_pushed():
-    out = hw_pushing.run(_condition(**{"rig.profile.tracker.latency_s": 0.5}), {}, 300)
+    out = hw_pushing.run(_condition(**{"rig.sim.profile.tracker.latency_s": 0.5}), {}, 300)
     assert not out.metrics["success"]
     assert out.metrics["stops"].startswith("stale pose")
     assert out.metrics["control_steps"] == 0
@@ -185,3 +185,59 @@ def test_a_bad_path_file_is_refused_before_anything_moves(tmp_path, content, exp
     message = str(err.value)
     assert expected in message and "nlp_stc_e" in message
     assert "letter_e.csv" in message or expected.startswith("leaves")  # the path's own file
+
+
+def _external_rig(cond, folder: Path, seconds: float):
+    """The simulated rig started on its own, as a ROS 2 rig would be: (process, namespace)."""
+    from hardware.clock import RigClock
+    proc, setup = hw_pushing._start_rig(cond.task, RigClock(cond.task.rig.time_scale), folder,
+                                        seconds)
+    return proc, setup["namespace"]
+
+
+def test_a_trial_against_a_rig_on_dds_runs_judged_on_the_trackers_poses(tmp_path):
+    """The stage against a rig it did not start (`rig.kind: dds`, as `--rig dds`): the same
+    stage and rows, judged on the tracker's poses (no truth, so no estimation error); its
+    rows are never taken from the cache."""
+    sim = _condition(**{"rig.sim.profile.time_scale": 1.0,
+                        "stage.safety.deadline_misses_max": 1000,
+                        "stage.safety.solve_failures_max": 1000})
+    proc, namespace = _external_rig(sim, tmp_path, 40.0)
+    try:
+        dds = _condition(**{"rig.kind": "dds", "rig.namespace": namespace,
+                            "rig.dds.loopback": True, "rig.sim.profile.time_scale": 1.0,
+                            "stage.safety.deadline_misses_max": 1000,
+                            "stage.safety.solve_failures_max": 1000,
+                            "success.tracking_error_mean_m": 1.0})
+        out = hw_pushing.run(dds, {}, 300)
+    finally:
+        proc.terminate()
+        proc.wait(timeout=30)
+    m = out.metrics
+    assert m["stops"] == "" and m["control_steps"] > 5, m["failure_reason"]
+    assert np.isnan(m["estimation_error_mean_m"]) and np.isfinite(m["tracking_error_mean_m"])
+    assert out.trajectories["block_true"][0, -1] > 0.02  # the tracker saw the block go along
+    out.attachments[".mcap"].unlink()
+    kind = dds.task_kind
+    assert kind.cacheable(dds) is False and kind.cacheable(sim) is True
+
+
+def test_the_dry_run_measures_the_rig_and_moves_nothing(tmp_path):
+    from hardware.bus import Bus
+    from hardware.clock import RigClock
+    from hardware.dry_run import ArrivalLog, dry_run
+    from hardware.stage import RigLink
+    cond = _condition()
+    proc, namespace = _external_rig(cond, tmp_path, 20.0)
+    try:
+        clock = RigClock(cond.task.rig.time_scale)
+        link = RigLink(Bus(cond.task.rig.domain, namespace), clock, ArrivalLog())
+        figures = dry_run(link, clock, 2.0, cond.task.stage.period_s)
+    finally:
+        proc.terminate()
+        proc.wait(timeout=30)
+    assert figures["block_pose"]["messages"] > 10 and figures["pusher_pose"]["messages"] > 10
+    assert figures["block_pose"]["age_min_s"] >= 0.0  # the tracker's latency and the polling
+    assert figures["rig_status"]["heartbeats_missed"] == 0
+    truth = np.load(tmp_path / "truth.npz")
+    assert np.ptp(truth["pusher"][:, 0]) < 1e-6 and np.ptp(truth["pusher"][:, 1]) < 1e-6

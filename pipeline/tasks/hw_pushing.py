@@ -29,7 +29,8 @@ from formulations.pusher_slider.scene import Horizon, PushingLimits, TrackingWei
 from formulations.schema import Strict
 from hardware.bus import Bus
 from hardware.clock import RigClock
-from hardware.mcap_log import McapLog
+from hardware.mcap_log import McapLog, read
+from hardware.messages import planar
 from hardware.rig_profile import RigProfile
 from hardware.stage import RigLink, Stage, StageParams
 from pipeline.controller import RecedingHorizonController
@@ -43,14 +44,40 @@ ROOT = Path(__file__).resolve().parents[2]
 
 
 class SimRig(Strict):
-    """The simulated rig: its profile, where the pusher starts (m behind the pushed face's
-    centre, along its normal), the DDS domain and the namespace's prefix."""
+    """The simulated rig: its profile, and where the pusher starts (m behind the pushed face's
+    centre, along its normal)."""
 
-    kind: Literal["sim"] = "sim"
     profile: RigProfile = RigProfile()
     pusher_start_m: float = Field(0.05, gt=0)
+
+
+class DdsRig(Strict):
+    """A rig on the DDS network (a lab's ROS 2 system): discovery on loopback only, or as
+    CYCLONEDDS_URI configures it; the real pusher's radius (m)."""
+
+    loopback: bool = False
+    pusher_radius_m: float = Field(0.005, gt=0)
+
+
+class RigConfig(Strict):
+    """Which rig a trial runs against (`kind`, `--rig` on the command line), on DDS domain
+    `domain` under `namespace` (the simulated rig's gets the trial's process id appended, so
+    concurrent runs do not hear each other)."""
+
+    kind: Literal["sim", "dds"] = "sim"
     domain: int = Field(42, ge=0, le=232)
-    namespace: str = "stc_sim"
+    namespace: str = "stc"
+    sim: SimRig = SimRig()
+    dds: DdsRig = DdsRig()
+
+    @property
+    def pusher_radius_m(self) -> float:
+        return self.sim.profile.physics.pusher_radius_m if self.kind == "sim" \
+            else self.dds.pusher_radius_m
+
+    @property
+    def time_scale(self) -> float:
+        return self.sim.profile.time_scale if self.kind == "sim" else 1.0
 
 
 class HwSuccess(Strict):
@@ -75,7 +102,7 @@ class HwPushingTask(Strict):
     reference: Reference
     initial_control: Literal["feasible", "trivial"] = "feasible"
     stage: StageParams
-    rig: SimRig
+    rig: RigConfig = RigConfig()
     success: HwSuccess
     record: bool = True
 
@@ -102,16 +129,17 @@ def make_stage(condition, link, clock, limit_solves: bool = True) -> Stage:
     task = condition.task
     return Stage(task.stage, _controller(condition),
                  lambda t: reference(task.reference, t, task.slider), duration(task.reference),
-                 task.slider, task.rig.profile.physics.pusher_radius_m, link, clock,
+                 task.slider, task.rig.pusher_radius_m, link, clock,
                  limit_solves=limit_solves)
 
 
 def _start_rig(task: HwPushingTask, clock: RigClock, folder: Path, rig_s: float):
+    sim = task.rig.sim
     start = reference(task.reference, np.array([0.0]), task.slider)[0][:3, 0]
     c, s = np.cos(start[2]), np.sin(start[2])
-    behind = 0.5 * task.rig.profile.block.side + task.rig.profile.physics.pusher_radius_m \
-        + task.rig.pusher_start_m
-    setup = {"profile": task.rig.profile.model_dump(mode="json"),
+    behind = 0.5 * sim.profile.block.side + sim.profile.physics.pusher_radius_m \
+        + sim.pusher_start_m
+    setup = {"profile": sim.profile.model_dump(mode="json"),
              "block_start": start.tolist(),
              "pusher_start": [start[0] - c * behind, start[1] - s * behind],
              "domain": task.rig.domain, "namespace": f"{task.rig.namespace}_{os.getpid()}",
@@ -124,31 +152,61 @@ def _start_rig(task: HwPushingTask, clock: RigClock, folder: Path, rig_s: float)
 
 def run(condition, sample: dict, time_limit_s: float) -> TrialOutcome:
     task = condition.task
-    clock = RigClock(task.rig.profile.time_scale)
-    moving_s = duration(task.reference)
-    rig_s = moving_s + task.stage.ready_timeout_s + 30.0  # the approach and retract included
+    clock = RigClock(task.rig.time_scale)
     log_path = Path(tempfile.mkstemp(prefix="stc_cip_trial_", suffix=".mcap")[1])
-    with tempfile.TemporaryDirectory(prefix="stc_cip_rig_") as tmp:
-        folder = Path(tmp)
-        proc, setup = _start_rig(task, clock, folder, rig_s)
-        log = McapLog(log_path, setup["namespace"])
+    if task.rig.kind == "dds":
+        log = McapLog(log_path, task.rig.namespace)
+        link = RigLink(Bus(task.rig.domain, task.rig.namespace, task.rig.dds.loopback),
+                       clock, log)
         try:
-            link = RigLink(Bus(setup["domain"], setup["namespace"]), clock, log)
             steps = make_stage(condition, link, clock).run()
         finally:
-            proc.send_signal(signal.SIGTERM)
-            proc.wait(timeout=60)
             log.close()
-        truth = dict(np.load(folder / "truth.npz"))
-    outcome = _outcome(task, steps, truth, link)
+        truth, known = observed(log_path), False
+    else:
+        rig_s = duration(task.reference) + task.stage.ready_timeout_s + 30.0  # with approach
+        with tempfile.TemporaryDirectory(prefix="stc_cip_rig_") as tmp:
+            folder = Path(tmp)
+            proc, setup = _start_rig(task, clock, folder, rig_s)
+            log = McapLog(log_path, setup["namespace"])
+            try:
+                link = RigLink(Bus(setup["domain"], setup["namespace"]), clock, log)
+                steps = make_stage(condition, link, clock).run()
+            finally:
+                proc.send_signal(signal.SIGTERM)
+                proc.wait(timeout=60)
+                log.close()
+            truth, known = dict(np.load(folder / "truth.npz")), True
+    outcome = _outcome(task, steps, truth, link, known)
     outcome.attachments[".mcap"] = log_path
     return outcome
 
 
-def _outcome(task: HwPushingTask, log, truth: dict, link: RigLink) -> TrialOutcome:
+def observed(log_path: Path) -> dict:
+    """What a real rig's trial is judged on, from its log: the tracker's block poses at their
+    capture stamps, the pusher's positions interpolated to them, no pushes known."""
+    block, pusher = [], []
+    for topic, _, msg in read(log_path):
+        if topic == "block_pose":
+            block.append(planar(msg))
+        elif topic == "pusher_pose":
+            pusher.append(planar(msg))
+    t = np.array([b[0] for b in block])
+    poses = np.array([b[1] for b in block]).reshape(-1, 3)
+    poses[:, 2] = np.unwrap(poses[:, 2])
+    pt = np.array([p[0] for p in pusher])
+    pxy = np.array([p[1][:2] for p in pusher]).reshape(-1, 2)
+    at = np.stack([np.interp(t, pt, pxy[:, i]) for i in range(2)], axis=1) if len(pt) else \
+        np.full((len(t), 2), np.nan)
+    return {"t": t, "block": poses, "pusher": at, "pushes": np.zeros((0, 5))}
+
+
+def _outcome(task: HwPushingTask, log, truth: dict, link: RigLink, known: bool) -> TrialOutcome:
+    """The row and the trajectories; `truth` is the simulated rig's (`known`) or what the
+    tracker observed (a real rig: no estimation error then)."""
     st = {k: np.array(v) for k, v in log.steps.items()}
     track = st["phase"] == "track"
-    solved = track & (st["iterations"] > 0)
+    solved = st["solved"].astype(bool) if len(st["t"]) else np.zeros(0, bool)
     t0 = log.track_start
     tt = truth["t"]
     in_track = (tt >= t0) & (tt <= t0 + duration(task.reference)) if np.isfinite(t0) else \
@@ -193,7 +251,7 @@ def _outcome(task: HwPushingTask, log, truth: dict, link: RigLink) -> TrialOutco
         "missed_boundaries": log.missed_boundaries,
         "solve_failures": int(np.sum(~st["solve_ok"][solved])) if steps else 0,
         "measurement_age_mean_s": _mean(st["age_s"][track]) if track.any() else float("nan"),
-        "estimation_error_mean_m": _mean(est_err),
+        "estimation_error_mean_m": _mean(est_err) if known else float("nan"),
         "recovery_time_max_s": float(max(recoveries, default=float("nan"))),
         "contact_losses": len(log.losses),
         "stops": log.stop_reason,
@@ -208,7 +266,7 @@ def _outcome(task: HwPushingTask, log, truth: dict, link: RigLink) -> TrialOutco
                     "pusher_true": truth["pusher"].T, "pushes": truth["pushes"],
                     "step_time_s": st["t"] - tt[0] if len(st["t"]) else np.zeros(0),
                     "compute_time_s": st["compute_s"], "measurement_age_s": st["age_s"],
-                    "block_side_m": np.array(task.rig.profile.block.side)}
+                    "block_side_m": np.array(task.slider.side)}
     return TrialOutcome(metrics=metrics, trajectories=trajectories)
 
 
@@ -260,4 +318,5 @@ METRICS = ("first_plan_time_s", "tracking_error_mean_m", "tracking_error_max_m",
 TASKS.register(TaskKind(name="hw_pushing", config=HwPushingTask,
                         formulations=frozenset({"qs_nlp", "qs_miqp"}), sample=sample, run=run,
                         metrics=METRICS, record=record_hardware, episodes=True,
-                        one_at_a_time=True, check=check))
+                        one_at_a_time=True, check=check,
+                        cacheable=lambda c: c.task.rig.kind == "sim"))

@@ -9,7 +9,8 @@ episodes (a condition may name an `initial_solver`), `check(condition)` for what
 condition's parts must agree on (raise ValueError naming the keys), and `prepare(condition)`,
 run once per condition before its trials, in the runner's process: what every trial would
 otherwise repeat and count in its time (compiling the problem's derivatives). A kind whose trials
-drive a rig (`one_at_a_time`) never runs two trials at once, whatever `--workers` says.
+drive a rig (`one_at_a_time`) never runs two trials at once, whatever `--workers` says;
+`cacheable(condition)` False means its rows are always recomputed (a real rig's).
 """
 from __future__ import annotations
 
@@ -32,6 +33,7 @@ class TaskKind:
     check: Callable | None = None
     prepare: Callable | None = None
     one_at_a_time: bool = False
+    cacheable: Callable | None = None
     availability: Callable[[], str | None] = always_available
 
 
