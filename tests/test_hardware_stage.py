@@ -241,3 +241,21 @@ def test_the_dry_run_measures_the_rig_and_moves_nothing(tmp_path):
     assert figures["rig_status"]["heartbeats_missed"] == 0
     truth = np.load(tmp_path / "truth.npz")
     assert np.ptp(truth["pusher"][:, 0]) < 1e-6 and np.ptp(truth["pusher"][:, 1]) < 1e-6
+
+
+def test_ctrl_c_stops_the_trial_with_zero_commands_and_the_reason_recorded():
+    import os
+    import signal
+    import threading
+    cond = _condition(**{"reference.length_m": 0.5})  # 10 s of tracking: the interrupt lands
+    timer = threading.Timer(8.0, lambda: os.kill(os.getpid(), signal.SIGINT))
+    timer.start()
+    try:
+        out = hw_pushing.run(cond, {}, 300)
+    finally:
+        timer.cancel()
+    assert out.metrics["stops"] == "operator: interrupted"
+    commands = [velocity(msg)[1] for t, _, msg in read(out.attachments[".mcap"])
+                if t == "pusher_command"]
+    assert np.allclose(commands[-5:], 0.0)  # it ends on zeros
+    out.attachments[".mcap"].unlink()

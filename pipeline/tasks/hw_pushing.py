@@ -150,6 +150,18 @@ def _start_rig(task: HwPushingTask, clock: RigClock, folder: Path, rig_s: float)
     return proc, setup
 
 
+def _run_stage(stage: Stage):
+    """The stage's run with Ctrl-C (SIGINT) turned into its operator stop: zero commands for
+    its stop hold, the stop recorded, then the trial ends as usual."""
+    def interrupt(signum, frame):
+        stage.interrupted = True
+    previous = signal.signal(signal.SIGINT, interrupt)
+    try:
+        return stage.run()
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
 def run(condition, sample: dict, time_limit_s: float) -> TrialOutcome:
     task = condition.task
     clock = RigClock(task.rig.time_scale)
@@ -159,7 +171,7 @@ def run(condition, sample: dict, time_limit_s: float) -> TrialOutcome:
         link = RigLink(Bus(task.rig.domain, task.rig.namespace, task.rig.dds.loopback),
                        clock, log)
         try:
-            steps = make_stage(condition, link, clock).run()
+            steps = _run_stage(make_stage(condition, link, clock))
         finally:
             log.close()
         truth, known = observed(log_path), False
@@ -171,7 +183,7 @@ def run(condition, sample: dict, time_limit_s: float) -> TrialOutcome:
             log = McapLog(log_path, setup["namespace"])
             try:
                 link = RigLink(Bus(setup["domain"], setup["namespace"]), clock, log)
-                steps = make_stage(condition, link, clock).run()
+                steps = _run_stage(make_stage(condition, link, clock))
             finally:
                 proc.send_signal(signal.SIGTERM)
                 proc.wait(timeout=60)
