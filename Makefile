@@ -9,13 +9,14 @@ EXPERIMENTS := experiments/qs_planning.yaml experiments/fig3_line.yaml experimen
                experiments/fig3_eight_mujoco.yaml experiments/table1_contact_activation.yaml \
                experiments/table1_friction.yaml experiments/table1_start_faces.yaml \
                experiments/contact_candidates.yaml experiments/hw_line.yaml \
-               experiments/hw_circle.yaml experiments/hw_letters.yaml
+               experiments/hw_circle.yaml experiments/hw_letters.yaml \
+               experiments/hw_camera_study.yaml
 HARDWARE := experiments/hw_line.yaml experiments/hw_circle.yaml experiments/hw_letters.yaml
 EXP ?= qs_planning
 RUN_FLAGS ?=
 BENCH_FLAGS ?=
 
-.PHONY: setup test test-all qs-planning fig3 fig3-h003 fig3-mujoco fig4 table1 table1-start-faces candidates hardware-sim reproduce report reference bench view check clean
+.PHONY: setup test test-all qs-planning fig3 fig3-h003 fig3-mujoco fig4 table1 table1-start-faces candidates hardware-sim hardware-camera reproduce report reference bench view check clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -71,6 +72,9 @@ candidates: setup                 ## time and success against the number of cont
 hardware-sim: setup               ## the hardware trials against the simulated rig, in real time (Fig. 4(b), 5, 6; results/hardware.png)
 	@for f in $(HARDWARE); do $(PY) -m pipeline run $$f $(RUN_FLAGS) || exit 1; done
 	$(PY) -m pipeline.figures hardware $(HARDWARE)
+
+hardware-camera: setup            ## tracking error against the tracker's latency and noise (a grid, the simulated rig)
+	$(PY) -m pipeline run experiments/hw_camera_study.yaml $(RUN_FLAGS)
 
 reproduce: setup                  ## every implemented table and figure, then results/REPORT.md
 	@start=$$(date +%s); \
