@@ -11,9 +11,9 @@ before the first command (a cold solve, far longer than a period).
 
 Each control period k (its boundary t_k = start + k period): take the latest poses; check
 safety (hardware.safety); estimate the state and predict it by the block pose's age with the
-input being applied (hardware.estimator); solve with the time left to the deadline t_k +
-period as the solver's limit; send the pusher velocity the plan's first input implies, shaped
-by the safety limits. A failed solve applies the previous plan's input at the elapsed time
+input being applied (hardware.estimator); solve with the period as the solver's limit (the
+same every step: a limit that moved with the time left made CasADi rebuild the solver at every
+step); send the pusher velocity the plan's first input implies, shaped by the safety limits. A failed solve applies the previous plan's input at the elapsed time
 (the controller's fallback) and is counted. A solve that ends past its deadline is still sent
 at once (it is newer than the previous plan), counted as a miss, and the boundaries it ran
 over are skipped. Every step's measurement age, compute time and deadline are recorded.
@@ -114,7 +114,7 @@ class StageLog:
     """What a run did, one entry per control step (times on the rig clock, s)."""
 
     steps: dict[str, list] = field(default_factory=lambda: {k: [] for k in (
-        "t", "phase", "solved", "age_s", "compute_s", "deadline_met", "solve_ok", "iterations", "x",
+        "t", "phase", "solved", "built", "age_s", "compute_s", "deadline_met", "solve_ok", "iterations", "x",
         "x_pred", "x_ref", "u", "v", "gap_m", "pusher_xy", "block_stamp")})
     track_start: float = math.nan
     losses: list[float] = field(default_factory=list)  # rig times contact was lost
@@ -235,7 +235,7 @@ class Stage:
         x = self.estimator.state(block, pusher_xy)
         x_pred = self.estimator.predict(x, self.u_applied if self.phase == "track" else None, age)
         gap = self.estimator.gap(x[:3], pusher_xy)
-        row = dict(t=now, solved=False, age_s=age, compute_s=0.0, deadline_met=True,
+        row = dict(t=now, solved=False, built=False, age_s=age, compute_s=0.0, deadline_met=True,
                    solve_ok=True, iterations=0, x=x, x_pred=x_pred, x_ref=np.full(4, np.nan),
                    u=np.full(3, np.nan), gap_m=gap, pusher_xy=pusher_xy, block_stamp=block_t)
         status = "moved"
@@ -267,8 +267,10 @@ class Stage:
                 h, n = self.ctrl.h, self.ctrl.problem.horizon.n
                 x_ref = self.reference(tau + h * np.arange(n + 1))[0]
                 elapsed = 0.0 if self.last_solve_t is None else now - self.last_solve_t
-                limit = max(self.clock.host_duration(deadline - now), 1e-3) \
-                    if self.limit_solves else p.first_plan_limit_s
+                # one limit for every step (the period): a solver is built once per option
+                # set, and a limit that moved with the time left rebuilt it at every step
+                limit = self.clock.host_duration(p.period_s) if self.limit_solves \
+                    else p.first_plan_limit_s
                 t0 = time.perf_counter()
                 u0, res, _, _ = self.ctrl.solve(x_pred, x_ref, tau, elapsed, limit)
                 compute = self.clock.scale * (time.perf_counter() - t0)
@@ -281,6 +283,7 @@ class Stage:
                 self.safety.count_deadline(met)
                 row.update(solved=True, compute_s=compute, deadline_met=met,
                            solve_ok=bool(res.success),
+                           built=res.extras.get("build_time_s", 0.0) > 0,
                            iterations=res.iterations, x_ref=x_ref[:, 0],
                            u=np.full(3, np.nan) if u0 is None else u0)
                 self.log.add(phase=self.phase, v=sent, **row)

@@ -258,6 +258,7 @@ def _outcome(task: HwPushingTask, log, truth: dict, link: RigLink, known: bool) 
         else float("nan"),
         "control_rate_hz": float((steps - 1) / np.ptp(st["t"][solved])) if steps > 1 else 0.0,
         "first_plan_time_s": log.first_plan_s,
+        "solver_builds": int(np.sum(st["built"][solved])) if steps else 0,
         "control_steps": steps,
         "deadline_misses": int(np.sum(~st["deadline_met"][solved])) if steps else 0,
         "missed_boundaries": log.missed_boundaries,
@@ -322,7 +323,7 @@ def check(condition) -> None:
                          f"y {list(lim.workspace_y_m)} m) at ({ref[0, i]:.3f}, {ref[1, i]:.3f}) m")
 
 
-METRICS = ("first_plan_time_s", "tracking_error_mean_m", "tracking_error_max_m", "path_error_mean_m",
+METRICS = ("first_plan_time_s", "solver_builds", "tracking_error_mean_m", "tracking_error_max_m", "path_error_mean_m",
            "compute_time_mean_s", "compute_time_p99_s", "control_rate_hz", "control_steps",
            "deadline_misses", "missed_boundaries", "solve_failures", "measurement_age_mean_s",
            "estimation_error_mean_m", "recovery_time_max_s", "contact_losses")
