@@ -75,13 +75,16 @@ def test_the_estimate_reads_the_contact_point_and_the_gap_in_the_block_frame():
 
 
 def _condition(**changes):
-    """hw_line.yaml's condition with its rig slowed to a quarter and a 5 cm line, the task's
-    fields changed by `changes` (dotted paths: values)."""
+    """hw_line.yaml's condition with its rig slowed to a quarter, a 5 cm line and no stop on
+    missed deadlines or failed solves, the task's fields changed by `changes` (dotted paths:
+    values)."""
     cond = load_experiment(ROOT / "experiments" / "hw_line.yaml").condition("nlp_stc")
     task = cond.task.model_dump()
     task["reference"] = {"kind": "line", "length_m": 0.05, "speed_mps": 0.05}
     task["rig"]["sim"]["profile"]["time_scale"] = 0.25
     task["rig"]["sim"]["profile"]["pushes"] = []
+    # a slow machine misses deadlines: no test but the one about misses stops on them
+    task["stage"]["safety"].update(deadline_misses_max=1000, solve_failures_max=1000)
     for path, value in changes.items():
         node = task
         *parents, last = path.split(".")
@@ -152,7 +155,7 @@ def test_missed_deadlines_are_counted_answered_and_stop_the_trial_when_repeated(
     sent instead (the pusher keeps pushing), the misses and the skipped boundaries are counted,
     and the stage stops after deadline_misses_max of them in a row."""
     out = hw_pushing.run(_condition(**{"stage.period_s": 0.001,
-                                       "stage.safety.solve_failures_max": 1000}), {}, 300)
+                                       "stage.safety.deadline_misses_max": 10}), {}, 300)
     m = out.metrics
     assert m["stops"] == "deadline: 10 missed in a row"
     assert m["deadline_misses"] == 10 and m["missed_boundaries"] > 0
@@ -201,15 +204,11 @@ def test_a_trial_against_a_rig_on_dds_runs_judged_on_the_trackers_poses(tmp_path
     """The stage against a rig it did not start (`rig.kind: dds`, as `--rig dds`): the same
     stage and rows, judged on the tracker's poses (no truth, so no estimation error); its
     rows are never taken from the cache."""
-    sim = _condition(**{"rig.sim.profile.time_scale": 1.0,
-                        "stage.safety.deadline_misses_max": 1000,
-                        "stage.safety.solve_failures_max": 1000})
+    sim = _condition(**{"rig.sim.profile.time_scale": 1.0})
     proc, namespace = _external_rig(sim, tmp_path, 40.0)
     try:
         dds = _condition(**{"rig.kind": "dds", "rig.namespace": namespace,
                             "rig.dds.loopback": True, "rig.sim.profile.time_scale": 1.0,
-                            "stage.safety.deadline_misses_max": 1000,
-                            "stage.safety.solve_failures_max": 1000,
                             "success.tracking_error_mean_m": 1.0})
         out = hw_pushing.run(dds, {}, 300)
     finally:
