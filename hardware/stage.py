@@ -21,6 +21,7 @@ over are skipped. Every step's measurement age, compute time and deadline are re
 from __future__ import annotations
 
 import math
+import threading
 import time
 from dataclasses import dataclass, field
 
@@ -135,7 +136,7 @@ class Stage:
 
     def __init__(self, params: StageParams, controller, reference, duration_s: float,
                  slider, pusher_radius_m: float, link: RigLink, clock: RigClock,
-                 limit_solves: bool = True):
+                 limit_solves: bool = True, interrupted: threading.Event | None = None):
         self.p, self.ctrl, self.reference = params, controller, reference
         self.duration_s = duration_s
         self.slider, self.radius = slider, pusher_radius_m
@@ -144,7 +145,8 @@ class Stage:
         self.limit_solves = limit_solves  # False: no deadline as the limit (a replay)
         self.safety = Safety(params.safety)
         self.log = StageLog()
-        self.interrupted = False  # set by a SIGINT handler: stops at the next step
+        # set by the operator (Ctrl-C): the stage stops at its next step
+        self.interrupted = interrupted or threading.Event()
         self.start = math.nan  # set by run (or a replay)
         self.phase = "wait"
         self.last_solve_t: float | None = None
@@ -213,7 +215,7 @@ class Stage:
 
     def _step(self, now: float, boundary: float) -> str:
         p, link = self.p, self.link
-        if self.interrupted:
+        if self.interrupted.is_set():
             self.safety.stop("operator: interrupted")
         if link.rig_state == "stopped":
             self.safety.stop(f"rig stopped: {link.rig_reason}")

@@ -12,12 +12,14 @@ ages, recovery after each push, stops and their reasons.
 """
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import signal
 import subprocess
 import sys
 import tempfile
+import threading
 from pathlib import Path
 from typing import Literal
 
@@ -124,13 +126,14 @@ def _controller(condition) -> RecedingHorizonController:
                                      -bound, bound, initial_solver=condition.initial_solver)
 
 
-def make_stage(condition, link, clock, limit_solves: bool = True) -> Stage:
+def make_stage(condition, link, clock, limit_solves: bool = True,
+               interrupted: threading.Event | None = None) -> Stage:
     """The condition's stage on `link` and `clock` (a rig's, or a replay's)."""
     task = condition.task
     return Stage(task.stage, _controller(condition),
                  lambda t: reference(task.reference, t, task.slider), duration(task.reference),
                  task.slider, task.rig.pusher_radius_m, link, clock,
-                 limit_solves=limit_solves)
+                 limit_solves=limit_solves, interrupted=interrupted)
 
 
 def _start_rig(task: HwPushingTask, clock: RigClock, folder: Path, rig_s: float):
@@ -150,19 +153,24 @@ def _start_rig(task: HwPushingTask, clock: RigClock, folder: Path, rig_s: float)
     return proc, setup
 
 
-def _run_stage(stage: Stage):
-    """The stage's run with Ctrl-C (SIGINT) turned into its operator stop: zero commands for
-    its stop hold, the stop recorded, then the trial ends as usual."""
-    def interrupt(signum, frame):
-        stage.interrupted = True
-    previous = signal.signal(signal.SIGINT, interrupt)
+@contextlib.contextmanager
+def _operator_stop():
+    """Ctrl-C (SIGINT) during the trial as an event the stage stops on (zero commands for its
+    stop hold, the reason recorded), from before the rig starts until the trial's end."""
+    event = threading.Event()
+    previous = signal.signal(signal.SIGINT, lambda signum, frame: event.set())
     try:
-        return stage.run()
+        yield event
     finally:
         signal.signal(signal.SIGINT, previous)
 
 
 def run(condition, sample: dict, time_limit_s: float) -> TrialOutcome:
+    with _operator_stop() as interrupted:
+        return _run(condition, interrupted)
+
+
+def _run(condition, interrupted: threading.Event) -> TrialOutcome:
     task = condition.task
     clock = RigClock(task.rig.time_scale)
     log_path = Path(tempfile.mkstemp(prefix="stc_cip_trial_", suffix=".mcap")[1])
@@ -171,7 +179,7 @@ def run(condition, sample: dict, time_limit_s: float) -> TrialOutcome:
         link = RigLink(Bus(task.rig.domain, task.rig.namespace, task.rig.dds.loopback),
                        clock, log)
         try:
-            steps = _run_stage(make_stage(condition, link, clock))
+            steps = make_stage(condition, link, clock, interrupted=interrupted).run()
         finally:
             log.close()
         truth, known = observed(log_path), False
@@ -183,7 +191,7 @@ def run(condition, sample: dict, time_limit_s: float) -> TrialOutcome:
             log = McapLog(log_path, setup["namespace"])
             try:
                 link = RigLink(Bus(setup["domain"], setup["namespace"]), clock, log)
-                steps = _run_stage(make_stage(condition, link, clock))
+                steps = make_stage(condition, link, clock, interrupted=interrupted).run()
             finally:
                 proc.send_signal(signal.SIGTERM)
                 proc.wait(timeout=60)
