@@ -15,6 +15,17 @@ anchors:                            # as in hw_line.yaml
     options: {warm_start_init_point: "yes", mu_init: 1.0e-4, warm_start_bound_push: 1.0e-6,
               warm_start_mult_bound_push: 1.0e-6, print_level: 0}
   stc: &stc {kind: qs_nlp, friction: {kind: stc, form: smooth, eps: 0.01, slack_weight: 1000}}
+  # the real-time iteration scheme (as fig3_line.yaml's nlp_stc_rti): 2 SQP iterations per
+  # step, Gauss-Newton Hessian, HPIPM, JIT; its first plan from the IPOPT controller's solve
+  sqp_rti: &sqp_rti
+    name: sqp
+    max_iter: 2
+    real_time_iteration: true
+    hessian: gauss_newton
+    jit: true
+    options: {qpsol: hpipm, print_iteration: false, print_header: false, print_status: false,
+              qpsol_options: {hpipm: {mode: speed_abs, res_g_max: 1.0e-6, res_b_max: 1.0e-6,
+                                      res_d_max: 1.0e-6, res_m_max: 1.0e-6}}}
 
 task:
   reference: {kind: circle, radius_m: 0.15, laps: 5, angular_velocity_radps: 0.3}
@@ -30,6 +41,10 @@ conditions:
   - name: nlp_stc
     formulation: *stc
     solver: *ipopt_warm
+  - name: nlp_stc_rti                  # added after the first runs: see hw_line.yaml
+    formulation: *stc
+    solver: *sqp_rti
+    initial_solver: *ipopt_warm
   - name: nlp_stc_pushed               # Fig. 5(b): a push outwards in laps 2 and 4
     formulation: *stc
     solver: *ipopt_warm
@@ -37,9 +52,14 @@ conditions:
       rig:
         sim:
           profile:
-            pushes:
+            pushes: &pushes
               - {time_s: 30.0, point_m: [0.0, 0.0], direction: [1.0, 0.0], impulse_ns: 0.3}
               - {time_s: 75.0, point_m: [0.0, 0.0], direction: [-1.0, 0.0], impulse_ns: 0.3}
+  - name: nlp_stc_rti_pushed
+    formulation: *stc
+    solver: *sqp_rti
+    initial_solver: *ipopt_warm
+    task: {rig: {sim: {profile: {pushes: *pushes}}}}
 
 report:
   paper:

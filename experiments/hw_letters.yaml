@@ -18,6 +18,17 @@ anchors:                            # as in hw_line.yaml
     options: {warm_start_init_point: "yes", mu_init: 1.0e-4, warm_start_bound_push: 1.0e-6,
               warm_start_mult_bound_push: 1.0e-6, print_level: 0}
   stc: &stc {kind: qs_nlp, friction: {kind: stc, form: smooth, eps: 0.01, slack_weight: 1000}}
+  # the real-time iteration scheme (as fig3_line.yaml's nlp_stc_rti): 2 SQP iterations per
+  # step, Gauss-Newton Hessian, HPIPM, JIT; its first plan from the IPOPT controller's solve
+  sqp_rti: &sqp_rti
+    name: sqp
+    max_iter: 2
+    real_time_iteration: true
+    hessian: gauss_newton
+    jit: true
+    options: {qpsol: hpipm, print_iteration: false, print_header: false, print_status: false,
+              qpsol_options: {hpipm: {mode: speed_abs, res_g_max: 1.0e-6, res_b_max: 1.0e-6,
+                                      res_d_max: 1.0e-6, res_m_max: 1.0e-6}}}
 
 task:
   reference: {kind: path, file: paths/letter_n.csv, speed_mps: 0.04}
@@ -41,6 +52,25 @@ conditions:
   - name: nlp_stc_u
     formulation: *stc
     solver: *ipopt_warm
+    task: {reference: {kind: path, file: paths/letter_u.csv, speed_mps: 0.04},
+           success: {tracking_error_mean_m: 0.0310}}
+
+  # added after the first runs: see hw_line.yaml
+  - name: nlp_stc_rti_n
+    formulation: *stc
+    solver: *sqp_rti
+    initial_solver: *ipopt_warm
+    task: {success: {tracking_error_mean_m: 0.0313}}
+  - name: nlp_stc_rti_e
+    formulation: *stc
+    solver: *sqp_rti
+    initial_solver: *ipopt_warm
+    task: {reference: {kind: path, file: paths/letter_e.csv, speed_mps: 0.04},
+           success: {tracking_error_mean_m: 0.0332}}
+  - name: nlp_stc_rti_u
+    formulation: *stc
+    solver: *sqp_rti
+    initial_solver: *ipopt_warm
     task: {reference: {kind: path, file: paths/letter_u.csv, speed_mps: 0.04},
            success: {tracking_error_mean_m: 0.0310}}
 

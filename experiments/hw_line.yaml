@@ -19,6 +19,17 @@ anchors:
     options: {warm_start_init_point: "yes", mu_init: 1.0e-4, warm_start_bound_push: 1.0e-6,
               warm_start_mult_bound_push: 1.0e-6, print_level: 0}
   stc: &stc {kind: qs_nlp, friction: {kind: stc, form: smooth, eps: 0.01, slack_weight: 1000}}
+  # the real-time iteration scheme (as fig3_line.yaml's nlp_stc_rti): 2 SQP iterations per
+  # step, Gauss-Newton Hessian, HPIPM, JIT; its first plan from the IPOPT controller's solve
+  sqp_rti: &sqp_rti
+    name: sqp
+    max_iter: 2
+    real_time_iteration: true
+    hessian: gauss_newton
+    jit: true
+    options: {qpsol: hpipm, print_iteration: false, print_header: false, print_status: false,
+              qpsol_options: {hpipm: {mode: speed_abs, res_g_max: 1.0e-6, res_b_max: 1.0e-6,
+                                      res_d_max: 1.0e-6, res_m_max: 1.0e-6}}}
 
 task:
   kind: hw_pushing
@@ -68,6 +79,12 @@ conditions:
   - name: nlp_stc
     formulation: *stc
     solver: *ipopt_warm
+  # added after the first runs, where IPOPT's p99 overran the 33 ms period (docs/results.md):
+  # the speed scheme the issue asks for beside the paper's controller, the profile unchanged
+  - name: nlp_stc_rti
+    formulation: *stc
+    solver: *sqp_rti
+    initial_solver: *ipopt_warm
 
 report:
   metrics: [tracking_error_mean_m, tracking_error_max_m, path_error_mean_m, compute_time_mean_s,

@@ -260,3 +260,14 @@ def test_ctrl_c_stops_the_trial_with_zero_commands_and_the_reason_recorded():
                 if t == "pusher_command"]
     assert np.allclose(commands[-5:], 0.0)  # it ends on zeros
     out.attachments[".mcap"].unlink()
+
+
+def test_recovery_is_the_time_to_settle_back_after_each_push_not_a_later_excursion():
+    t = np.arange(0.0, 10.0, 0.01)
+    err = np.full(t.size, 0.005)
+    err[(t >= 3.0) & (t < 4.2)] = 0.03     # push 2 knocks it out for 1.2 s
+    err[t >= 9.5] = 0.03                   # an excursion at the end, long after push 1
+    pushes = np.array([[1.0, 0, 0, 0, 0], [3.0, 0, 0, 0, 0]])
+    rec = hw_pushing._recoveries({"pushes": pushes}, t, err, band=0.02)
+    assert rec[0] == pytest.approx(0.0)
+    assert rec[1] == pytest.approx(1.2, abs=0.011)

@@ -295,21 +295,25 @@ def _mean(a: np.ndarray) -> float:
     return float(np.mean(a)) if np.size(a) else float("nan")
 
 
-def _recoveries(truth: dict, times: np.ndarray, err: np.ndarray, band: float) -> list[float]:
-    """Seconds from each push until the block is back within `band` of the reference (the
-    rest of the trial if it never is)."""
+def _recoveries(truth: dict, times: np.ndarray, err: np.ndarray, band: float,
+                hold_s: float = 0.5) -> list[float]:
+    """Seconds from each push until the block is within `band` of the reference and stays
+    there for `hold_s`, looked for before the next push (0 if it never left; the time to the
+    next push or the end if it never settled). A later excursion unrelated to the push does
+    not count against it."""
+    pushes = np.atleast_2d(truth["pushes"]).reshape(-1, 5)[:, 0]
     out = []
-    for push in truth["pushes"]:
-        after = times >= push[0]
-        if not after.any():
+    for i, push in enumerate(pushes):
+        end = pushes[i + 1] if i + 1 < len(pushes) else np.inf
+        w = (times >= push) & (times < end)
+        t, e = times[w], err[w]
+        if not t.size:
             continue
-        e, t = err[after], times[after]
-        left = np.flatnonzero(e > band)
-        if left.size == 0:
-            out.append(0.0)
-            continue
-        back = np.flatnonzero((e <= band) & (np.arange(e.size) > left[0]))
-        out.append(float(t[back[0]] - push[0]) if back.size else float(t[-1] - push[0]))
+        outside = np.r_[0, np.cumsum(e > band)]  # outside[j] = samples out before j
+        stop = np.searchsorted(t, t + hold_s)    # the first sample past each one's hold
+        settled = (outside[stop] - outside[np.arange(t.size)] == 0) & (t + hold_s <= t[-1])
+        out.append(float(t[np.argmax(settled)] - push) if settled.any()
+                   else float(t[-1] - push))
     return out
 
 
