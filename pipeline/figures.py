@@ -157,7 +157,7 @@ def hardware(yaml_paths: list[str]) -> list[Path]:
                 ax.annotate("", xy=push[1:3], xytext=push[1:3] - 0.2 * push[3:5],
                             arrowprops={"color": "tab:red", "width": 1.5, "headwidth": 6})
         ax.set_title(title, fontsize=9)
-        ax.set_aspect("equal")
+        ax.set_aspect("equal", adjustable="datalim")  # a line's panel keeps some height
         ax.set_xlabel("x (m)")
         ax.set_ylabel("y (m)")
         ax.legend(loc="best", fontsize=7)
