@@ -141,14 +141,20 @@ def _blend(a: np.ndarray, b: np.ndarray, weight: float) -> np.ndarray:
 
 def advance(seq: np.ndarray, stages: float) -> np.ndarray:
     """A trajectory's knots (along the last axis) taken `stages` knots later, interpolated
-    linearly between knots, the last knot held."""
+    linearly between knots, the last knot held: `_bracket` and `_blend` for every knot at
+    once (the same arithmetic, so the same values; a loop over knots cost the real-time
+    controller 4 ms a step)."""
     seq = np.asarray(seq, float)
     last = seq.shape[-1] - 1
-    cols = []
-    for j in range(last + 1):
-        lo, hi, weight = _bracket(j + stages, last)
-        cols.append(_blend(seq[..., lo], seq[..., hi], weight))
-    return np.stack(cols, axis=-1)
+    pos = np.arange(last + 1) + stages
+    lo = np.floor(pos).astype(int)
+    past = lo >= last
+    hi = np.where(past, last, lo + 1)
+    lo = np.where(past, last, lo)
+    weight = np.where(past, 0.0, pos - lo)
+    with np.errstate(invalid="ignore", over="ignore"):  # the held columns may hold infinities
+        blended = (1 - weight) * seq[..., lo] + weight * seq[..., hi]
+    return np.where(weight == 0, seq[..., lo], blended)
 
 
 def _advance_columns(cols: np.ndarray, stages: float) -> np.ndarray:

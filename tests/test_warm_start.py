@@ -2,6 +2,7 @@
 stages or between knots), and what the shifted start buys in a closed-loop episode."""
 import casadi as ca
 import numpy as np
+import pytest
 
 from conftest import DATA
 from formulations.nlp_builder import NlpBuilder
@@ -118,3 +119,25 @@ def test_primal_dual_warm_start_cuts_ipopt_iterations_at_the_same_tracking():
     assert b.trajectories["iterations"][1:].sum() < 0.8 * a.trajectories["iterations"][1:].sum()
     assert b.metrics["solve_fail_count"] == 0 and steps == b.metrics["control_steps"]
     assert abs(b.metrics["tracking_error_mean_m"] - a.metrics["tracking_error_mean_m"]) < 2e-3
+
+
+def _advance_knot_by_knot(seq, stages):
+    """advance as it was written, one knot at a time: the reference for the vectorised one."""
+    from solvers.problems import _blend, _bracket
+    seq = np.asarray(seq, float)
+    last = seq.shape[-1] - 1
+    cols = []
+    for j in range(last + 1):
+        lo, hi, weight = _bracket(j + stages, last)
+        cols.append(_blend(seq[..., lo], seq[..., hi], weight))
+    return np.stack(cols, axis=-1)
+
+
+@pytest.mark.parametrize("stages", [0.0, 0.1, 1.0, 1.0 / 9.0, 2.7, 6.0, 40.0])
+def test_advance_gives_the_knot_by_knot_values_exactly(stages):
+    from solvers.problems import advance
+    rng = np.random.default_rng(3)
+    seq = rng.standard_normal((3, 2, 12))
+    seq[1, 0, -1] = np.inf  # bounds and multipliers may be infinite
+    seq[2, 1, 4] = -np.inf
+    np.testing.assert_array_equal(advance(seq, stages), _advance_knot_by_knot(seq, stages))
