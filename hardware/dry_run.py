@@ -19,6 +19,7 @@ import numpy as np
 
 from hardware.bus import Bus
 from hardware.clock import RigClock
+from hardware.messages import seconds
 from hardware.stage import RigLink
 
 
@@ -30,7 +31,6 @@ class ArrivalLog:
         self.heartbeats: list[int] = []
 
     def write(self, topic: str, msg, log_time_s: float) -> None:
-        from hardware.messages import seconds
         self.arrivals.setdefault(topic, []).append((log_time_s, seconds(msg.header.stamp)))
         if topic == "rig_status":
             self.heartbeats.append(int(msg.heartbeat))

@@ -122,7 +122,6 @@ class StageLog:
     stop_reason: str = ""
     missed_boundaries: int = 0
     first_plan_s: float = math.nan
-    first_plan_ok: bool = False
 
     def add(self, **row) -> None:
         for k, v in row.items():
@@ -173,8 +172,7 @@ class Stage:
         h, n = self.ctrl.h, self.ctrl.problem.horizon.n
         x_ref = self.reference(h * np.arange(n + 1))[0]
         t0 = time.perf_counter()
-        _, res, _, _ = self.ctrl.solve(x, x_ref, 0.0, 0.0, self.p.first_plan_limit_s)
-        self.log.first_plan_ok = bool(res.success)
+        self.ctrl.solve(x, x_ref, 0.0, 0.0, self.p.first_plan_limit_s)
         if self.ctrl.initial is not None:  # build the tracking solver now (a JIT compile)
             limit = self.clock.host_duration(self.p.period_s) if self.limit_solves \
                 else self.p.first_plan_limit_s
