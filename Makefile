@@ -5,7 +5,8 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 EXPERIMENTS := experiments/qs_planning.yaml experiments/fig3_line.yaml experiments/fig3_eight.yaml \
-               experiments/fig3_eight_tracking.yaml experiments/fig3_line_mujoco.yaml \
+               experiments/fig3_eight_tracking.yaml experiments/eight_at_speed.yaml \
+               experiments/fig3_line_mujoco.yaml \
                experiments/fig3_eight_mujoco.yaml experiments/table1_contact_activation.yaml \
                experiments/table1_friction.yaml experiments/table1_start_faces.yaml \
                experiments/contact_candidates.yaml experiments/hw_line.yaml \
@@ -16,7 +17,7 @@ EXP ?= qs_planning
 RUN_FLAGS ?=
 BENCH_FLAGS ?=
 
-.PHONY: setup test test-all qs-planning fig3 fig3-h003 fig3-mujoco fig4 table1 table1-start-faces candidates hardware-sim hardware-camera reproduce report reference bench view check clean
+.PHONY: setup test test-all qs-planning fig3 fig3-h003 fig3-mujoco fig4 tracking-at-speed table1 table1-start-faces candidates hardware-sim hardware-camera reproduce report reference bench view check clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -55,6 +56,9 @@ fig3-mujoco: setup                ## Fig. 3's experiments against the MuJoCo pla
 fig4: setup                       ## Fig. 4(a): the eight's reference and actual paths (reuses fig3's episodes)
 	$(PY) -m pipeline run experiments/fig3_eight.yaml $(RUN_FLAGS)
 	$(PY) -m pipeline.figures fig4 experiments/fig3_eight.yaml
+
+tracking-at-speed: setup         ## the eight at 0.18 m/s: the paper's input cost against the tracking variant (deviation cost)
+	$(PY) -m pipeline run experiments/eight_at_speed.yaml $(RUN_FLAGS)
 
 table1: setup                     ## Table 1: UR3e dynamic pushing, contact activation and friction models (100 goals a column)
 	@start=$$(date +%s); \

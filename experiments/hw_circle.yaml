@@ -15,6 +15,10 @@ anchors:                            # as in hw_line.yaml
     options: {warm_start_init_point: "yes", mu_init: 1.0e-4, warm_start_bound_push: 1.0e-6,
               warm_start_mult_bound_push: 1.0e-6, print_level: 0}
   stc: &stc {kind: qs_nlp, friction: {kind: stc, form: smooth, eps: 0.01, slack_weight: 1000}}
+  # the tracking variant (eight_at_speed.yaml): R weighs the inputs' deviation from the
+  # reference's own push, one RK4 step per interval; by real-time iterations
+  stc_track: &stc_track {kind: qs_nlp, input_cost: deviation, integrator: rk4,
+                         friction: {kind: stc, form: smooth, eps: 0.01, slack_weight: 1000}}
   # the real-time iteration scheme (as fig3_line.yaml's nlp_stc_rti): 2 SQP iterations per
   # step, Gauss-Newton Hessian, HPIPM, JIT; its first plan from the IPOPT controller's solve
   sqp_rti: &sqp_rti
@@ -60,6 +64,19 @@ conditions:
     solver: *sqp_rti
     initial_solver: *ipopt_warm
     task: {rig: {sim: {profile: {pushes: *pushes}}}}
+  # added in session 9, before its first hardware run: the tracking variant on the reference
+  # whose poses and push agree (heading sticking: the circle's central push, |ft| = 0.2 fn,
+  # stays inside the friction cone)
+  - name: nlp_stc_track
+    formulation: *stc_track
+    solver: *sqp_rti
+    initial_solver: *ipopt_warm
+    task: {reference: {heading: sticking}}
+  - name: nlp_stc_track_pushed
+    formulation: *stc_track
+    solver: *sqp_rti
+    initial_solver: *ipopt_warm
+    task: {reference: {heading: sticking}, rig: {sim: {profile: {pushes: *pushes}}}}
 
 report:
   paper:

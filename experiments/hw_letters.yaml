@@ -18,6 +18,10 @@ anchors:                            # as in hw_line.yaml
     options: {warm_start_init_point: "yes", mu_init: 1.0e-4, warm_start_bound_push: 1.0e-6,
               warm_start_mult_bound_push: 1.0e-6, print_level: 0}
   stc: &stc {kind: qs_nlp, friction: {kind: stc, form: smooth, eps: 0.01, slack_weight: 1000}}
+  # the tracking variant (eight_at_speed.yaml): R weighs the inputs' deviation from the
+  # reference's own push, one RK4 step per interval; by real-time iterations
+  stc_track: &stc_track {kind: qs_nlp, input_cost: deviation, integrator: rk4,
+                         friction: {kind: stc, form: smooth, eps: 0.01, slack_weight: 1000}}
   # the real-time iteration scheme (as fig3_line.yaml's nlp_stc_rti): 2 SQP iterations per
   # step, Gauss-Newton Hessian, HPIPM, JIT; its first plan from the IPOPT controller's solve
   sqp_rti: &sqp_rti
@@ -69,6 +73,27 @@ conditions:
            success: {tracking_error_mean_m: 0.0332}}
   - name: nlp_stc_rti_u
     formulation: *stc
+    solver: *sqp_rti
+    initial_solver: *ipopt_warm
+    task: {reference: {kind: path, file: paths/letter_u.csv, speed_mps: 0.04},
+           success: {tracking_error_mean_m: 0.0310}}
+
+  # added in session 9, before its first hardware run: the tracking variant, with the paper's
+  # heading along the path (heading sticking is refused here: the letters' turns of radius
+  # under 0.1 m need a central push outside the friction cone, |ft| > 0.3 fn)
+  - name: nlp_stc_track_n
+    formulation: *stc_track
+    solver: *sqp_rti
+    initial_solver: *ipopt_warm
+    task: {success: {tracking_error_mean_m: 0.0313}}
+  - name: nlp_stc_track_e
+    formulation: *stc_track
+    solver: *sqp_rti
+    initial_solver: *ipopt_warm
+    task: {reference: {kind: path, file: paths/letter_e.csv, speed_mps: 0.04},
+           success: {tracking_error_mean_m: 0.0332}}
+  - name: nlp_stc_track_u
+    formulation: *stc_track
     solver: *sqp_rti
     initial_solver: *ipopt_warm
     task: {reference: {kind: path, file: paths/letter_u.csv, speed_mps: 0.04},

@@ -3,7 +3,8 @@
 Each call builds the formulation's problem for the measured state along the reference over
 the horizon and solves it. An NLP starts from the last solution, primal and dual, moved on by
 the time elapsed since that solve (`elapsed_s / h` stages, interpolated between knots), with
-the measured state put in its first knot; the episode's first problem (nothing to move on) may
+the measured state put in its first knot (the nominal inputs go to every build: a formulation
+may weigh the deviation from them); the episode's first problem (nothing to move on) may
 go to an initial solver and starts from the reference states with the nominal inputs. An MIQP
 is built about the reference and the nominal inputs every time. A failed solve is counted by
 the caller and answered with the previous plan's input at the elapsed time (None if there is
@@ -86,11 +87,12 @@ class RecedingHorizonController:
 
     def _solve_nlp(self, x, x_ref, t, stages, time_limit_s):
         guess = None
+        u_nominal = self.u_nominal(t)
         if self.warm is None:  # the reference states from the measured state, nominal inputs
             states = x_ref.copy()
             states[:, 0] = x
-            guess = {"x": states, "u": self.u_nominal(t)}
-        problem = self.kind.build(self.formulation, self.problem, x, x_ref, guess=guess)
+            guess = {"x": states, "u": u_nominal}
+        problem = self.kind.build(self.formulation, self.problem, x, x_ref, u_nominal, guess)
         if self.warm:
             problem = problem.started_from(*self.warm, stages=stages)
             first = problem.var_index["x"][0][0]  # the state variable of the first knot

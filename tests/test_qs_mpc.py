@@ -6,7 +6,7 @@ import pytest
 
 from conftest import DATA, ROOT
 from formulations.pusher_slider.model import SliderParams, dynamics
-from pipeline.tasks.pushing.references import eight_pose, reference, sticking_inputs
+from pipeline.tasks.pushing.references import central_push, eight_pose, reference
 from pipeline.config import load_experiment
 from pipeline.recording import read_series, read_strips
 from pipeline.runner import run_experiment
@@ -19,11 +19,35 @@ from pipeline.tasks.qs_mpc import controller
 P = SliderParams()
 
 
-def test_sticking_inputs_produce_the_requested_twist():
-    u = sticking_inputs(np.array([0.05]), np.array([0.3]), P)
+def test_central_push_turns_the_body_and_slides_it_sideways():
+    offset, u = central_push(np.array([0.05]), np.array([0.3]), P)
     dx = dynamics(np.zeros(4), u[:, 0], P, np)
-    assert dx[0] == pytest.approx(0.05) and dx[2] == pytest.approx(0.3)
+    assert offset[0] == 0.0 and dx[0] == pytest.approx(0.05) and dx[2] == pytest.approx(0.3)
     assert abs(u[1, 0]) <= P.mu_pusher * u[0, 0]  # inside the friction cone
+    # the moment's tangential force also moves the body sideways (tangent heading's sideslip)
+    assert dx[1] == pytest.approx(P.a_ls[1] * u[1, 0]) and dx[1] < -1e-3
+
+
+def test_sticking_heading_makes_poses_and_inputs_one_trajectory():
+    """Regression: the nominal inputs claimed the twist (v, 0, omega) and slid the body
+    sideways; with heading sticking the model driven by them follows the reference's poses."""
+    from pipeline.config import load_experiment as load
+    ref = load(ROOT / "experiments" / "eight_at_speed.yaml").conditions[0].task.reference
+    ref = ref.model_copy(update={"heading": "sticking", "laps": 1})
+    t = np.linspace(0.0, 4 * math.pi / ref.angular_velocity_radps, 4001)
+    poses, u = reference(ref, t, P)
+    x = poses[:, 0].copy()
+    for k in range(t.size - 1):  # RK4 with the input held
+        def f(z):
+            return np.array(dynamics(z, u[:, k], P, np))
+        h = t[k + 1] - t[k]
+        k1 = f(x); k2 = f(x + h / 2 * k1); k3 = f(x + h / 2 * k2); k4 = f(x + h * k3)
+        x = x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+        if k + 1 == t.size // 2 - 1:  # the first circle, before the turn reverses
+            assert np.hypot(*(x[:2] - poses[:2, k + 1])) < 1e-4
+            assert abs(x[2] - poses[2, k + 1]) < 1e-4
+    tangent = reference(ref.model_copy(update={"heading": "tangent"}), t, P)
+    assert np.abs(tangent[0][2] - poses[2]).max() > 0.1  # the sideslip angle is no rounding
 
 
 def test_eight_is_continuous_and_closes_after_a_lap():

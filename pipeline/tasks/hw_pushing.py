@@ -38,7 +38,7 @@ from hardware.stage import RigLink, Stage, StageParams
 from pipeline.controller import RecedingHorizonController
 from pipeline.tasks.hw_recording import record_hardware
 from pipeline.tasks.outcome import TrialOutcome
-from pipeline.tasks.pushing.references import Reference, duration, reference
+from pipeline.tasks.pushing.references import Reference, check_sticking, duration, reference
 from pipeline.tasks.pushing.tracking import tracking_errors
 from pipeline.tasks.registry import TASKS, TaskKind
 
@@ -325,6 +325,7 @@ def check(condition) -> None:
         moving_s = duration(task.reference)
     except (ValueError, OSError) as exc:
         raise ValueError(f"task.reference.file: {exc}") from None
+    check_sticking(task.reference, task.slider)
     ref = reference(task.reference, np.linspace(0.0, moving_s, 500), task.slider)[0]
     lim = task.stage.safety
     (x0, x1), (y0, y1) = lim.workspace_x_m, lim.workspace_y_m

@@ -28,7 +28,7 @@ from formulations.schema import Strict
 from pipeline.controller import RecedingHorizonController
 from pipeline.tasks.outcome import TrialOutcome
 from pipeline.tasks.pushing.recording import record_pushing
-from pipeline.tasks.pushing.references import Reference, duration, reference
+from pipeline.tasks.pushing.references import Reference, check_sticking, duration, reference
 from pipeline.tasks.pushing.tracking import predicted_positions, tracking_metrics
 from pipeline.tasks.registry import TASKS, TaskKind
 from plants.exact_plant import MotionConePlantConfig
@@ -218,6 +218,7 @@ METRICS = ("solve_time_median_s", "solve_time_p90_s", "solve_time_max_s", "init_
 
 
 def check(condition) -> None:
+    check_sticking(condition.task.reference, condition.task.slider)
     friction = getattr(condition.formulation, "friction", None)
     if friction is not None and getattr(friction, "homotopy", ()):
         raise ValueError("formulation.friction.homotopy applies to qs_planning; the qs_mpc "

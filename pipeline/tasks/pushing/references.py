@@ -3,9 +3,18 @@
 Four kinds: a straight line, an eight of two circles, a circle, and a path through waypoints
 read from a CSV file (columns x_m, y_m, world frame), followed at a constant speed.
 
-Poses are world-frame [x, y, theta, py] with py = 0 (central push). The nominal input of a
-path followed at speed v and turn rate omega by a central sticking push is the force whose twist
-is (v, 0, omega): fn = v / a1 and ft from the moment, so that the line's nominal is feasible.
+Poses are world-frame [x, y, theta, py] with py = 0 (central push). The nominal inputs are a
+central sticking push: fn drives the body along, and the tangential force ft = -omega / (a3 a/2)
+gives the moment that turns it at the path's rate omega. That ft also slides the body sideways
+at a1 ft, so the body's velocity is turned from its heading by the sideslip angle
+beta = atan2(a1 ft, a1 fn) (about 0.17 rad on a 0.15 m circle for the 0.09 m slider, whatever
+the speed). A reference's `heading` says which pose goes with that push:
+- `tangent` (default, the paper's references): the heading along the path and fn = v / a1; the
+  poses and the inputs disagree by the sideslip (a turning body pushed so drifts outwards);
+- `sticking`: the heading turned by -beta and fn = sqrt(v^2 - (a1 ft)^2) / a1, so the push moves
+  the body's centre along the path at speed v exactly: poses and inputs are one trajectory of
+  the model (where the turn reverses, as in the middle of the eight, the heading jumps by 2 beta).
+On a line both are the same.
 """
 from __future__ import annotations
 
@@ -30,7 +39,18 @@ class LineReference(Strict):
     speed_mps: float = Field(gt=0)
 
 
-class EightReference(Strict):
+HEADINGS = ("tangent", "sticking")
+
+
+class TurningReference(Strict):
+    """A reference that turns: which heading goes with its central push (module docstring)."""
+
+    heading: Literal["tangent", "sticking"] = Field(
+        "tangent", description="tangent: along the path (the paper's); sticking: turned by the "
+                               "central push's sideslip so poses and nominal inputs agree")
+
+
+class EightReference(TurningReference):
     """Two tangent circles of `radius_m` forming an eight, `laps` times at a uniform angular
     velocity (rad/s); the heading follows the path."""
 
@@ -40,7 +60,7 @@ class EightReference(Strict):
     angular_velocity_radps: float = Field(gt=0)
 
 
-class CircleReference(Strict):
+class CircleReference(TurningReference):
     """A circle of `radius_m`, counter-clockwise about (0, R) from the origin heading +x, `laps`
     times at a uniform angular velocity (rad/s)."""
 
@@ -50,7 +70,7 @@ class CircleReference(Strict):
     angular_velocity_radps: float = Field(gt=0)
 
 
-class PathReference(Strict):
+class PathReference(TurningReference):
     """Waypoints from a CSV file (header x_m,y_m; world frame, m), followed at `speed_mps`
     with the heading along the path; `file` is relative to the experiment file's folder."""
 
@@ -125,39 +145,74 @@ def path_pose(t: np.ndarray, path: str | Path, speed: float) -> tuple[np.ndarray
                       np.interp(s, s_k, heading), np.zeros_like(s)]), omega
 
 
-def sticking_inputs(v: np.ndarray, omega: np.ndarray, p: SliderParams) -> np.ndarray:
-    """(3, T) central-push sticking inputs giving body twist (v, 0, omega): fn, ft, dpy = 0."""
+def central_push(v: np.ndarray, omega: np.ndarray, p: SliderParams,
+                 heading: str = "tangent") -> tuple[np.ndarray, np.ndarray]:
+    """Heading offset from the path's tangent (T,) rad and inputs (3, T) [fn N, ft N, dpy m/s]
+    of the central sticking push that turns the body at `omega` rad/s while its centre moves at
+    `v` m/s along the path, for reference heading `heading` (module docstring)."""
     a1, a2, a3 = p.a_ls
-    fn = np.asarray(v, float) / a1
-    ft = -np.asarray(omega, float) / (a3 * 0.5 * p.side)  # moment -a/2 ft at py = 0
-    return np.vstack([fn, ft, np.zeros_like(fn)])
+    v, omega = np.asarray(v, float), np.asarray(omega, float)
+    ft = -omega / (a3 * 0.5 * p.side)  # the moment -a/2 ft at py = 0
+    if heading == "tangent":
+        return np.zeros_like(v), np.vstack([v / a1, ft, np.zeros_like(v)])
+    if heading != "sticking":
+        raise ValueError(f"unknown reference heading {heading!r}; known: {', '.join(HEADINGS)}")
+    slip = a2 * ft  # the body's sideways speed, m/s
+    forward = np.sqrt(np.maximum(v ** 2 - slip ** 2, 0.0))
+    return -np.arctan2(slip, forward), np.vstack([forward / a1, ft, np.zeros_like(v)])
+
+
+def check_sticking(cfg, p: SliderParams) -> None:
+    """A `sticking` reference's push stays inside the pusher's friction cone and its sideslip
+    below the path's speed (ValueError naming task.reference.heading otherwise)."""
+    if getattr(cfg, "heading", "tangent") != "sticking":
+        return
+    t = np.linspace(0.0, duration(cfg), 2001)[:-1]
+    v, omega = _speed_and_turn(cfg, t)
+    slip = p.a_ls[1] * omega / (p.a_ls[2] * 0.5 * p.side)
+    u = central_push(v, omega, p, "sticking")[1]
+    bad = (np.abs(slip) >= v) | (np.abs(u[1]) > p.mu_pusher * u[0])
+    if bad.any():
+        i = int(np.argmax(bad))
+        raise ValueError(f"task.reference.heading: sticking needs a central push inside the "
+                         f"friction cone (|ft| <= {p.mu_pusher} fn) with a sideslip below the "
+                         f"speed; at t = {t[i]:.2f} s the turn rate {omega[i]:.3f} rad/s at "
+                         f"{v[i]:.3f} m/s needs ft = {u[1, i]:.3f} N for fn = {u[0, i]:.3f} N")
+
+
+def _speed_and_turn(cfg, times: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The reference's speed (T,) m/s and turn rate (T,) rad/s at `times` (s); zero at rest."""
+    moving = times < duration(cfg)
+    if cfg.kind == "line":
+        return np.where(moving, cfg.speed_mps, 0.0), np.zeros_like(times)
+    if cfg.kind == "path":
+        omega = path_pose(times, data_path(cfg.file), cfg.speed_mps)[1]
+        return np.where(moving, cfg.speed_mps, 0.0), omega
+    w = cfg.angular_velocity_radps
+    sign = 1.0 if cfg.kind == "circle" else \
+        np.where(np.mod(times, 4 * math.pi / w) < 2 * math.pi / w, 1.0, -1.0)
+    return np.where(moving, w * cfg.radius_m, 0.0), np.where(moving, sign * w, 0.0)
 
 
 def reference(cfg, times: np.ndarray, p: SliderParams) -> tuple[np.ndarray, np.ndarray]:
-    """Poses (4, T) and nominal sticking inputs (3, T) of reference `cfg` at `times` (s)."""
+    """Poses (4, T) and nominal inputs (3, T) of reference `cfg` at `times` (s)."""
     times = np.asarray(times, float)
     if cfg.kind == "line":
-        moving = times < cfg.length_m / cfg.speed_mps
-        return (line_pose(times, cfg.length_m, cfg.speed_mps),
-                sticking_inputs(np.where(moving, cfg.speed_mps, 0.0), np.zeros_like(times), p))
-    if cfg.kind == "eight":
-        w = cfg.angular_velocity_radps
-        moving = times < duration(cfg)
-        sign = np.where(np.mod(times, 4 * math.pi / w) < 2 * math.pi / w, 1.0, -1.0)
-        return (eight_pose(np.minimum(times, duration(cfg)), cfg.radius_m, w),
-                sticking_inputs(np.where(moving, w * cfg.radius_m, 0.0),
-                                np.where(moving, sign * w, 0.0), p))
-    if cfg.kind == "circle":
-        w = cfg.angular_velocity_radps
-        moving = times < duration(cfg)
-        return (circle_pose(np.minimum(times, duration(cfg)), cfg.radius_m, w),
-                sticking_inputs(np.where(moving, w * cfg.radius_m, 0.0),
-                                np.where(moving, w, 0.0), p))
-    if cfg.kind == "path":
-        poses, omega = path_pose(times, data_path(cfg.file), cfg.speed_mps)
-        moving = times < duration(cfg)
-        return poses, sticking_inputs(np.where(moving, cfg.speed_mps, 0.0), omega, p)
-    raise ValueError(f"unknown reference kind {cfg.kind!r}")
+        poses = line_pose(times, cfg.length_m, cfg.speed_mps)
+    elif cfg.kind == "eight":
+        poses = eight_pose(np.minimum(times, duration(cfg)), cfg.radius_m,
+                           cfg.angular_velocity_radps)
+    elif cfg.kind == "circle":
+        poses = circle_pose(np.minimum(times, duration(cfg)), cfg.radius_m,
+                            cfg.angular_velocity_radps)
+    elif cfg.kind == "path":
+        poses = path_pose(times, data_path(cfg.file), cfg.speed_mps)[0]
+    else:
+        raise ValueError(f"unknown reference kind {cfg.kind!r}")
+    offset, inputs = central_push(*_speed_and_turn(cfg, times), p,
+                                  getattr(cfg, "heading", "tangent"))
+    poses[2] += offset
+    return poses, inputs
 
 
 def duration(cfg) -> float:
