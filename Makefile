@@ -79,6 +79,7 @@ hardware-sim: setup               ## the hardware trials against the simulated r
 
 hardware-camera: setup            ## tracking error against the tracker's latency and noise (a grid, the simulated rig)
 	$(PY) -m pipeline run experiments/hw_camera_study.yaml $(RUN_FLAGS)
+	$(PY) -m pipeline.figures camera experiments/hw_camera_study.yaml
 
 reproduce: setup                  ## every implemented table and figure, then results/REPORT.md
 	@start=$$(date +%s); \
@@ -87,6 +88,7 @@ reproduce: setup                  ## every implemented table and figure, then re
 	$(PY) -m pipeline.figures fig4 experiments/fig3_eight.yaml; \
 	$(PY) -m pipeline.figures candidates experiments/contact_candidates.yaml; \
 	$(PY) -m pipeline.figures hardware $(HARDWARE); \
+	$(PY) -m pipeline.figures camera experiments/hw_camera_study.yaml; \
 	$(PY) -m pipeline.summary $(EXPERIMENTS); \
 	echo "make reproduce: total $$(( $$(date +%s) - start )) s"
 

@@ -24,6 +24,7 @@ import math
 import threading
 import time
 from dataclasses import dataclass, field
+from typing import Callable
 
 import numpy as np
 from pydantic import Field
@@ -131,11 +132,14 @@ class StageLog:
 class Stage:
     """One trial: `controller` (a RecedingHorizonController), `reference(times) -> (states
     (4, T), inputs)` over `duration_s` of tracking, the controller's slider model and the
-    pusher's radius (m) for the estimate."""
+    pusher's radius (m) for the estimate. `on_step(row, horizon)`, if given, sees every
+    control step's row and the plan's predicted states (4, N+1) or None, after the command
+    went out (live viewing)."""
 
     def __init__(self, params: StageParams, controller, reference, duration_s: float,
                  slider, pusher_radius_m: float, link: RigLink, clock: RigClock,
-                 limit_solves: bool = True, interrupted: threading.Event | None = None):
+                 limit_solves: bool = True, interrupted: threading.Event | None = None,
+                 on_step: Callable[[dict, np.ndarray | None], None] | None = None):
         self.p, self.ctrl, self.reference = params, controller, reference
         self.duration_s = duration_s
         self.slider, self.radius = slider, pusher_radius_m
@@ -146,6 +150,7 @@ class Stage:
         self.log = StageLog()
         # set by the operator (Ctrl-C): the stage stops at its next step
         self.interrupted = interrupted or threading.Event()
+        self.on_step = on_step
         self.start = math.nan  # set by run (or a replay)
         self.phase = "wait"
         self.last_solve_t: float | None = None
@@ -278,7 +283,7 @@ class Stage:
                 limit = self.clock.host_duration(p.period_s) if self.limit_solves \
                     else p.first_plan_limit_s
                 t0 = time.perf_counter()
-                u0, res, _, _ = self.ctrl.solve(x_pred, x_ref, tau, elapsed, limit)
+                u0, res, horizon, _ = self.ctrl.solve(x_pred, x_ref, tau, elapsed, limit)
                 compute = self.clock.scale * (time.perf_counter() - t0)
                 self.last_solve_t, self.u_applied = now, u0
                 v = np.zeros(2) if u0 is None else \
@@ -292,7 +297,7 @@ class Stage:
                            built=res.extras.get("build_time_s", 0.0) > 0,
                            iterations=res.iterations, x_ref=x_ref[:, 0],
                            u=np.full(3, np.nan) if u0 is None else u0)
-                self.log.add(phase=self.phase, v=sent, **row)
+                self._add(row, sent, horizon)
                 return res.status
         elif self.phase == "retract":
             v = self._move_to(self.retract_target, pusher_xy, p.approach_speed_mps)
@@ -302,5 +307,10 @@ class Stage:
             self._send(np.zeros(2), pusher_xy)
             return "over"
         sent, _ = self._send(v, pusher_xy)
-        self.log.add(phase=self.phase, v=sent, **row)
+        self._add(row, sent, None)
         return status
+
+    def _add(self, row: dict, sent: np.ndarray, horizon: np.ndarray | None) -> None:
+        self.log.add(phase=self.phase, v=sent, **row)
+        if self.on_step is not None:
+            self.on_step(dict(row, phase=self.phase), horizon)

@@ -3,10 +3,12 @@ python -m pipeline list (every registered task kind, formulation, solver and pla
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 import time
 from pathlib import Path
 
+from hardware.live_view import DEFAULT_URL, LIVE_ENV
 from pipeline.config import ConfigError, Experiment, load_experiment
 from pipeline.executor import default_workers
 from pipeline.provenance import ROOT
@@ -164,6 +166,10 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--rig", choices=["sim", "dds"],
                     help="hardware experiments: run against the simulated rig or the rig on "
                          "DDS (the YAML's rig section gives its domain and namespace)")
+    ap.add_argument("--live", nargs="?", const=DEFAULT_URL, metavar="URL",
+                    help="hardware experiments: stream each trial's control steps to the Rerun "
+                         f"viewer at URL as they happen (default {DEFAULT_URL}; start `rerun` "
+                         "first); the trials run again rather than come from the cache")
     ap.add_argument("--skip-unavailable", action="store_true",
                     help="run conditions whose solvers are available, report the rest skipped")
     try:
@@ -185,13 +191,17 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     try:
         exp = load_experiment(args.file)
-        if args.rig:
+        for flag, given in (("--rig", args.rig), ("--live", args.live)):
             kinds = {c.task.kind for c in exp.conditions} - {"hw_pushing"}
-            if kinds:
-                print(f"error: --rig applies to hardware experiments (task kind hw_pushing), "
+            if given and kinds:
+                print(f"error: {flag} applies to hardware experiments (task kind hw_pushing), "
                       f"not {', '.join(sorted(kinds))}", file=sys.stderr)
                 return 2
+        if args.rig:
             exp = load_experiment(args.file, {"rig": {"kind": args.rig}})
+        if args.live:
+            os.environ[LIVE_ENV] = args.live  # read by every trial, in whatever process
+            args.force = True
     except ConfigError as exc:
         print(f"{args.file}: {len(exc.errors)} error(s):", file=sys.stderr)
         for e in exc.errors:

@@ -4,13 +4,16 @@
     python -m pipeline.figures fig4 experiments/fig3_eight.yaml
     python -m pipeline.figures candidates experiments/contact_candidates.yaml
     python -m pipeline.figures hardware experiments/hw_line.yaml experiments/hw_circle.yaml ...
+    python -m pipeline.figures camera experiments/hw_camera_study.yaml
 
 Fig. 3: per controller, the distribution of compute time per control step and of tracking
 error (line: mean error per episode; eight: error at every control step). Fig. 4(a): the
 eight's reference and executed paths per controller. Candidates: success rate, solve time and
 active pairs against the number of contact candidates, per solver and contact activation.
 Hardware (Fig. 4(b), 5, 6): per trial of the hardware experiments, the reference, the block's
-path and the pusher's (the rig's truth) and the external pushes as arrows.
+path and the pusher's (the rig's truth) and the external pushes as arrows. Camera: the
+tracking and estimation errors against the tracker's latency, one line per position noise, one
+column per controller (the grid's name before `_latency`).
 """
 from __future__ import annotations
 
@@ -166,8 +169,39 @@ def hardware(yaml_paths: list[str]) -> list[Path]:
     return _save(fig, "hardware")
 
 
+def camera(yaml_path: str) -> list[Path]:
+    exp = load_experiment(yaml_path)
+    table = load_table(RESULTS / exp.name).set_index("condition")
+    points: dict[str, dict[float, list]] = {}  # controller -> noise -> (latency, row)
+    for c in exp.conditions:
+        if c.name in table.index:
+            tracker = c.task.rig.sim.profile.tracker
+            points.setdefault(c.name.split("_latency")[0], {}).setdefault(
+                tracker.position_noise_m, []).append((tracker.latency_s, table.loc[c.name]))
+    fig, axes = plt.subplots(2, len(points), figsize=(4.6 * len(points), 6.4), squeeze=False)
+    for col, (controller, per_noise) in enumerate(points.items()):
+        for noise, pts in sorted(per_noise.items()):
+            pts.sort(key=lambda p: p[0])
+            lat = 1e3 * np.array([p[0] for p in pts])
+            for row, metric in enumerate(("tracking_error_mean_m", "estimation_error_mean_m")):
+                stopped = np.array([bool(p[1].stops) for p in pts])
+                y = 1e3 * np.array([p[1][metric] for p in pts], float)
+                line = axes[row, col].plot(lat, y, marker="o", label=f"noise {1e3 * noise:g} mm")
+                axes[row, col].plot(lat[stopped], y[stopped], "x", ms=10,
+                                    color=line[0].get_color())
+        axes[0, col].set_title(controller)
+        axes[0, col].set_ylabel("tracking error, mean (mm)")
+        axes[1, col].set_ylabel("estimation error, mean (mm)")
+        axes[1, col].set_xlabel("tracker latency (ms)")
+        axes[0, col].legend(fontsize=8)
+    fig.suptitle(f"{exp.name}: one lap of the circle per point (x: stopped by a safety limit)")
+    fig.tight_layout()
+    return _save(fig, "camera")
+
+
 FIGURES = {"fig3": lambda a: fig3(*a[:2]), "fig4": lambda a: fig4(a[0]),
-           "candidates": lambda a: candidates(a[0]), "hardware": hardware}
+           "candidates": lambda a: candidates(a[0]), "hardware": hardware,
+           "camera": lambda a: camera(a[0])}
 
 
 def main(argv: list[str]) -> int:

@@ -20,11 +20,21 @@ def log_series(rec, entity: str, index, values: np.ndarray, names: list[str], co
                      columns=rr.Scalars.columns(scalars=np.asarray(values, float).T))
 
 
+def chunks(path: Path) -> list:
+    """Every chunk of a recording, in file order; also a stream saved by a viewer (`rerun
+    --save`), which has no footer and is read whole."""
+    import warnings
+
+    import rerun.chunk as rrc
+    with warnings.catch_warnings():
+        warnings.filterwarnings("ignore", message="RRD file has no footer")
+        return list(rrc.RrdReader(str(path)).stream().to_chunks())
+
+
 def read_series(path: Path) -> dict[str, tuple[np.ndarray, np.ndarray]]:
     """Scalar time series of a recording: entity path -> (time (T,) in s, values (T, lines))."""
-    import rerun.chunk as rrc
     out: dict[str, tuple[list, list]] = {}
-    for chunk in rrc.RrdReader(str(path)).store().stream().to_chunks():
+    for chunk in chunks(path):
         batch = chunk.to_record_batch()
         names = batch.schema.names
         if "Scalars:scalars" not in names or "time" not in names:
@@ -42,9 +52,8 @@ def read_series(path: Path) -> dict[str, tuple[np.ndarray, np.ndarray]]:
 
 def _timed_column(path: Path, entity: str, column: str) -> list[tuple[int, object]]:
     """(time in ns, first value of `column`) of every row of `entity`, in time order."""
-    import rerun.chunk as rrc
     rows = []
-    for chunk in rrc.RrdReader(str(path)).store().stream().to_chunks():
+    for chunk in chunks(path):
         if chunk.entity_path != entity:
             continue
         batch = chunk.to_record_batch()

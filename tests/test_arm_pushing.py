@@ -209,11 +209,11 @@ def test_a_bad_scene_is_refused_naming_its_keys(tmp_path, source, old, new, expe
 
 
 def test_a_recording_holds_the_arm_the_box_and_the_forces(rotation_plan, tmp_path):
-    import rerun.chunk as rrc
+    from pipeline.recording import chunks
     cond, _, out = rotation_plan
     path = tmp_path / "plan.rrd"
     cond.task_kind.record(path, "test", out.trajectories)
-    entities = {c.entity_path for c in rrc.RrdReader(str(path)).store().stream().to_chunks()}
+    entities = {c.entity_path for c in chunks(path)}
     for entity in ("/world/arm", "/world/box", "/world/tip", "/world/force/pair_0",
                    "/world/replay/arm", "/world/replay/box", "/series/normal_force",
                    "/series/torque"):

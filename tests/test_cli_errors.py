@@ -26,6 +26,8 @@ PROBE = str(DATA / "probe.yaml")
     ("check", ["--only", "nothing*"], "argument --only: 'nothing*' matches no condition"),
     ("diff", ["--rtol", "0"], "argument --rtol: expected a number > 0, got 0"),
     ("run", ["--out", str(ROOT / "results" / "reference")], "argument --out:"),
+    ("run", ["--live"], "--live applies to hardware experiments (task kind hw_pushing), not "),
+    ("run", ["--rig", "sim"], "--rig applies to hardware experiments (task kind hw_pushing), not"),
 ])
 def test_bad_value_is_one_line_naming_the_flag_and_writes_nothing(tmp_path, capsys, command,
                                                                   flags, named):

@@ -16,12 +16,15 @@ Variants of the timed conditions are declared as YAML under experiments/bench/.
    as well as the converged IPOPT controller. Episodes go round-robin over the controllers.
 5. Table 1's columns (the UR3e pushing tasks) on the same goals, with the STC / CC and
    CA / no-CA time ratios beside the paper's.
+6. The hardware stage against the simulated rig in real time (hw_line.yaml's conditions): per
+   step compute mean and p99, deadline misses, tracking, each scheme's time over IPOPT's.
 
 Targets (issue #2): best reliable STC form at a median <= 10 ms per solve; pipeline time under
 10% of the median trial time; cached re-run of 100 trials under 10 s. Issue #3: NLP-STC median
 <= 2 ms and p99 <= 10 ms per control step; an open MIQP solver at a median <= 50 ms per step.
 Issue #11: IPOPT's STC columns at >= 99% success and <= 0.5 s average over converged runs,
-SNOPT's at >= 95% and <= 1 s. Nothing is asserted.
+SNOPT's at >= 95% and <= 1 s. Issue #12: real-time iterations at <= 0.25x IPOPT's step time, p99
+under the period, misses under 0.1%. Nothing is asserted.
 """
 from __future__ import annotations
 
@@ -35,7 +38,7 @@ import sys  # noqa: E402
 import tempfile  # noqa: E402
 from pathlib import Path  # noqa: E402
 
-from pipeline.bench import mpc, overhead, solves, table1  # noqa: E402
+from pipeline.bench import hardware, mpc, overhead, solves, table1  # noqa: E402
 from pipeline.provenance import cpu_model  # noqa: E402
 
 
@@ -46,7 +49,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--trials", type=int, default=10, help="trials per condition in part 2")
     ap.add_argument("--episodes", type=int, default=3, help="episodes per controller in part 4")
     ap.add_argument("--table1-goals", type=int, default=5, help="goals per column in part 5")
-    ap.add_argument("--parts", default="1,2,3,4,5", help="comma-separated parts to run, e.g. 2,3")
+    ap.add_argument("--parts", default="1,2,3,4,5,6", help="comma-separated parts to run, e.g. 2,3")
     args = ap.parse_args(argv)
     parts = {int(p) for p in args.parts.split(",")}
     print(f"# Benchmarks on {cpu_model()}, {os.cpu_count()} cores, one thread per solve")
@@ -61,6 +64,8 @@ def main(argv: list[str] | None = None) -> int:
         mpc.run(args.episodes)
     if 5 in parts:
         table1.run(args.table1_goals)
+    if 6 in parts:
+        hardware.run()
     return 0
 
 

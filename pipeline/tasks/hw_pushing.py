@@ -31,6 +31,7 @@ from formulations.pusher_slider.scene import Horizon, PushingLimits, TrackingWei
 from formulations.schema import Strict
 from hardware.bus import Bus
 from hardware.clock import RigClock
+from hardware.live_view import LIVE_ENV, LiveView
 from hardware.mcap_log import McapLog, read
 from hardware.messages import planar
 from hardware.rig_profile import RigProfile
@@ -127,13 +128,28 @@ def _controller(condition) -> RecedingHorizonController:
 
 
 def make_stage(condition, link, clock, limit_solves: bool = True,
-               interrupted: threading.Event | None = None) -> Stage:
+               interrupted: threading.Event | None = None, on_step=None) -> Stage:
     """The condition's stage on `link` and `clock` (a rig's, or a replay's)."""
     task = condition.task
     return Stage(task.stage, _controller(condition),
                  lambda t: reference(task.reference, t, task.slider), duration(task.reference),
                  task.slider, task.rig.pusher_radius_m, link, clock,
-                 limit_solves=limit_solves, interrupted=interrupted)
+                 limit_solves=limit_solves, interrupted=interrupted, on_step=on_step)
+
+
+@contextlib.contextmanager
+def _live_view(condition):
+    """The trial's live stream to the viewer `STC_CIP_LIVE` names (hardware/live_view.py), as
+    the stage's on_step; None when it names none."""
+    url = os.environ.get(LIVE_ENV)
+    if not url:
+        yield None
+        return
+    view = LiveView(url, f"{condition.name}_live", condition.task.slider.side)
+    try:
+        yield view.step
+    finally:
+        view.close()
 
 
 def _start_rig(task: HwPushingTask, clock: RigClock, folder: Path, rig_s: float):
@@ -166,11 +182,11 @@ def _operator_stop():
 
 
 def run(condition, sample: dict, time_limit_s: float) -> TrialOutcome:
-    with _operator_stop() as interrupted:
-        return _run(condition, interrupted)
+    with _operator_stop() as interrupted, _live_view(condition) as on_step:
+        return _run(condition, interrupted, on_step)
 
 
-def _run(condition, interrupted: threading.Event) -> TrialOutcome:
+def _run(condition, interrupted: threading.Event, on_step) -> TrialOutcome:
     task = condition.task
     clock = RigClock(task.rig.time_scale)
     log_path = Path(tempfile.mkstemp(prefix="stc_cip_trial_", suffix=".mcap")[1])
@@ -179,7 +195,8 @@ def _run(condition, interrupted: threading.Event) -> TrialOutcome:
         link = RigLink(Bus(task.rig.domain, task.rig.namespace, task.rig.dds.loopback),
                        clock, log)
         try:
-            steps = make_stage(condition, link, clock, interrupted=interrupted).run()
+            steps = make_stage(condition, link, clock, interrupted=interrupted,
+                               on_step=on_step).run()
         finally:
             log.close()
         truth, known = observed(log_path), False
@@ -191,7 +208,8 @@ def _run(condition, interrupted: threading.Event) -> TrialOutcome:
             log = McapLog(log_path, setup["namespace"])
             try:
                 link = RigLink(Bus(setup["domain"], setup["namespace"]), clock, log)
-                steps = make_stage(condition, link, clock, interrupted=interrupted).run()
+                steps = make_stage(condition, link, clock, interrupted=interrupted,
+                               on_step=on_step).run()
             finally:
                 proc.send_signal(signal.SIGTERM)
                 proc.wait(timeout=60)

@@ -1,0 +1,79 @@
+"""Live viewing: a hardware trial streamed to a Rerun viewer as it runs (here a headless
+`rerun` server that saves what it receives), and a stream with no viewer holding nothing up."""
+import signal
+import socket
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from hardware.live_view import LIVE_ENV, LiveView
+from pipeline.recording import read_series, read_strips
+from pipeline.tasks import hw_pushing
+from test_hardware_stage import _condition
+
+RERUN = Path(sys.executable).with_name("rerun")
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+@pytest.fixture
+def viewer(tmp_path):
+    """A headless viewer on loopback saving its stream: (url, close), close() stopping it
+    (Ctrl-C, so it finishes the file) and returning the saved .rrd's path."""
+    port, saved = _free_port(), tmp_path / "live.rrd"
+    proc = subprocess.Popen([str(RERUN), "--serve-grpc", "--bind", "127.0.0.1", "--port",
+                             str(port), "--save", str(saved)],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    url = f"rerun+http://127.0.0.1:{port}/proxy"
+    for _ in range(200):  # until it listens
+        with socket.socket() as s:
+            if s.connect_ex(("127.0.0.1", port)) == 0:
+                break
+        time.sleep(0.05)
+
+    def close() -> Path:
+        if proc.poll() is None:
+            proc.send_signal(signal.SIGINT)
+            proc.wait(timeout=30)
+        return saved
+    yield url, close
+    close()
+
+
+def test_a_running_trial_streams_every_step_to_the_viewer(viewer, monkeypatch):
+    url, close = viewer
+    monkeypatch.setenv(LIVE_ENV, url)
+    out = hw_pushing.run(_condition(), {}, 300)
+    assert out.metrics["success"], out.metrics["failure_reason"]
+    out.attachments[".mcap"].unlink()
+    saved = close()
+    series = read_series(saved)
+    solved, steps = out.metrics["control_steps"], len(out.trajectories["step_time_s"])
+    assert 5 < solved < steps  # approach and retract steps too
+    # one tracking-error point per solved step, the estimate's distance to the reference
+    t, err = series["/series/tracking_error"]
+    assert len(t) == solved and np.all(np.isfinite(err)) and err.max() < 0.05
+    assert len(series["/series/compute_time"][0]) == solved
+    # the block's footprint at every step the stage logged, the plan at every solved one
+    blocks = read_strips(saved, "/world/block")
+    assert len(blocks) == steps and blocks.shape[1:] == (5, 2)
+    plans = read_strips(saved, "/world/plan")
+    assert len(plans) == solved and plans.shape[1] == _condition().task.horizon.n + 1
+
+
+def test_no_viewer_listening_holds_nothing_up(capsys):
+    view = LiveView(f"rerun+http://127.0.0.1:{_free_port()}/proxy", "nobody", 0.1)
+    row = {"t": 0.0, "phase": "track", "x": np.zeros(4), "x_ref": np.zeros(4),
+           "pusher_xy": np.zeros(2), "compute_s": 0.005, "age_s": 0.03, "solved": True}
+    for k in range(100):
+        view.step(dict(row, t=0.033 * k), np.zeros((4, 36)))
+    view.close()  # bounded: it gives up on the unreachable viewer, and says so
+    assert "live view:" in capsys.readouterr().err
