@@ -42,7 +42,11 @@ def viewer(tmp_path):
     def close() -> Path:
         if proc.poll() is None:
             proc.send_signal(signal.SIGINT)
-            proc.wait(timeout=30)
+            try:
+                proc.wait(timeout=30)
+            except subprocess.TimeoutExpired:  # never left running (it ignores SIGTERM)
+                proc.kill()
+                proc.wait()
         return saved
     yield url, close
     close()

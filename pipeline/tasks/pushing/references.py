@@ -168,9 +168,9 @@ def check_sticking(cfg, p: SliderParams) -> None:
     if getattr(cfg, "heading", "tangent") != "sticking":
         return
     t = np.linspace(0.0, duration(cfg), 2001)[:-1]
-    v, omega = _speed_and_turn(cfg, t)
-    slip = p.a_ls[1] * omega / (p.a_ls[2] * 0.5 * p.side)
+    _, v, omega = _motion(cfg, t)
     u = central_push(v, omega, p, "sticking")[1]
+    slip = p.a_ls[1] * u[1]  # the body's sideways speed, m/s
     bad = (np.abs(slip) >= v) | (np.abs(u[1]) > p.mu_pusher * u[0])
     if bad.any():
         i = int(np.argmax(bad))
@@ -180,37 +180,31 @@ def check_sticking(cfg, p: SliderParams) -> None:
                          f"{v[i]:.3f} m/s needs ft = {u[1, i]:.3f} N for fn = {u[0, i]:.3f} N")
 
 
-def _speed_and_turn(cfg, times: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """The reference's speed (T,) m/s and turn rate (T,) rad/s at `times` (s); zero at rest."""
+def _motion(cfg, times: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The reference's poses along the path (4, T), heading tangent, its speed (T,) m/s and its
+    turn rate (T,) rad/s at `times` (s); speed and turn rate zero at rest."""
     moving = times < duration(cfg)
     if cfg.kind == "line":
-        return np.where(moving, cfg.speed_mps, 0.0), np.zeros_like(times)
+        return (line_pose(times, cfg.length_m, cfg.speed_mps),
+                np.where(moving, cfg.speed_mps, 0.0), np.zeros_like(times))
     if cfg.kind == "path":
-        omega = path_pose(times, data_path(cfg.file), cfg.speed_mps)[1]
-        return np.where(moving, cfg.speed_mps, 0.0), omega
-    w = cfg.angular_velocity_radps
-    sign = 1.0 if cfg.kind == "circle" else \
-        np.where(np.mod(times, 4 * math.pi / w) < 2 * math.pi / w, 1.0, -1.0)
-    return np.where(moving, w * cfg.radius_m, 0.0), np.where(moving, sign * w, 0.0)
+        poses, omega = path_pose(times, data_path(cfg.file), cfg.speed_mps)
+        return poses, np.where(moving, cfg.speed_mps, 0.0), omega
+    if cfg.kind not in ("eight", "circle"):
+        raise ValueError(f"unknown reference kind {cfg.kind!r}")
+    w, held = cfg.angular_velocity_radps, np.minimum(times, duration(cfg))
+    if cfg.kind == "circle":
+        poses, sign = circle_pose(held, cfg.radius_m, w), 1.0
+    else:
+        poses = eight_pose(held, cfg.radius_m, w)
+        sign = np.where(np.mod(times, 4 * math.pi / w) < 2 * math.pi / w, 1.0, -1.0)
+    return poses, np.where(moving, w * cfg.radius_m, 0.0), np.where(moving, sign * w, 0.0)
 
 
 def reference(cfg, times: np.ndarray, p: SliderParams) -> tuple[np.ndarray, np.ndarray]:
     """Poses (4, T) and nominal inputs (3, T) of reference `cfg` at `times` (s)."""
-    times = np.asarray(times, float)
-    if cfg.kind == "line":
-        poses = line_pose(times, cfg.length_m, cfg.speed_mps)
-    elif cfg.kind == "eight":
-        poses = eight_pose(np.minimum(times, duration(cfg)), cfg.radius_m,
-                           cfg.angular_velocity_radps)
-    elif cfg.kind == "circle":
-        poses = circle_pose(np.minimum(times, duration(cfg)), cfg.radius_m,
-                            cfg.angular_velocity_radps)
-    elif cfg.kind == "path":
-        poses = path_pose(times, data_path(cfg.file), cfg.speed_mps)[0]
-    else:
-        raise ValueError(f"unknown reference kind {cfg.kind!r}")
-    offset, inputs = central_push(*_speed_and_turn(cfg, times), p,
-                                  getattr(cfg, "heading", "tangent"))
+    poses, v, omega = _motion(cfg, np.asarray(times, float))
+    offset, inputs = central_push(v, omega, p, getattr(cfg, "heading", "tangent"))
     poses[2] += offset
     return poses, inputs
 
