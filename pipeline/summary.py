@@ -19,7 +19,9 @@ SHOWN = ("condition", "trials", "success_rate", "time_avg_s", "time_min_s", "tim
 
 # the figures `make reproduce` draws, by the experiments whose rows they are drawn from
 FIGURES_FROM = {"fig3_line": ("fig3.png",), "fig3_eight": ("fig3.png", "fig4a.png"),
-                "contact_candidates": ("candidates.png",)}
+                "contact_candidates": ("candidates.png",), "hw_line": ("hardware.png",),
+                "hw_circle": ("hardware.png",), "hw_letters": ("hardware.png",),
+                "hw_camera_study": ("camera.png",)}
 
 
 def _cell(v) -> str:
