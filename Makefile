@@ -6,6 +6,7 @@ PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 EXPERIMENTS := experiments/qs_planning.yaml experiments/fig3_line.yaml experiments/fig3_eight.yaml \
                experiments/fig3_eight_tracking.yaml experiments/eight_at_speed.yaml \
+               experiments/eight_at_speed_mujoco.yaml \
                experiments/fig3_line_mujoco.yaml \
                experiments/fig3_eight_mujoco.yaml experiments/table1_contact_activation.yaml \
                experiments/table1_friction.yaml experiments/table1_start_faces.yaml \
@@ -59,6 +60,7 @@ fig4: setup                       ## Fig. 4(a): the eight's reference and actual
 
 tracking-at-speed: setup         ## the eight at 0.18 m/s: the paper's input cost against the tracking variant (deviation cost)
 	$(PY) -m pipeline run experiments/eight_at_speed.yaml $(RUN_FLAGS)
+	$(PY) -m pipeline run experiments/eight_at_speed_mujoco.yaml $(RUN_FLAGS)
 
 table1: setup                     ## Table 1: UR3e dynamic pushing, contact activation and friction models (100 goals a column)
 	@start=$$(date +%s); \
