@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from hardware.live_view import LIVE_ENV, LiveView
+from hardware.live_view import LIVE_ENV, QUEUE_STEPS, LiveView
 from pipeline.recording import read_series, read_strips
 from pipeline.tasks import hw_pushing
 from test_hardware_stage import _condition
@@ -66,18 +66,25 @@ def test_a_running_trial_streams_every_step_to_the_viewer(viewer, monkeypatch):
     t, err = series["/series/tracking_error"]
     assert len(t) == solved and np.all(np.isfinite(err)) and err.max() < 0.05
     assert len(series["/series/compute_time"][0]) == solved
-    # the block's footprint at every step the stage logged, the plan at every solved one
+    # the block's footprint at every step the stage logged, the plan at every successful
+    # solve (a failed one, which a loaded machine can cause, has none to show)
     blocks = read_strips(saved, "/world/block")
     assert len(blocks) == steps and blocks.shape[1:] == (5, 2)
     plans = read_strips(saved, "/world/plan")
-    assert len(plans) == solved and plans.shape[1] == _condition().task.horizon.n + 1
+    assert len(plans) == solved - out.metrics["solve_failures"]
+    assert plans.shape[1] == _condition().task.horizon.n + 1
 
 
 def test_no_viewer_listening_holds_nothing_up(capsys):
+    """Steps are queued, not logged, on the caller's thread: a burst far faster than the
+    logger overflows the queue, and the overflow is dropped and counted, not waited for."""
     view = LiveView(f"rerun+http://127.0.0.1:{_free_port()}/proxy", "nobody", 0.1)
     row = {"t": 0.0, "phase": "track", "x": np.zeros(4), "x_ref": np.zeros(4),
            "pusher_xy": np.zeros(2), "compute_s": 0.005, "age_s": 0.03, "solved": True}
-    for k in range(100):
-        view.step(dict(row, t=0.033 * k), np.zeros((4, 36)))
+    burst = 4 * QUEUE_STEPS
+    for k in range(burst):
+        view.step(dict(row, t=1.7e9 + 0.033 * k), np.zeros((4, 36)))
+    assert 0 < view.dropped < burst
     view.close()  # bounded: it gives up on the unreachable viewer, and says so
-    assert "live view:" in capsys.readouterr().err
+    err = capsys.readouterr().err
+    assert "live view:" in err and f"{view.dropped} steps dropped" in err
