@@ -165,7 +165,7 @@ def hardware(yaml_paths: list[str]) -> list[Path]:
         ax.set_ylabel("y (m)")
         ax.legend(loc="best", fontsize=7)
     fig.suptitle("hardware trials against the simulated rig: reference, block, pusher, pushes")
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0, 1, 1 - 0.3 / fig.get_figheight()))  # the title above the panels
     return _save(fig, "hardware")
 
 
