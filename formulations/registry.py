@@ -4,9 +4,10 @@ transcribes it.
 A kind declares its config schema (with `kind: Literal[name]`), the problem kind it builds
 ('nlp', 'miqp', or 'none' for a task that solves nothing), `build` (the problem for one solve;
 the signature is the one its task kinds call, e.g. `formulations.pusher_slider.nlp.build`),
-`plan` (a solution vector -> the named trajectories its tasks use), a `label` for tables, and
+`plan` (a solution vector -> the named trajectories its tasks use), a `label` for tables,
 `check(formulation, task)` for values that must agree with the task's (raise ValueError
-naming both keys).
+naming both keys), and `reads_nominal(formulation)`: whether a tracking build uses the nominal
+inputs (the controller computes them only then, and for an episode's first guess).
 """
 from __future__ import annotations
 
@@ -25,6 +26,7 @@ class FormulationKind:
     plan: Callable | None = None
     label: Callable = lambda cfg: cfg.kind
     check: Callable | None = None
+    reads_nominal: Callable = lambda cfg: True
     availability: Callable[[], str | None] = always_available
 
 

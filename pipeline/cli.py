@@ -191,8 +191,8 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     try:
         exp = load_experiment(args.file)
+        kinds = {c.task.kind for c in exp.conditions} - {"hw_pushing"}
         for flag, given in (("--rig", args.rig), ("--live", args.live)):
-            kinds = {c.task.kind for c in exp.conditions} - {"hw_pushing"}
             if given and kinds:
                 print(f"error: {flag} applies to hardware experiments (task kind hw_pushing), "
                       f"not {', '.join(sorted(kinds))}", file=sys.stderr)

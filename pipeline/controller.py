@@ -3,8 +3,8 @@
 Each call builds the formulation's problem for the measured state along the reference over
 the horizon and solves it. An NLP starts from the last solution, primal and dual, moved on by
 the time elapsed since that solve (`elapsed_s / h` stages, interpolated between knots), with
-the measured state put in its first knot (the nominal inputs go to every build: a formulation
-may weigh the deviation from them); the episode's first problem (nothing to move on) may
+the measured state put in its first knot (the nominal inputs go to the builds of a formulation
+that weighs the deviation from them); the episode's first problem (nothing to move on) may
 go to an initial solver and starts from the reference states with the nominal inputs. An MIQP
 is built about the reference and the nominal inputs every time. A failed solve is counted by
 the caller and answered with the previous plan's input at the elapsed time (None if there is
@@ -87,7 +87,8 @@ class RecedingHorizonController:
 
     def _solve_nlp(self, x, x_ref, t, stages, time_limit_s):
         guess = None
-        u_nominal = self.u_nominal(t)
+        u_nominal = self.u_nominal(t) if self.warm is None or \
+            self.kind.reads_nominal(self.formulation) else None
         if self.warm is None:  # the reference states from the measured state, nominal inputs
             states = x_ref.copy()
             states[:, 0] = x

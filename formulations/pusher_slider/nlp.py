@@ -160,6 +160,6 @@ def check(cfg: QsNlpFormulation, task) -> None:
 
 FORMULATIONS.register(FormulationKind(
     name="qs_nlp", config=QsNlpFormulation, problem_kind="nlp", build=build, plan=plan,
-    check=check,
+    check=check, reads_nominal=lambda cfg: cfg.input_cost == "deviation",
     label=lambda cfg: f"qs_nlp/{friction_label(cfg.friction)}"
                       + ("/du" if cfg.input_cost == "deviation" else "")))

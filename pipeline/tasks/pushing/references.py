@@ -21,7 +21,7 @@ from __future__ import annotations
 import math
 from functools import lru_cache
 from pathlib import Path
-from typing import Annotated, Literal, Union
+from typing import Annotated, Literal, Union, get_args
 
 import numpy as np
 from pydantic import Field
@@ -39,13 +39,14 @@ class LineReference(Strict):
     speed_mps: float = Field(gt=0)
 
 
-HEADINGS = ("tangent", "sticking")
+Heading = Literal["tangent", "sticking"]
+HEADINGS = get_args(Heading)
 
 
 class TurningReference(Strict):
     """A reference that turns: which heading goes with its central push (module docstring)."""
 
-    heading: Literal["tangent", "sticking"] = Field(
+    heading: Heading = Field(
         "tangent", description="tangent: along the path (the paper's); sticking: turned by the "
                                "central push's sideslip so poses and nominal inputs agree")
 
