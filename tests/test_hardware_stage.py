@@ -271,3 +271,14 @@ def test_recovery_is_the_time_to_settle_back_after_each_push_not_a_later_excursi
     rec = hw_pushing._recoveries({"pushes": pushes}, t, err, band=0.02)
     assert rec[0] == pytest.approx(0.0)
     assert rec[1] == pytest.approx(1.2, abs=0.011)
+
+
+def test_each_push_gets_its_own_recovery_in_order_and_one_past_the_path_is_nan():
+    t = np.arange(0.0, 10.0, 0.01)
+    err = np.full(t.size, 0.005)
+    err[(t >= 1.0) & (t < 1.5)] = 0.03     # push 1: 0.5 s out
+    err[(t >= 3.0) & (t < 4.2)] = 0.03     # push 2: 1.2 s out
+    pushes = np.array([[1.0, 0, 0, 0, 0], [3.0, 0, 0, 0, 0], [12.0, 0, 0, 0, 0]])
+    rec = hw_pushing._recoveries({"pushes": pushes}, t, err, band=0.02)
+    assert len(rec) == 3 and np.isnan(rec[2])
+    assert hw_pushing._per_push(rec) == "0.500 1.200 nan"

@@ -260,7 +260,8 @@ def _outcome(task: HwPushingTask, log, truth: dict, link: RigLink, known: bool) 
     est_err = np.array([np.hypot(*(x[:2] - truth["block"][min(np.searchsorted(tt, t),
                                                                  len(tt) - 1)][:2]))
                         for x, t in zip(st["x_pred"], st["t"])])
-    recoveries = _recoveries(truth, tt[in_track], err, task.success.recovery_band_m)
+    per_push = _recoveries(truth, tt[in_track], err, task.success.recovery_band_m)
+    recoveries = [r for r in per_push if np.isfinite(r)]
     compute = st["compute_s"][solved] if solved.any() else np.zeros(0)
     mean_err = _mean(err)
     completed = log.stop_reason == "" and np.isfinite(t0)
@@ -292,6 +293,7 @@ def _outcome(task: HwPushingTask, log, truth: dict, link: RigLink, known: bool) 
         "measurement_age_mean_s": _mean(st["age_s"][track]) if track.any() else float("nan"),
         "estimation_error_mean_m": _mean(est_err) if known else float("nan"),
         "recovery_time_max_s": float(max(recoveries, default=float("nan"))),
+        "recovery_times_s": _per_push(per_push),
         "contact_losses": len(log.losses),
         "stops": log.stop_reason,
         "messages_block_pose": link.received["block_pose"],
@@ -317,8 +319,9 @@ def _recoveries(truth: dict, times: np.ndarray, err: np.ndarray, band: float,
                 hold_s: float = 0.5) -> list[float]:
     """Seconds from each push until the block is within `band` of the reference and stays
     there for `hold_s`, looked for before the next push (0 if it never left; the time to the
-    next push or the end if it never settled). A later excursion unrelated to the push does
-    not count against it."""
+    next push or the end if it never settled; NaN for a push outside the tracked window), one
+    per scripted push in order. A later excursion unrelated to the push does not count
+    against it."""
     pushes = np.atleast_2d(truth["pushes"]).reshape(-1, 5)[:, 0]
     out = []
     for i, push in enumerate(pushes):
@@ -326,6 +329,7 @@ def _recoveries(truth: dict, times: np.ndarray, err: np.ndarray, band: float,
         w = (times >= push) & (times < end)
         t, e = times[w], err[w]
         if not t.size:
+            out.append(float("nan"))
             continue
         outside = np.r_[0, np.cumsum(e > band)]  # outside[j] = samples out before j
         stop = np.searchsorted(t, t + hold_s)    # the first sample past each one's hold
@@ -333,6 +337,12 @@ def _recoveries(truth: dict, times: np.ndarray, err: np.ndarray, band: float,
         out.append(float(t[np.argmax(settled)] - push) if settled.any()
                    else float(t[-1] - push))
     return out
+
+
+def _per_push(values: list[float]) -> str:
+    """One value a push, in the order of the pushes (s, 3 decimals; 'nan' for a push the
+    trial did not reach)."""
+    return " ".join("nan" if not np.isfinite(v) else f"{v:.3f}" for v in values)
 
 
 def check(condition) -> None:
