@@ -1,5 +1,5 @@
 # Table 1, left half (paper section 4.1, "Contact Activation"): a UR3e translates a box on the
-# table to a goal; four contact pairs, the tip against the centre of each vertical face. STC
+# table to a goal; four contact pairs, the tip against each vertical face. STC
 # contact activation (5) against all pairs keeping their complementarity (2e), each with IPOPT
 # and SNOPT, 100 goals. Dynamic pushing: N h = 1 s, and the goals (up to x = 1.0 m) lie beyond
 # the arm's reach at push height (about 0.6 m), so the arm must throw the box, which slides to
@@ -31,11 +31,19 @@ task:
         tip_xyz_m: [0.43, 0.0, 0.05]
         tool_axis: [1.0, 0.0, 0.0]
         seed_q_rad: [-0.47, -0.82, 1.95, -1.14, 1.10, -3.12]   # elbow up, wrist down
-    pairs:                          # the tip against the centre of each vertical face
-      - {face: "-x"}
-      - {face: "+x"}
-      - {face: "-y"}
-      - {face: "+y"}
+    # The tip against each vertical face, anywhere on it (extent: face: the contact point is
+    # the face's point nearest the tip). Changed on 2026-12-16 (session 10) after the full
+    # runs, which had one point a face, its centre: the paper pairs the end effector with each
+    # vertical *surface*. With centre points, 42 of 100 goals failed on every IPOPT column, nearly
+    # all more than 30 deg off +x: the tip, behind the -x face, had to reach a side face's
+    # centre round the box's corner, and IPOPT stopped instead at a plan paying 0.03-0.4 of slack
+    # to push from a distance. The same 100 goals with face pairs: 99% with CA. Every column was
+    # rerun; the centre-point definition stays as the *_centre columns below.
+    pairs: &face_pairs
+      - {face: "-x", extent: face}
+      - {face: "+x", extent: face}
+      - {face: "-y", extent: face}
+      - {face: "+y", extent: face}
   horizon: {n: 20, h: 0.05}
   limits:
     final_box_speed: 1.0e-3         # m/s: a smooth Coulomb force never stops the box exactly
@@ -73,6 +81,7 @@ anchors:
   stc: &stc {kind: stc, form: smooth, eps: 0.01, slack_weight: 1.0e4}
   ca: &ca {task: state, form: smooth, eps: 0.01}             # m: the trigger n^T d
   fixed_mask: &fixed_mask {task: start, form: smooth, eps: 0.01}
+  centre_pairs: &centre_pairs [{face: "-x"}, {face: "+x"}, {face: "-y"}, {face: "+y"}]
 
 conditions:
   - name: ipopt_with_ca
@@ -105,12 +114,23 @@ conditions:
     formulation: {kind: arm_cito, friction: {kind: cc, slack_weight: 1.0e4}}
     solver: *ipopt
 
+  # the first definition (one pair a face at its centre), both sides
+  - name: ipopt_with_ca_centre
+    formulation: {kind: arm_cito, friction: *stc, activation: *ca}
+    solver: *ipopt
+    task: {scene: {pairs: *centre_pairs}}
+  - name: ipopt_without_ca_centre
+    formulation: {kind: arm_cito, friction: *stc}
+    solver: *ipopt
+    task: {scene: {pairs: *centre_pairs}}
+
 report:
   baseline: ipopt_without_ca
   layout: table1
   pairs: [[ipopt_with_ca, ipopt_without_ca], [snopt_with_ca, snopt_without_ca],
           [ipopt_with_ca, ipopt_fixed_mask], [ipopt_monotone_with_ca, ipopt_monotone_without_ca],
-          [ipopt_with_ca_cc_friction, ipopt_without_ca_cc_friction]]
+          [ipopt_with_ca_cc_friction, ipopt_without_ca_cc_friction],
+          [ipopt_with_ca_centre, ipopt_without_ca_centre], [ipopt_with_ca, ipopt_with_ca_centre]]
   time_shift_s: 0.1
   metrics: [replay_success, replay_final_error, box_final_error_m, phantom_force_max_n, friction_violation_max_n, active_pairs,
             normal_force_max_n]

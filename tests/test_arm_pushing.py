@@ -201,11 +201,40 @@ def _edited(tmp_path, source: Path, old: str, new: str) -> Path:
      ("activation.task", "translation")),
     (TRANSLATION, "tip_xyz_m: [0.43, 0.0, 0.05]", "tip_xyz_m: [0.95, 0.0, 0.05]",  # out of reach
      ("arm.start.tip_xyz_m", "reach")),
+    (TRANSLATION, '- {face: "-x", extent: face}',                                  # a point
+     '- {face: "-x", extent: face, lateral_m: 0.02}', ("pairs", "extent: face", "lateral_m")),
 ])
 def test_a_bad_scene_is_refused_naming_its_keys(tmp_path, source, old, new, expected):
     with pytest.raises(ConfigError) as exc:
         load_experiment(_edited(tmp_path, source, old, new))
     assert any(all(word in e for word in expected) for e in exc.value.errors), exc.value.errors
+
+
+@pytest.mark.parametrize("tip_xyz, face, point, phi", [
+    ((0.43, 0.03, 0.06), "-x", (0.45, 0.03, 0.06), 0.01),        # in front of the face
+    ((0.44, -0.09, 0.05), "-x", (0.45, -0.05, 0.05), np.hypot(0.01, 0.04) - 0.01),  # past an edge
+    ((0.43, 0.0, 0.05), "-y", (0.45, -0.05, 0.05), np.hypot(0.02, 0.05) - 0.01),    # round a corner
+    ((0.5, 0.0, 0.15), "+x", (0.55, 0.0, 0.1), np.hypot(0.05, 0.05) - 0.01),        # above the box
+])
+def test_a_face_pair_touches_the_faces_point_nearest_the_tip(translation, tip_xyz, face, point,
+                                                              phi):
+    """extent: face: the contact point is the nearest point of the face's square (within the
+    edge smoothing, 1 mm), and phi the distance to it; a point pair keeps its fixed point."""
+    scene = translation.condition("ipopt_with_ca").task.scene
+    q_box, p_tip = ca.DM(scene.box.start_xy_m), ca.DM(tip_xyz)
+
+    def point_of(extent):
+        pairs = tuple(p.model_copy(update={"extent": extent}) for p in scene.pairs)
+        pair = next(p for p in pairs if p.face == face)
+        return np.asarray(geo.pair_frame(scene.model_copy(update={"pairs": pairs}), pair,
+                                         q_box, p_tip)[0]).ravel()
+    got = point_of("face")
+    assert np.allclose(got, point, atol=1e-3), got
+    assert abs(np.linalg.norm(np.asarray(tip_xyz) - got) - scene.tip.radius_m - phi) < 1e-3
+    centre = point_of("point")
+    half = 0.5 * scene.box.side_m
+    assert np.allclose(centre, [0.5 + half * geo.OUTWARD[face][0],
+                                half * geo.OUTWARD[face][1], half])
 
 
 def test_a_recording_holds_the_arm_the_box_and_the_forces(rotation_plan, tmp_path):

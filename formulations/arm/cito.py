@@ -169,7 +169,7 @@ def _add_stage(b: NlpBuilder, cfg: ArmCitoFormulation, scene: ArmScene, h: float
         ft_minus = b.var(f"ft_minus_{c}", 2, lb=0.0)
         slack = b.var(f"s_{c}", 1, lb=0.0)
         b.cost += cfg.slack_weight * slack
-        point, normal, t1, t2 = geo.pair_frame(scene, pair, qb1)
+        point, normal, t1, t2 = geo.pair_frame(scene, pair, qb1, p_tip)
         ft = ft_plus - ft_minus
         force = fn * normal + ft[0] * t1 + ft[1] * t2
         on_tip -= force

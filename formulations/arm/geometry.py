@@ -74,23 +74,41 @@ def box_point_velocity(scene: ArmScene, q_box, v_box, point) -> ca.SX:
     return ca.vertcat(-v_box[0] * arm[1], v_box[0] * arm[0], 0)
 
 
-def pair_frame(scene: ArmScene, pair: ContactPair, q_box) -> tuple[ca.SX, ca.SX, ca.SX, ca.SX]:
+def pair_frame(scene: ArmScene, pair: ContactPair, q_box, p_tip=None
+               ) -> tuple[ca.SX, ca.SX, ca.SX, ca.SX]:
     """(point, inward normal n, horizontal tangent t1, vertical tangent t2 = +z), each (3,).
-    n is the direction in which the face can push the box; t1 = z x n."""
+    n is the direction in which the face can push the box; t1 = z x n. For a pair with
+    `extent: face` and the tip's centre `p_tip` given, the point is the face's point nearest
+    it; without `p_tip`, the face's centre."""
     rot = _yaw(box_angle(scene, q_box))
     ox, oy = OUTWARD[pair.face]
     outward = rot @ ca.DM([ox, oy, 0.0])
     t1 = rot @ ca.DM([oy, -ox, 0.0])  # z x (-outward)
+    t2 = ca.DM([0.0, 0.0, 1.0])
     half = 0.5 * scene.box.side_m
-    point = (box_centre(scene, q_box) + half * outward + pair.lateral_m * t1
-             + ca.DM([0.0, 0.0, pair.vertical_m]))
-    return point, -outward, t1, ca.DM([0.0, 0.0, 1.0])
+    centre = box_centre(scene, q_box) + half * outward
+    if pair.extent == "face" and p_tip is not None:
+        rel = p_tip - centre
+        lateral, vertical = (_smooth_clamp(ca.dot(rel, t), half, pair.edge_smoothing_m)
+                             for t in (t1, t2))
+    else:
+        lateral, vertical = pair.lateral_m, pair.vertical_m
+    return centre + lateral * t1 + vertical * t2, -outward, t1, t2
+
+
+def _smooth_clamp(x, half: float, eps: float):
+    """x clamped to [-half, half], each corner rounded over eps: x minus the smooth excesses
+    (y + sqrt(y^2 + eps^2)) / 2 of x - half and -x - half."""
+    def excess(y):
+        return 0.5 * (y + ca.sqrt(y * y + eps * eps))
+    return x - excess(x - half) + excess(-x - half)
 
 
 def pair_distance(scene: ArmScene, pair: ContactPair, q, q_box) -> ca.SX:
     """phi (m): the distance from the tip sphere's surface to the pair's point (>= 0 when the
     sphere does not contain the point)."""
-    d = tip(scene, q)[0] - pair_frame(scene, pair, q_box)[0]
+    p_tip = tip(scene, q)[0]
+    d = p_tip - pair_frame(scene, pair, q_box, p_tip)[0]
     return ca.sqrt(ca.sumsqr(d) + 1e-12) - scene.tip.radius_m
 
 
@@ -174,7 +192,7 @@ def knot_function(scene: ArmScene) -> ca.Function:
     v_tip = j_tip @ v
     cols = {"phi": [], "slip": [], "point": [], "normal": [], "t1": []}
     for pair in scene.pairs:
-        point, normal, t1, t2 = pair_frame(scene, pair, q_box)
+        point, normal, t1, t2 = pair_frame(scene, pair, q_box, p_tip)
         rel = v_tip - box_point_velocity(scene, q_box, v_box, point)
         cols["phi"].append(pair_distance(scene, pair, q, q_box))
         cols["slip"].append(ca.vertcat(ca.dot(t1, rel), ca.dot(t2, rel)))

@@ -64,12 +64,25 @@ class Arm(Strict):
 
 
 class ContactPair(Strict):
-    """A contact candidate between the tip and a point of a vertical face of the box: the
-    face's centre moved `lateral_m` along its horizontal tangent and `vertical_m` up."""
+    """A contact candidate between the tip and a vertical face of the box.
+
+    `extent: point`: a fixed point of the face, its centre moved `lateral_m` along the face's
+    horizontal tangent and `vertical_m` up. `extent: face`: the whole face, the contact point
+    the face's point nearest the tip's centre (clamped smoothly to the face's square, rounded
+    over `edge_smoothing_m` at its edges), so the tip may push anywhere on it."""
 
     face: Literal["-x", "+x", "-y", "+y"]
+    extent: Literal["point", "face"] = "point"
     lateral_m: float = 0.0
     vertical_m: float = 0.0
+    edge_smoothing_m: float = Field(1e-3, gt=0)
+
+    @model_validator(mode="after")
+    def _offsets_with_points(self):
+        if self.extent == "face" and (self.lateral_m or self.vertical_m):
+            raise ValueError("lateral_m and vertical_m place a point; a pair with extent: face "
+                             "covers the whole face (leave them 0)")
+        return self
 
 
 class SupportFriction(Strict):
