@@ -31,14 +31,18 @@ task:
         tip_xyz_m: [0.43, 0.0, 0.05]
         tool_axis: [1.0, 0.0, 0.0]
         seed_q_rad: [-0.47, -0.82, 1.95, -1.14, 1.10, -3.12]   # elbow up, wrist down
-    # The tip against each vertical face, anywhere on it (extent: face: the contact point is
-    # the face's point nearest the tip). Changed on 2026-12-16 (session 10) after the full
-    # runs, which had one point a face, its centre: the paper pairs the end effector with each
-    # vertical *surface*. With centre points, 42 of 100 goals failed on every IPOPT column, nearly
-    # all more than 30 deg off +x: the tip, behind the -x face, had to reach a side face's
-    # centre round the box's corner, and IPOPT stopped instead at a plan paying 0.03-0.4 of slack
-    # to push from a distance. The same 100 goals with face pairs: 99% with CA. Every column was
-    # rerun; the centre-point definition stays as the *_centre columns below.
+    # The tip against each vertical face, anywhere on its flat part (extent: face: the contact
+    # point is the point nearest the tip of the face's square less a 15 mm edge margin).
+    # Changed on 2026-12-16 (session 10) after the full runs, which had one point a face, its
+    # centre: the paper pairs the end effector with each vertical *surface*. With centre points
+    # 42 of 100 goals failed on every IPOPT column, nearly all more than 30 deg off +x: the tip,
+    # behind the -x face, had to reach a side face's centre round the box's corner, and IPOPT
+    # stopped instead at a plan paying 0.03-0.4 of slack to push from a distance. Whole faces
+    # without a margin solved 99% (CA) and 97%, but 180 of their 196 successful plans pushed at
+    # the box's edges along a face's normal, outside the cone of the real contact there (median
+    # 6.4 N outside): a success check now measures that (contact_cone_violation, below). With
+    # the margin, no tip touches two faces at once: 91% and 91% on the same 100 goals, none
+    # flagged. Every column was rerun; the centre points stay as the *_centre columns below.
     pairs: &face_pairs
       - {face: "-x", extent: face}
       - {face: "+x", extent: face}
@@ -57,7 +61,9 @@ task:
     slack_tol: 1.0e-4
     complementarity_tol: 1.0e-4     # m N
     contact_tol_m: 1.0e-3
-    force_tol_n: 1.0e-2
+    force_tol_n: 1.0e-2             # N: out of contact, off Coulomb's law on the pairs, and
+                                    # outside the true contact's cone (the tip's sphere against
+                                    # the cube; added in session 10, applied to every column)
     slip_threshold_mps: 1.0e-3
   replay:                           # MuJoCo, its own row of the table (not part of success)
     plant: {kind: mujoco_arm, timestep_s: 5.0e-4, bandwidth_rad_s: 60.0, damping_ratio: 1.0,

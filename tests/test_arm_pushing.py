@@ -212,29 +212,60 @@ def test_a_bad_scene_is_refused_naming_its_keys(tmp_path, source, old, new, expe
 
 @pytest.mark.parametrize("tip_xyz, face, point, phi", [
     ((0.43, 0.03, 0.06), "-x", (0.45, 0.03, 0.06), 0.01),        # in front of the face
-    ((0.44, -0.09, 0.05), "-x", (0.45, -0.05, 0.05), np.hypot(0.01, 0.04) - 0.01),  # past an edge
-    ((0.43, 0.0, 0.05), "-y", (0.45, -0.05, 0.05), np.hypot(0.02, 0.05) - 0.01),    # round a corner
-    ((0.5, 0.0, 0.15), "+x", (0.55, 0.0, 0.1), np.hypot(0.05, 0.05) - 0.01),        # above the box
+    ((0.44, -0.09, 0.05), "-x", (0.45, -0.035, 0.05), np.hypot(0.01, 0.055) - 0.01),  # past it
+    ((0.43, 0.0, 0.05), "-y", (0.465, -0.05, 0.05), np.hypot(0.035, 0.05) - 0.01),  # a corner
+    ((0.5, 0.0, 0.15), "+x", (0.55, 0.0, 0.085), np.hypot(0.05, 0.065) - 0.01),     # above
 ])
-def test_a_face_pair_touches_the_faces_point_nearest_the_tip(translation, tip_xyz, face, point,
-                                                              phi):
-    """extent: face: the contact point is the nearest point of the face's square (within the
-    edge smoothing, 1 mm), and phi the distance to it; a point pair keeps its fixed point."""
+def test_a_face_pair_touches_its_flat_squares_point_nearest_the_tip(translation, tip_xyz, face,
+                                                                     point, phi):
+    """extent: face: the contact point is the point nearest the tip of the face's square less
+    its 15 mm edge margin (within the clamp's 1 mm rounding), and phi the distance to it; a
+    point pair keeps its fixed point, the face's centre."""
     scene = translation.condition("ipopt_with_ca").task.scene
-    q_box, p_tip = ca.DM(scene.box.start_xy_m), ca.DM(tip_xyz)
-
-    def point_of(extent):
-        pairs = tuple(p.model_copy(update={"extent": extent}) for p in scene.pairs)
-        pair = next(p for p in pairs if p.face == face)
-        return np.asarray(geo.pair_frame(scene.model_copy(update={"pairs": pairs}), pair,
-                                         q_box, p_tip)[0]).ravel()
-    got = point_of("face")
+    got = _pair_point(scene, face, "face", tip_xyz)
     assert np.allclose(got, point, atol=1e-3), got
     assert abs(np.linalg.norm(np.asarray(tip_xyz) - got) - scene.tip.radius_m - phi) < 1e-3
-    centre = point_of("point")
     half = 0.5 * scene.box.side_m
-    assert np.allclose(centre, [0.5 + half * geo.OUTWARD[face][0],
-                                half * geo.OUTWARD[face][1], half])
+    assert np.allclose(_pair_point(scene, face, "point", tip_xyz),
+                       [0.5 + half * geo.OUTWARD[face][0], half * geo.OUTWARD[face][1], half])
+
+
+def test_a_tip_on_the_boxs_edge_touches_neither_face_pair(translation):
+    """The tip's sphere against the vertical edge between the -x and -y faces, its centre on
+    the diagonal: a real contact there pushes along the diagonal, which neither face's normal
+    is, so neither face pair may carry a force (phi > 0 for both)."""
+    scene = translation.condition("ipopt_with_ca").task.scene
+    r, half = scene.tip.radius_m, 0.5 * scene.box.side_m
+    corner = np.array(scene.box.start_xy_m) - half
+    tip_xyz = (*(corner - r / np.sqrt(2)), half)
+    for face in ("-x", "-y"):
+        point = _pair_point(scene, face, "face", tip_xyz)
+        assert np.linalg.norm(np.asarray(tip_xyz) - point) - r > 5e-3, face
+
+
+@pytest.mark.parametrize("tip, force, excess", [
+    ((0.44, 0.0, 0.05), (3.0, 1.0, 0.0), 0.0),             # on the -x face, inside the cone
+    ((0.44, 0.0, 0.05), (3.0, 2.5, 0.0), 2.5 - 0.6 * 3.0),  # on the -x face, outside it
+    ((0.44, 0.0, 0.05), (-1.0, 0.0, 0.0), 1.0),             # pulling
+    # on the vertical edge between the -x and -y faces, the centre on the diagonal: a push
+    # along +y is 45 deg off the true normal, beyond atan(0.6) = 31 deg
+    ((0.45 - 0.01 / np.sqrt(2), -0.05 - 0.01 / np.sqrt(2), 0.05), (0.0, 5.0, 0.0),
+     5.0 * (np.sqrt(0.5) - 0.6 * np.sqrt(0.5))),
+    ((0.45 - 0.01 / np.sqrt(2), -0.05 - 0.01 / np.sqrt(2), 0.05), (3.0, 3.0, 0.0), 0.0),
+])
+def test_the_force_is_checked_against_the_true_contacts_cone(tip, force, excess):
+    """The cube at (0.5, 0, 0.05), half side 0.05 m; mu = 0.6."""
+    got = arm_pushing.cone_violation(np.array([tip]), np.array([[0.5, 0.0, 0.05]]),
+                                     np.zeros(1), 0.05, np.array([force]), 0.6)
+    assert got[0] == pytest.approx(excess, abs=1e-9)
+
+
+def _pair_point(scene, face: str, extent: str, tip_xyz) -> np.ndarray:
+    """The contact point of the scene's pair on `face` made `extent`, the box at its start."""
+    pairs = tuple(p.model_copy(update={"extent": extent}) for p in scene.pairs)
+    pair = next(p for p in pairs if p.face == face)
+    return np.asarray(geo.pair_frame(scene.model_copy(update={"pairs": pairs}), pair,
+                                     ca.DM(scene.box.start_xy_m), ca.DM(tip_xyz))[0]).ravel()
 
 
 def test_a_recording_holds_the_arm_the_box_and_the_forces(rotation_plan, tmp_path):

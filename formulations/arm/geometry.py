@@ -78,8 +78,9 @@ def pair_frame(scene: ArmScene, pair: ContactPair, q_box, p_tip=None
                ) -> tuple[ca.SX, ca.SX, ca.SX, ca.SX]:
     """(point, inward normal n, horizontal tangent t1, vertical tangent t2 = +z), each (3,).
     n is the direction in which the face can push the box; t1 = z x n. For a pair with
-    `extent: face` and the tip's centre `p_tip` given, the point is the face's point nearest
-    it; without `p_tip`, the face's centre."""
+    `extent: face` and the tip's centre `p_tip` given, the point is the point nearest it of
+    the face's flat square (the face less its edge margin); without `p_tip`, the face's
+    centre."""
     rot = _yaw(box_angle(scene, q_box))
     ox, oy = OUTWARD[pair.face]
     outward = rot @ ca.DM([ox, oy, 0.0])
@@ -89,7 +90,8 @@ def pair_frame(scene: ArmScene, pair: ContactPair, q_box, p_tip=None
     centre = box_centre(scene, q_box) + half * outward
     if pair.extent == "face" and p_tip is not None:
         rel = p_tip - centre
-        lateral, vertical = (_smooth_clamp(ca.dot(rel, t), half, pair.edge_smoothing_m)
+        flat = half - pair.edge_margin_m
+        lateral, vertical = (_smooth_clamp(ca.dot(rel, t), flat, pair.edge_smoothing_m)
                              for t in (t1, t2))
     else:
         lateral, vertical = pair.lateral_m, pair.vertical_m

@@ -67,14 +67,18 @@ class ContactPair(Strict):
     """A contact candidate between the tip and a vertical face of the box.
 
     `extent: point`: a fixed point of the face, its centre moved `lateral_m` along the face's
-    horizontal tangent and `vertical_m` up. `extent: face`: the whole face, the contact point
-    the face's point nearest the tip's centre (clamped smoothly to the face's square, rounded
-    over `edge_smoothing_m` at its edges), so the tip may push anywhere on it."""
+    horizontal tangent and `vertical_m` up. `extent: face`: the face's flat part, its square
+    shrunk by `edge_margin_m` on every side; the contact point is that square's point nearest
+    the tip's centre (clamped smoothly, rounded over `edge_smoothing_m`), so the tip may push
+    anywhere on it. The margin keeps contacts off the box's edges, where a sphere's contact
+    normal is not the face's: with it above the tip's radius times sqrt(2), no tip touches
+    two faces' squares at once, and one touching a square touches the face's flat part."""
 
     face: Literal["-x", "+x", "-y", "+y"]
     extent: Literal["point", "face"] = "point"
     lateral_m: float = 0.0
     vertical_m: float = 0.0
+    edge_margin_m: float = Field(0.015, ge=0)
     edge_smoothing_m: float = Field(1e-3, gt=0)
 
     @model_validator(mode="after")
@@ -110,6 +114,9 @@ class ArmScene(Strict):
     def _pairs_on_faces(self):
         half = 0.5 * self.box.side_m
         for i, pair in enumerate(self.pairs):
+            if pair.extent == "face" and pair.edge_margin_m >= half:
+                raise ValueError(f"pairs[{i}].edge_margin_m = {pair.edge_margin_m} m leaves no "
+                                 f"face (< box.side_m / 2 = {half} m)")
             for key in ("lateral_m", "vertical_m"):
                 if abs(getattr(pair, key)) > half:
                     raise ValueError(f"pairs[{i}].{key} = {getattr(pair, key)} m lies off the "

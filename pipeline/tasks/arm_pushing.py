@@ -5,7 +5,8 @@ Translation: the goal is a position of the box's centre on the table; rotation: 
 box about its vertical joint. The plan is judged on its own residuals, independently of the
 formulation: the box at its goal at rest within the tolerances, no slack or complementarity
 residual above the tolerances, no force at a pair out of contact (a phantom force), Coulomb's
-law at every pair in contact.
+law at every pair in contact, and the total force on the box inside Coulomb's cone around the
+true contact normal (the tip's sphere against the cube, whatever pairs carry it).
 """
 from __future__ import annotations
 
@@ -129,6 +130,27 @@ def friction_violation(fn, ft, slip, in_contact, mu: float, slip_threshold: floa
     return np.where(in_contact & sliding, np.maximum(cone, slide), cone)
 
 
+def cone_violation(tip, box_centre, box_angle, half: float, force, mu: float) -> np.ndarray:
+    """Per knot (N,): how far (N) the total force on the box, `force` (N, 3), leaves Coulomb's
+    cone around the true contact normal: the direction from the tip's centre `tip` (N, 3) to
+    the nearest point of the cube (half side `half`, centred at `box_centre` (N, 3), turned by
+    `box_angle` (N,) about z), whatever pairs the formulation put it on. The excess of the
+    tangential part over mu times the normal part, plus any pull; the whole force if the
+    centre is inside the cube."""
+    c, s = np.cos(box_angle), np.sin(box_angle)
+    rot = np.stack([np.stack([c, -s, 0 * c], -1), np.stack([s, c, 0 * c], -1),
+                    np.tile([0.0, 0.0, 1.0], (len(c), 1))], 1)            # (N, 3, 3)
+    local = np.einsum("nji,nj->ni", rot, tip - box_centre)
+    nearest = np.einsum("nij,nj->ni", rot, np.clip(local, -half, half)) + box_centre
+    d = nearest - tip
+    dist = np.linalg.norm(d, axis=1)
+    n = d / np.where(dist > 0, dist, 1.0)[:, None]
+    f_n = np.einsum("ni,ni->n", force, n)
+    f_t = np.linalg.norm(force - f_n[:, None] * n, axis=1)
+    excess = np.maximum(f_t - mu * np.maximum(f_n, 0.0), 0.0) + np.maximum(-f_n, 0.0)
+    return np.where(dist > 0, excess, np.linalg.norm(force, axis=1))
+
+
 def knot_geometry(scene: ArmScene, q, v, q_box, v_box) -> dict[str, np.ndarray]:
     """Per knot (T of them): 'skeleton' (T, 3, frames), 'phi' (P, T), 'slip' (P, 2, T),
     'pair_point', 'pair_normal', 'pair_t1' (T, 3, P), 'exterior' (T,), 'box_centre' (T, 3),
@@ -167,6 +189,12 @@ def evaluate(task: ArmPushingTask, traj: dict, geo: dict, goal: np.ndarray) -> d
     slacks = np.r_[np.ravel([traj[f"s_{c}"] for c in range(n_pairs)]), traj["friction_slack"]]
     split = np.minimum(np.array([traj[f"ft_plus_{c}"] for c in range(n_pairs)]),
                        np.array([traj[f"ft_minus_{c}"] for c in range(n_pairs)]))
+    on_box = sum(fn[c][:, None] * geo["pair_normal"][1:, :, c]
+                 + ft[c, 0][:, None] * geo["pair_t1"][1:, :, c]
+                 + ft[c, 1][:, None] * np.array([0.0, 0.0, 1.0]) for c in range(n_pairs))
+    cone = cone_violation(geo["skeleton"][1:, :, -1], geo["box_centre"][1:],
+                          geo["box_angle"][1:], 0.5 * scene.box.side_m, on_box,
+                          scene.box.mu_robot)
     err = traj["q_box"][:, -1] - goal
     return {
         "box_final_error": float(np.linalg.norm(err)),
@@ -175,6 +203,7 @@ def evaluate(task: ArmPushingTask, traj: dict, geo: dict, goal: np.ndarray) -> d
         "complementarity_max": float((np.maximum(phi, 0.0) * fn).max()),
         "phantom_force_max_n": float(phantom.max()),
         "friction_violation_max_n": float(viol.max()),
+        "contact_cone_violation_max_n": float(cone.max(initial=0.0)),
         "normal_force_max_n": float(fn.max()),
         "friction_split_max_n": float(split.max()),
         "active_pairs": int(((force > s.force_tol_n) & in_contact).any(axis=1).sum()),
@@ -200,6 +229,8 @@ def judge(task: ArmPushingTask, res, m: dict) -> list[str]:
          f"force {m['phantom_force_max_n']:.2e} N out of contact"),
         (m["friction_violation_max_n"] <= s.force_tol_n,
          f"friction law violated by {m['friction_violation_max_n']:.2e} N"),
+        (m["contact_cone_violation_max_n"] <= s.force_tol_n,
+         f"force {m['contact_cone_violation_max_n']:.2e} N outside the true contact's cone"),
     ]
     return [msg for ok, msg in checks if not ok]
 
@@ -306,7 +337,8 @@ def prepare(condition) -> None:
 
 METRICS = ("solver_success", "solve_wall_time_s", "build_time_s", "box_final_error_m",
            "box_final_error_rad", "box_final_speed", "slack_max", "complementarity_max",
-           "phantom_force_max_n", "friction_violation_max_n", "normal_force_max_n",
+           "phantom_force_max_n", "friction_violation_max_n", "contact_cone_violation_max_n",
+           "normal_force_max_n",
            "friction_split_max_n", "active_pairs", "contact_knots", "penetration_max",
            "replay_success", "replay_final_error", "replay_final_speed",
            "replay_joint_error_max_rad", "replay_free_final_error",
