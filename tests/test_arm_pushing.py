@@ -201,6 +201,9 @@ def _edited(tmp_path, source: Path, old: str, new: str) -> Path:
      ("activation.task", "translation")),
     (TRANSLATION, "tip_xyz_m: [0.43, 0.0, 0.05]", "tip_xyz_m: [0.95, 0.0, 0.05]",  # out of reach
      ("arm.start.tip_xyz_m", "reach")),
+    (ROTATION, "stc: &stc {kind: stc, form: smooth, eps: 0.01,",                   # ignored
+     "stc: &stc {kind: stc, form: smooth, eps: 0.01, homotopy: [0.1],",
+     ("formulation.friction.homotopy", "qs_planning")),
     (TRANSLATION, '- {face: "-x", extent: face}',                                  # a point
      '- {face: "-x", extent: face, lateral_m: 0.02}', ("pairs", "extent: face", "lateral_m")),
 ])
