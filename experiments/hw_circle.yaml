@@ -78,6 +78,25 @@ conditions:
     initial_solver: *ipopt_warm
     task: {reference: {heading: sticking}, rig: {sim: {profile: {pushes: *pushes}}}}
 
+  # added in session 11, after the rig runs of sessions 9 and 11 showed the first variant
+  # trailing the paper's controller on every trial: the variant's second form, chosen offline
+  # on the MuJoCo proxy
+  # (one lap of hw_circle's circle on fig3's MuJoCo plant with the rig's block; the model's c
+  # swept over 0.038-0.075 m before any rig run of it): the deviation cost, Euler, the path's
+  # heading, and the model's limit-surface ratio c = 0.05 m (the block's sliding test gives
+  # 0.075 m, with which the plans cut inside; the default 0.038 m lags). Chosen on the circle;
+  # the line and the letters are held out.
+  - name: nlp_stc_track_c
+    formulation: {kind: qs_nlp, input_cost: deviation, friction: {kind: stc, form: smooth, eps: 0.01, slack_weight: 1000}}
+    solver: *sqp_rti
+    initial_solver: *ipopt_warm
+    task: {slider: {c_m: 0.05}}
+  - name: nlp_stc_track_c_pushed
+    formulation: {kind: qs_nlp, input_cost: deviation, friction: {kind: stc, form: smooth, eps: 0.01, slack_weight: 1000}}
+    solver: *sqp_rti
+    initial_solver: *ipopt_warm
+    task: {slider: {c_m: 0.05}, rig: {sim: {profile: {pushes: *pushes}}}}
+
 report:
   paper:
     nlp_stc: {tracking_error_mean_m: 0.019, compute_time_mean_s: 0.0255}

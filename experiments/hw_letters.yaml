@@ -99,6 +99,32 @@ conditions:
     task: {reference: {kind: path, file: paths/letter_u.csv, speed_mps: 0.04},
            success: {tracking_error_mean_m: 0.0310}}
 
+  # added in session 11, after the rig runs of sessions 9 and 11 showed the first variant
+  # trailing the paper's controller on every trial: the variant's second form, chosen offline
+  # on the MuJoCo proxy
+  # (one lap of hw_circle's circle on fig3's MuJoCo plant with the rig's block; the model's c
+  # swept over 0.038-0.075 m before any rig run of it): the deviation cost, Euler, the path's
+  # heading, and the model's limit-surface ratio c = 0.05 m (the block's sliding test gives
+  # 0.075 m, with which the plans cut inside; the default 0.038 m lags). Chosen on the circle;
+  # the line and the letters are held out.
+  - name: nlp_stc_track_c_n
+    formulation: {kind: qs_nlp, input_cost: deviation, friction: {kind: stc, form: smooth, eps: 0.01, slack_weight: 1000}}
+    solver: *sqp_rti
+    initial_solver: *ipopt_warm
+    task: {slider: {c_m: 0.05}, success: {tracking_error_mean_m: 0.0313}}
+  - name: nlp_stc_track_c_e
+    formulation: {kind: qs_nlp, input_cost: deviation, friction: {kind: stc, form: smooth, eps: 0.01, slack_weight: 1000}}
+    solver: *sqp_rti
+    initial_solver: *ipopt_warm
+    task: {slider: {c_m: 0.05}, reference: {kind: path, file: paths/letter_e.csv, speed_mps: 0.04},
+           success: {tracking_error_mean_m: 0.0332}}
+  - name: nlp_stc_track_c_u
+    formulation: {kind: qs_nlp, input_cost: deviation, friction: {kind: stc, form: smooth, eps: 0.01, slack_weight: 1000}}
+    solver: *sqp_rti
+    initial_solver: *ipopt_warm
+    task: {slider: {c_m: 0.05}, reference: {kind: path, file: paths/letter_u.csv, speed_mps: 0.04},
+           success: {tracking_error_mean_m: 0.0310}}
+
 report:
   paper:
     nlp_stc_n: {tracking_error_mean_m: 0.0313, compute_time_mean_s: 0.017}
