@@ -30,8 +30,17 @@ class Estimator:
         return np.array([c * d[0] + s * d[1], -s * d[0] + c * d[1]])
 
     def gap(self, block: np.ndarray, pusher_xy: np.ndarray) -> float:
-        """Distance (m) from the pusher's surface to the pushed face's plane (< 0: inside)."""
-        return float(-self.block_frame(block, pusher_xy)[0] - 0.5 * self.params.side - self.radius)
+        """Distance (m) from the pusher's surface to the pushed face, a segment of the block's
+        side: in front of the face, to its plane (< 0: pressed in); beside it (|py| past the
+        face's end), to the face's nearest end, so a pusher that slid off the face counts as
+        out of contact even where it is level with the face's plane."""
+        bx, by = self.block_frame(block, pusher_xy)
+        half = 0.5 * self.params.side
+        normal = -bx - half
+        past_end = abs(by) - half
+        if past_end <= 0.0:
+            return float(normal - self.radius)
+        return float(math.hypot(max(normal, 0.0), past_end) - self.radius)
 
     def state(self, block: np.ndarray, pusher_xy: np.ndarray) -> np.ndarray:
         """[x, y, theta, py] from a block pose [x, y, theta] and the pusher's position."""

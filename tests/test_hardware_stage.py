@@ -65,6 +65,14 @@ def test_the_estimate_reads_the_contact_point_and_the_gap_in_the_block_frame():
     x = est.state(block, pusher)
     np.testing.assert_allclose(x, [0.2, 0.1, np.pi / 2, 0.01], atol=1e-12)
     assert est.gap(x[:3], pusher) == pytest.approx(0.003)
+    # a pusher whose centre slid 8 mm past the face's end, on the face's plane or beside the
+    # block, is off the face (the letter e: it ran beside the block, counted in contact,
+    # until a workspace stop)
+    for ahead in (0.005, 0.02):
+        beside = np.array([0.2 + 0.05 + 0.008, 0.1 - 0.05 - 0.005 + ahead])
+        assert est.gap(block, beside) == pytest.approx(0.008 - 0.005)
+    corner = np.array([0.2 + 0.05 + 0.006, 0.1 - 0.05 - 0.005 - 0.008])
+    assert est.gap(block, corner) == pytest.approx(np.hypot(0.013, 0.006) - 0.005)
     # the heading stays continuous across the +-pi cut
     assert est.state(np.array([0, 0, np.pi - 0.01]), pusher)[2] == pytest.approx(np.pi - 0.01)
     assert est.state(np.array([0, 0, -np.pi + 0.01]), pusher)[2] == pytest.approx(np.pi + 0.01)
