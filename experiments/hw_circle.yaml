@@ -17,6 +17,9 @@ anchors:                            # as in hw_line.yaml
   stc: &stc {kind: qs_nlp, friction: {kind: stc, form: smooth, eps: 0.01, slack_weight: 1000}}
   # the tracking variant (eight_at_speed.yaml): R weighs the inputs' deviation from the
   # reference's own push, one RK4 step per interval; by real-time iterations
+  # the variant's second form (see its conditions): the deviation cost with Euler steps
+  stc_track_c: &stc_track_c {kind: qs_nlp, input_cost: deviation,
+                             friction: {kind: stc, form: smooth, eps: 0.01, slack_weight: 1000}}
   stc_track: &stc_track {kind: qs_nlp, input_cost: deviation, integrator: rk4,
                          friction: {kind: stc, form: smooth, eps: 0.01, slack_weight: 1000}}
   # the real-time iteration scheme (as fig3_line.yaml's nlp_stc_rti): 2 SQP iterations per
@@ -79,20 +82,19 @@ conditions:
     task: {reference: {heading: sticking}, rig: {sim: {profile: {pushes: *pushes}}}}
 
   # added in session 11, after the rig runs of sessions 9 and 11 showed the first variant
-  # trailing the paper's controller on every trial: the variant's second form, chosen offline
-  # on the MuJoCo proxy
-  # (one lap of hw_circle's circle on fig3's MuJoCo plant with the rig's block; the model's c
-  # swept over 0.038-0.075 m before any rig run of it): the deviation cost, Euler, the path's
-  # heading, and the model's limit-surface ratio c = 0.05 m (the block's sliding test gives
+  # trailing the paper's controller on every trial: the variant's second form (anchor
+  # stc_track_c), chosen offline on the MuJoCo proxy (one lap of hw_circle's circle on fig3's
+  # MuJoCo plant with the rig's block; the model's c swept over 0.038-0.075 m before any rig
+  # run of it): the deviation cost, Euler, the path's heading, and the model's limit-surface ratio c = 0.05 m (the block's sliding test gives
   # 0.075 m, with which the plans cut inside; the default 0.038 m lags). Chosen on the circle;
   # the line and the letters are held out.
   - name: nlp_stc_track_c
-    formulation: {kind: qs_nlp, input_cost: deviation, friction: {kind: stc, form: smooth, eps: 0.01, slack_weight: 1000}}
+    formulation: *stc_track_c
     solver: *sqp_rti
     initial_solver: *ipopt_warm
     task: {slider: {c_m: 0.05}}
   - name: nlp_stc_track_c_pushed
-    formulation: {kind: qs_nlp, input_cost: deviation, friction: {kind: stc, form: smooth, eps: 0.01, slack_weight: 1000}}
+    formulation: *stc_track_c
     solver: *sqp_rti
     initial_solver: *ipopt_warm
     task: {slider: {c_m: 0.05}, rig: {sim: {profile: {pushes: *pushes}}}}
