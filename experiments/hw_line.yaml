@@ -101,10 +101,10 @@ conditions:
   # added in session 11, after the rig runs of sessions 9 and 11 showed the first variant
   # trailing the paper's controller on every trial: the variant's second form (anchor
   # stc_track_c), chosen offline on the MuJoCo proxy (one lap of hw_circle's circle on fig3's
-  # MuJoCo plant with the rig's block; the model's c swept over 0.038-0.075 m before any rig
-  # run of it): the deviation cost, Euler, the path's heading, and the model's limit-surface ratio c = 0.05 m (the block's sliding test gives
-  # 0.075 m, with which the plans cut inside; the default 0.038 m lags). Chosen on the circle;
-  # the line and the letters are held out.
+  # MuJoCo plant with the rig's block; the model's c swept over 0.038-0.075 m before any rig run
+  # of it): the deviation cost, Euler, the path's heading, and the model's limit-surface ratio c
+  # = 0.05 m (the block's sliding test gives 0.075 m, with which the plans cut inside; the
+  # default 0.038 m lags). Chosen on the circle; the line and the letters are held out.
   - name: nlp_stc_track_c
     formulation: *stc_track_c
     solver: *sqp_rti
