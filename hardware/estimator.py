@@ -42,6 +42,14 @@ class Estimator:
             return float(normal - self.radius)
         return float(math.hypot(max(normal, 0.0), past_end) - self.radius)
 
+    def on_face(self, block: np.ndarray, pusher_xy: np.ndarray) -> bool:
+        """Whether the pusher is on the pushed face's side of the block with its disc
+        reaching the face between its ends (|py| <= side/2 + radius): not beside the block,
+        where it could touch only a side. (Its centre may read a little inside the face: the
+        block's pose is older than the pusher's.)"""
+        bx, by = self.block_frame(block, pusher_xy)
+        return bool(bx < 0.0 and abs(by) <= 0.5 * self.params.side + self.radius)
+
     def state(self, block: np.ndarray, pusher_xy: np.ndarray) -> np.ndarray:
         """[x, y, theta, py] from a block pose [x, y, theta] and the pusher's position."""
         theta = float(block[2])

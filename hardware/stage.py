@@ -2,10 +2,12 @@
 rig, in the rig's clock (hardware.clock), through the rig protocol (hardware.bus).
 
 Phases: 'wait' (until both poses arrive), 'approach' (the pusher to `standoff_m` in front of the
-pushed face's centre, then forward until it touches), 'track' (the reference from time 0),
-'regain' (contact lost during tracking: the approach again at the face's centre, then
-tracking resumes along the reference's clock), 'retract' (at the reference's end, the pusher
-back by `retract_m` along the face's normal), then 'done' or 'stopped'. The stage is armed
+pushed face's centre, round the block if it is not behind that face (hardware.route), then
+forward until it touches the face), 'track' (the reference from time 0), 'regain' (contact
+lost during tracking, a gap above `contact_lost_m` or the pusher's centre past the face's
+end: the approach again, then tracking resumes along the reference's clock), 'retract' (at
+the reference's end, the pusher `retract_m` straight away from the block), then 'done' or
+'stopped'. The stage is armed
 before it is built: nothing moves until `run`. The first plan is solved at the end of 'wait',
 before the first command (a cold solve, far longer than a period).
 
@@ -36,6 +38,7 @@ from hardware.clock import RigClock
 from hardware.estimator import Estimator
 from hardware.mcap_log import McapLog
 from hardware.messages import planar, status, velocity_command
+from hardware.route import away, next_waypoint
 from hardware.safety import Safety, SafetyLimits, clip_norm
 
 
@@ -158,12 +161,23 @@ class Stage:
         self.retract_target: np.ndarray | None = None
         self.stop_until: float | None = None
 
-    def _face_point(self, block: np.ndarray, offset_m: float) -> np.ndarray:
-        """The world point `offset_m` in front of the pushed face's centre (the pusher's
-        centre there touches the face at offset 0)."""
+    @staticmethod
+    def _world(block: np.ndarray, point: np.ndarray) -> np.ndarray:
+        """A point (or, with the block's position zeroed, a direction) of the block's frame
+        in the world frame."""
         c, s = math.cos(block[2]), math.sin(block[2])
-        bx = -0.5 * self.slider.side - self.radius - offset_m
-        return block[:2] + np.array([c * bx, s * bx])
+        return block[:2] + np.array([c * point[0] - s * point[1], s * point[0] + c * point[1]])
+
+    def _approach(self, block: np.ndarray, pusher_xy: np.ndarray, gap: float) -> np.ndarray:
+        """The approach's velocity (m/s, world): straight at the face's centre from in front
+        of it (within 2 mm of its centre line, the standoff or closer); else on to the route's
+        next waypoint."""
+        p, half = self.p, 0.5 * self.slider.side
+        at = self.estimator.block_frame(block, pusher_xy)
+        aligned = abs(at[1]) < 2e-3 and at[0] < -half and gap < p.standoff_m + 2e-3
+        target = np.array([-(half + self.radius), 0.0]) if aligned else \
+            next_waypoint(at, half, self.radius, p.standoff_m)
+        return self._move_to(self._world(block, target), pusher_xy, p.approach_speed_mps)
 
     def _move_to(self, target: np.ndarray, pusher: np.ndarray, speed: float) -> np.ndarray:
         return clip_norm(self.p.approach_gain_per_s * (target - pusher), speed)
@@ -246,6 +260,7 @@ class Stage:
         x = self.estimator.state(block, pusher_xy)
         x_pred = self.estimator.predict(x, self.u_applied if self.phase == "track" else None, age)
         gap = self.estimator.gap(x[:3], pusher_xy)
+        on_face = self.estimator.on_face(x[:3], pusher_xy)
         row = dict(t=now, solved=False, built=False, age_s=age, compute_s=0.0, deadline_met=True,
                    solve_ok=True, iterations=0, x=x, x_pred=x_pred, x_ref=np.full(4, np.nan),
                    u=np.full(3, np.nan), gap_m=gap, pusher_xy=pusher_xy, block_stamp=block_t)
@@ -255,11 +270,8 @@ class Stage:
             self.phase = "approach"
             return "planned"
         if self.phase in ("approach", "regain"):
-            standoff = self._face_point(x[:3], p.standoff_m)
-            touch = self._face_point(x[:3], 0.0)
-            aligned = np.hypot(*(pusher_xy - standoff)) < 2e-3 or gap < p.standoff_m
-            v = self._move_to(touch if aligned else standoff, pusher_xy, p.approach_speed_mps)
-            if gap < p.contact_tol_m:
+            v = self._approach(x[:3], pusher_xy, gap)
+            if on_face and gap < p.contact_tol_m:
                 if self.phase == "approach":
                     self.log.track_start = now
                 self.phase, v = "track", np.zeros(2)
@@ -268,9 +280,11 @@ class Stage:
             tau = now - self.log.track_start
             if tau >= self.duration_s:
                 self.phase = "retract"
-                self.retract_target = self._face_point(x[:3], p.retract_m)
+                out = away(self.estimator.block_frame(x[:3], pusher_xy), 0.5 * self.slider.side)
+                self.retract_target = pusher_xy + p.retract_m * (
+                    self._world(np.r_[0.0, 0.0, x[2]], out))
                 v = np.zeros(2)
-            elif gap > p.contact_lost_m:
+            elif gap > p.contact_lost_m or not on_face:
                 self.phase, v = "regain", np.zeros(2)
                 self.log.losses.append(now)
             else:

@@ -12,7 +12,9 @@ from hardware.estimator import Estimator
 from hardware.mcap_log import read, ros2msg
 from hardware.replay import replay
 from hardware.messages import PoseStamped, velocity
+from hardware.route import away
 from hardware.safety import Safety, SafetyLimits
+from hardware.stage import Stage, StageParams
 from pipeline.config import load_experiment
 from pipeline.tasks import hw_pushing
 from pipeline.recording import read_series
@@ -80,6 +82,58 @@ def test_the_estimate_reads_the_contact_point_and_the_gap_in_the_block_frame():
     np.testing.assert_array_equal(est.predict(x, None, 0.1), x)
     moved = est.predict(np.zeros(4), np.array([0.5, 0.0, 0.0]), 0.1)
     assert moved[0] > 0 and abs(moved[1]) < 1e-12
+
+
+def _square_distance(p: np.ndarray, half: float) -> float:
+    """Distance (m) from p to the square of half side `half` about the origin (< 0 inside)."""
+    q = np.abs(p) - half
+    return float(np.hypot(*np.maximum(q, 0.0)) + min(max(q[0], q[1]), 0.0))
+
+
+@pytest.mark.parametrize("start", [
+    (0.12, 0.0),      # ahead of the block (where the letter e's regain left it)
+    (0.03, -0.066),   # beside it, close to its side
+    (-0.05, -0.063),  # beside the block at the pushed face's end, its disc past it
+    (0.06, 0.058),    # at a front corner
+    (-0.09, 0.03),    # behind the pushed face, off its centre
+])
+def test_the_approach_goes_round_the_block_to_the_face_never_across_it(start):
+    """The pusher, moved by the approach's commands (a block held still at a heading), never
+    gets into the block and ends touching the pushed face; the retract then leads straight
+    away from the block."""
+    side, radius = 0.1, 0.005
+    params = StageParams(safety=LIMITS)
+    stage = Stage(params, None, None, 1.0, SliderParams(side=side, mass=1.0, mu_ground=0.4),
+                  radius, link=None, clock=None)
+    block = np.array([0.3, -0.1, 0.7])
+    c, s = np.cos(block[2]), np.sin(block[2])
+    rot = np.array([[c, -s], [s, c]])
+    pusher = block[:2] + rot @ np.array(start)
+    touched, closest = False, np.inf
+    for _ in range(3000):
+        gap = stage.estimator.gap(block, pusher)
+        if stage.estimator.on_face(block, pusher) and gap < params.contact_tol_m:
+            touched = True
+            break
+        pusher = pusher + params.period_s * stage._approach(block, pusher, gap)
+        closest = min(closest, _square_distance(rot.T @ (pusher - block[:2]), side / 2))
+    assert touched
+    assert closest > radius - 1e-3  # the disc never overlaps the block by more than 1 mm
+    np.testing.assert_allclose(stage.estimator.block_frame(block, pusher)[1], 0.0, atol=2e-3)
+    # the retract leads away from the nearest face wherever the pusher is
+    for at in [np.array(start), np.array([-side / 2 - radius, 0.01])]:
+        out = away(at, side / 2)
+        assert _square_distance(at + 0.01 * out, side / 2) > _square_distance(at, side / 2)
+
+
+def test_a_pusher_off_the_face_is_not_in_contact_however_close():
+    est = Estimator(SliderParams(side=0.1, mass=1.0, mu_ground=0.4), pusher_radius_m=0.005)
+    block = np.zeros(3)
+    assert est.on_face(block, np.array([-0.056, 0.049]))
+    assert est.on_face(block, np.array([-0.054, -0.054]))  # its disc on the face's end
+    # its disc past the face's end: level with the face, or beside the block at a small gap
+    assert not est.on_face(block, np.array([-0.056, 0.0551]))
+    assert not est.on_face(block, np.array([-0.02, -0.056]))
 
 
 def _condition(**changes):
@@ -290,3 +344,25 @@ def test_each_push_gets_its_own_recovery_in_order_and_one_past_the_path_is_nan()
     rec = hw_pushing._recoveries({"pushes": pushes}, t, err, band=0.02)
     assert len(rec) == 3 and np.isnan(rec[2])
     assert hw_pushing._per_push(rec) == "0.500 1.200 nan"
+
+
+def test_a_push_that_separates_pusher_and_block_is_answered_by_regaining_the_face():
+    """A shove along the push sends the block 2 cm ahead: the stage counts the loss, goes back
+    to the face's centre, touches it again and completes the line."""
+    out = hw_pushing.run(_condition(**{
+        "reference.length_m": 0.1,
+        "rig.sim.profile.pushes": [{"time_s": 0.5, "point_m": [0.0, 0.0],
+                                    "direction": [1.0, 0.0], "impulse_ns": 0.4}],
+        "success.tracking_error_mean_m": 1.0}), {}, 300)
+    m, tr = out.metrics, out.trajectories
+    out.attachments[".mcap"].unlink()
+    assert m["contact_losses"] >= 1 and m["status"] == "completed", m["stops"]
+    # the truth: the pusher's surface off the pushed face after the shove, then on it again
+    block, pusher = tr["block_true"], tr["pusher_true"]
+    c, s = np.cos(block[2]), np.sin(block[2])
+    dx, dy = pusher[0] - block[0], pusher[1] - block[1]
+    gap = -(c * dx + s * dy) - 0.05 - 0.005
+    touched = np.argmax(np.abs(gap) < 1e-3)  # the approach (from 5 cm behind the face) done
+    shoved = touched + np.argmax(gap[touched:] > 0.01)
+    assert shoved > touched > 0 and np.any(np.abs(gap[shoved:]) < 1e-3)
+    assert np.all(np.abs(-s * dx + c * dy) < 0.05)  # never past the face's ends
