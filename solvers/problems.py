@@ -66,6 +66,20 @@ class NlpProblem:
     stages: StageStructure | None = None  # set by builders that repeat a stage template
     lam_x0: np.ndarray | None = None
     lam_g0: np.ndarray | None = None
+    # index matrices made once from var_index and row_groups (and carried by `replace`):
+    # each variable's positions in w as (size, occurrences); each tag's rows as (rows,
+    # stages) where every stage has as many
+    var_columns: dict[str, np.ndarray] | None = field(default=None, repr=False)
+    row_columns: dict[str, np.ndarray] | None = field(default=None, repr=False)
+
+    def __post_init__(self):
+        if self.var_columns is None:
+            self.var_columns = {name: np.array([np.arange(i, i + n) for i, n in spans]).T
+                                for name, spans in self.var_index.items()}
+        if self.row_columns is None:
+            self.row_columns = {tag: np.stack(groups, axis=-1)
+                                for tag, groups in self.row_groups.items()
+                                if len({rows.size for rows in groups}) == 1}
 
     def encode(self, values: dict[str, np.ndarray], base: np.ndarray | None = None) -> np.ndarray:
         """A primal vector from named trajectories (as `decode` returns them); variables not
@@ -108,16 +122,24 @@ class NlpProblem:
         """A vector in the variables' layout (a primal solution or lam_x) moved `stages` on:
         occurrence j of every repeated variable takes the value at j + stages, interpolated
         linearly between occurrences, the last one held."""
-        return self.encode({name: _advance_columns(cols, stages)
-                            for name, cols in self.decode(w).items()},
-                           base=np.asarray(w, float))
+        w = np.asarray(w, float)
+        out = w.copy()
+        for cols in self.var_columns.values():
+            if cols.shape[1] > 1:
+                out[cols] = advance(w[cols], stages)
+        return out
 
     def shift_constraints(self, lam_g: np.ndarray, stages: float = 1.0) -> np.ndarray:
         """Constraint multipliers moved `stages` on: the rows of each tag in stage k take
         those at stage k + stages (interpolated, the last stage held) where those stages have
         as many rows; the rest are kept."""
-        out = np.array(lam_g, dtype=float)
-        for groups in self.row_groups.values():
+        lam_g = np.asarray(lam_g, float)
+        out = lam_g.copy()
+        for rows in self.row_columns.values():
+            out[rows] = advance(lam_g[rows], stages)
+        for tag, groups in self.row_groups.items():
+            if tag in self.row_columns:
+                continue
             for k, rows in enumerate(groups):
                 lo, hi, weight = _bracket(k + stages, len(groups) - 1)
                 if groups[lo].size == rows.size and (weight == 0 or groups[hi].size == rows.size):
@@ -155,13 +177,6 @@ def advance(seq: np.ndarray, stages: float) -> np.ndarray:
     with np.errstate(invalid="ignore", over="ignore"):  # the held columns may hold infinities
         blended = (1 - weight) * seq[..., lo] + weight * seq[..., hi]
     return np.where(weight == 0, seq[..., lo], blended)
-
-
-def _advance_columns(cols: np.ndarray, stages: float) -> np.ndarray:
-    cols = np.asarray(cols)
-    if cols.ndim == 0 or cols.shape[-1] < 2:
-        return cols
-    return advance(cols, stages)
 
 
 @dataclass
