@@ -16,6 +16,9 @@ anchors:
     name: ipopt
     tol: 1.0e-6
     max_iter: 1000
+    # session 12, after the runs of sessions 9-11: compiled (JIT) functions, as the real-time
+    # iterations have had from the start; the same iterates, 1.28x faster a solve offline
+    jit: true
     options: {warm_start_init_point: "yes", mu_init: 1.0e-4, warm_start_bound_push: 1.0e-6,
               warm_start_mult_bound_push: 1.0e-6, print_level: 0}
   stc: &stc {kind: qs_nlp, friction: {kind: stc, form: smooth, eps: 0.01, slack_weight: 1000}}

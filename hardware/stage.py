@@ -185,17 +185,17 @@ class Stage:
     def _first_plan(self, x: np.ndarray) -> None:
         """The episode's first solve (nothing to warm-start from) from the block where it is
         with the pusher at the face's centre, at the reference's time 0: before the first
-        command (a cold solve can outlast the rig's watchdog), untimed, its time recorded. A
-        controller with an initial solver then solves once more with its own solver from that
-        plan, so the tracking solver is built (and JIT-compiled) before anything moves."""
+        command (a cold solve can outlast the rig's watchdog), untimed, its time recorded. The
+        controller then solves once more from that plan with the tracking solver and its
+        limit, so the tracking solver is built (and JIT-compiled: seconds) before anything
+        moves, not at the first tracking step."""
         h, n = self.ctrl.h, self.ctrl.problem.horizon.n
         x_ref = self.reference(h * np.arange(n + 1))[0]
         t0 = time.perf_counter()
         self.ctrl.solve(x, x_ref, 0.0, 0.0, self.p.first_plan_limit_s)
-        if self.ctrl.initial is not None:  # build the tracking solver now (a JIT compile)
-            limit = self.clock.host_duration(self.p.period_s) if self.limit_solves \
-                else self.p.first_plan_limit_s
-            self.ctrl.solve(x, x_ref, 0.0, 0.0, limit)
+        limit = self.clock.host_duration(self.p.period_s) if self.limit_solves \
+            else self.p.first_plan_limit_s
+        self.ctrl.solve(x, x_ref, 0.0, 0.0, limit)
         self.log.first_plan_s = self.clock.scale * (time.perf_counter() - t0)
 
     def run(self) -> StageLog:

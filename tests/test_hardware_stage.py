@@ -161,8 +161,9 @@ def test_a_short_line_against_the_simulated_rig_completes_and_tracks(tmp_path):
     m = out.metrics
     assert m["success"], m["failure_reason"]
     assert m["control_steps"] > 5 and m["tracking_error_mean_m"] < 0.02
-    # the tracking solver is built once (a limit moving with the time left rebuilt it per step)
-    assert m["solver_builds"] <= 1
+    # the tracking solver is built before the first command, not at a tracking step (a limit
+    # moving with the time left rebuilt it at every step; a JIT build took 8 s at the first)
+    assert m["solver_builds"] == 0
     assert m["estimation_error_mean_m"] < 0.005
     # the block went along the line (the controller lags it, as the README says of its cost)
     assert out.trajectories["block_true"][0, -1] > 0.025
