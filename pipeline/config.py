@@ -84,6 +84,12 @@ class Condition(Strict):
             episodes = [k.name for k in TASKS.all().values() if k.episodes]
             raise ValueError(f"initial_solver applies to task kinds whose trials are episodes "
                              f"({', '.join(episodes)}), not to {task.name!r}")
+        friction = getattr(self.formulation, "friction", None)
+        if getattr(friction, "homotopy", ()) and not task.friction_homotopy:
+            takes = [k.name for k in TASKS.all().values() if k.friction_homotopy]
+            raise ValueError(f"formulation.friction.homotopy applies to task kinds that solve "
+                             f"through it ({', '.join(takes)}); {task.name!r} solves once at "
+                             f"formulation.friction.eps")
         if form.check is not None:
             form.check(self.formulation, self.task)
         if task.check is not None:

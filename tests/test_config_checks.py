@@ -108,3 +108,18 @@ def test_valid_native_options_pass(tmp_path, solver, miqp):
     path = tmp_path / "exp.yaml"
     path.write_text(yaml.safe_dump(solver_condition(solver, miqp)))
     assert load_experiment(path).conditions[0].solver.options == solver["options"]
+
+
+@pytest.mark.parametrize("raw", [
+    MPC,
+    yaml.safe_load((DATA.parent.parent / "experiments" / "hw_line.yaml").read_text()),
+])
+def test_a_friction_homotopy_is_refused_by_task_kinds_that_solve_once(tmp_path, raw):
+    """The controllers solve each step once at eps: a homotopy there was silently ignored
+    (on the hardware stage until now)."""
+    raw = yaml.safe_load(yaml.safe_dump(raw))
+    raw.pop("anchors", None)
+    raw["conditions"] = raw["conditions"][:1]
+    raw["conditions"][0]["formulation"]["friction"]["homotopy"] = [0.1]
+    text = errors(tmp_path, raw)
+    assert "formulation.friction.homotopy" in text and "(qs_planning)" in text, text

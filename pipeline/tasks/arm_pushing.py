@@ -310,12 +310,8 @@ def run(condition, sample: dict, time_limit_s: float) -> TrialOutcome:
 
 def check(condition) -> None:
     """The start and every pair's point (with the box at its start) are within the arm's
-    reach; contact activation by the goal needs the translation task; the friction homotopy
-    is qs_planning's (this task solves once, at eps)."""
+    reach; contact activation by the goal needs the translation task."""
     task, form = condition.task, condition.formulation
-    if getattr(form.friction, "homotopy", ()):
-        raise ValueError("formulation.friction.homotopy applies to qs_planning; arm_pushing "
-                         "solves each plan once at formulation.friction.eps")
     if form.activation.task != "none" and task.scene.motion != "translation":
         raise ValueError(f"formulation.activation.task = {form.activation.task!r} needs "
                          f"task.scene.motion = 'translation' (a goal position), not "

@@ -219,10 +219,6 @@ METRICS = ("solve_time_median_s", "solve_time_p90_s", "solve_time_max_s", "init_
 
 def check(condition) -> None:
     check_sticking(condition.task.reference, condition.task.slider)
-    friction = getattr(condition.formulation, "friction", None)
-    if friction is not None and getattr(friction, "homotopy", ()):
-        raise ValueError("formulation.friction.homotopy applies to qs_planning; the qs_mpc "
-                         "controller solves each step once at eps")
 
 
 TASKS.register(TaskKind(name="qs_mpc", config=QsMpcTask,

@@ -189,4 +189,4 @@ METRICS = ("solver_success", "solve_wall_time_s", "build_time_s", "final_positio
 
 TASKS.register(TaskKind(name="qs_planning", config=QsPlanningTask,
                         formulations=frozenset({"qs_nlp"}), sample=sample, run=run,
-                        metrics=METRICS, record=record_pushing))
+                        metrics=METRICS, record=record_pushing, friction_homotopy=True))
