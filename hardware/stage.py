@@ -182,7 +182,7 @@ class Stage:
     def _move_to(self, target: np.ndarray, pusher: np.ndarray, speed: float) -> np.ndarray:
         return clip_norm(self.p.approach_gain_per_s * (target - pusher), speed)
 
-    def _first_plan(self, x: np.ndarray) -> None:
+    def first_plan(self, x: np.ndarray) -> None:
         """The episode's first solve (nothing to warm-start from) from the block where it is
         with the pusher at the face's centre, at the reference's time 0: before the first
         command (a cold solve can outlast the rig's watchdog), untimed, its time recorded. The
@@ -266,7 +266,7 @@ class Stage:
                    u=np.full(3, np.nan), gap_m=gap, pusher_xy=pusher_xy, block_stamp=block_t)
         status = "moved"
         if self.phase == "wait":  # the first plan before anything moves (the rig is idle)
-            self._first_plan(np.r_[x[:3], 0.0])
+            self.first_plan(np.r_[x[:3], 0.0])
             self.phase = "approach"
             return "planned"
         if self.phase in ("approach", "regain"):

@@ -367,3 +367,23 @@ def test_a_push_that_separates_pusher_and_block_is_answered_by_regaining_the_fac
     shoved = touched + np.argmax(gap[touched:] > 0.01)
     assert shoved > touched > 0 and np.any(np.abs(gap[shoved:]) < 1e-3)
     assert np.all(np.abs(-s * dx + c * dy) < 0.05)  # never past the face's ends
+
+
+def test_the_solvers_are_built_before_the_rig_starts(monkeypatch):
+    """A JIT build takes seconds: done after the rig started, it came out of the simulated
+    rig's lifetime (a trial with two JIT builds stopped on 'rig stopped: duration reached')."""
+    from solvers import casadi_nlp
+
+    class RigStarted(Exception):
+        pass
+
+    def start_rig(*args):
+        raise RigStarted(len(casadi_nlp._CACHE))
+
+    cond = _condition()
+    cond = cond.model_copy(update={"solver": cond.solver.model_copy(update={"jit": False})})
+    casadi_nlp._CACHE.clear()
+    monkeypatch.setattr(hw_pushing, "_start_rig", start_rig)
+    with pytest.raises(RigStarted) as started:
+        hw_pushing.run(cond, {}, 300)
+    assert started.value.args[0] == 2  # the first plan's IPOPT and the tracking one (its limit)

@@ -186,9 +186,20 @@ def run(condition, sample: dict, time_limit_s: float) -> TrialOutcome:
         return _run(condition, interrupted, on_step)
 
 
+def _build_solvers(condition, clock: RigClock) -> None:
+    """Every solver the trial's stage will use, built (and JIT-compiled: seconds) in this
+    process, where solvers are cached, before the rig starts: the stage's first plan from the
+    reference's start on a controller then thrown away. Built later, the first plan came out
+    of the simulated rig's lifetime, which ran out on a trial with two JIT builds."""
+    task = condition.task
+    start = reference(task.reference, np.array([0.0]), task.slider)[0][:3, 0]
+    make_stage(condition, link=None, clock=clock).first_plan(np.r_[start, 0.0])
+
+
 def _run(condition, interrupted: threading.Event, on_step) -> TrialOutcome:
     task = condition.task
     clock = RigClock(task.rig.time_scale)
+    _build_solvers(condition, clock)
     log_path = Path(tempfile.mkstemp(prefix="stc_cip_trial_", suffix=".mcap")[1])
     if task.rig.kind == "dds":
         log = McapLog(log_path, task.rig.namespace)
