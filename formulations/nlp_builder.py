@@ -12,7 +12,7 @@ from __future__ import annotations
 import casadi as ca
 import numpy as np
 
-from solvers.problems import NlpProblem, StageBlock, StageStructure
+from solvers.problems import NlpProblem, StageBlock, StageStructure, variable_columns
 
 
 class NlpBuilder:
@@ -145,14 +145,13 @@ class NlpBuilder:
         """The NLP; `structure_key` must identify everything but the parameter values."""
         self.end_stage()
         index = dict(self._index)
+        columns = variable_columns(index)
 
         def decode(wsol: np.ndarray) -> dict[str, np.ndarray]:
+            """Each variable's values, (size, occurrences), or (occurrences,) for size 1."""
             wsol = np.asarray(wsol).ravel()
-            out = {}
-            for name, spans in index.items():
-                cols = np.stack([wsol[i:i + n] for i, n in spans], axis=-1)  # (size, count)
-                out[name] = cols[0] if cols.shape[0] == 1 else cols
-            return out
+            return {name: wsol[cols[0]] if cols.shape[0] == 1 else wsol[cols]
+                    for name, cols in columns.items()}
 
         return NlpProblem(
             w=ca.vertcat(*self._w), p=ca.vertcat(*self._p), p_value=np.array(self._p_value),
@@ -160,7 +159,7 @@ class NlpBuilder:
             g=ca.vertcat(*self._g),
             lbw=np.array(self._lbw), ubw=np.array(self._ubw),
             lbg=np.array(self._lbg), ubg=np.array(self._ubg), w0=np.array(self._w0),
-            equality=list(self._eq), decode=decode, var_index=index,
+            equality=list(self._eq), decode=decode, var_index=index, var_columns=columns,
             param_shapes=dict(self._param_shapes),
             row_groups={tag: [np.array(rows[k]) for k in sorted(rows)]
                         for tag, rows in self._rows.items()},

@@ -74,8 +74,7 @@ class NlpProblem:
 
     def __post_init__(self):
         if self.var_columns is None:
-            self.var_columns = {name: np.array([np.arange(i, i + n) for i, n in spans]).T
-                                for name, spans in self.var_index.items()}
+            self.var_columns = variable_columns(self.var_index)
         if self.row_columns is None:
             self.row_columns = {tag: np.stack(groups, axis=-1)
                                 for tag, groups in self.row_groups.items()
@@ -86,9 +85,8 @@ class NlpProblem:
         named keep their value in `base` (default: the initial guess)."""
         w = (self.w0 if base is None else base).copy()
         for name, arr in values.items():
-            cols = np.atleast_2d(np.asarray(arr, dtype=float))
-            for j, (i, n) in enumerate(self.var_index[name]):
-                w[i:i + n] = cols[:, j]
+            cols = self.var_columns[name]
+            w[cols] = np.asarray(arr, dtype=float).reshape(cols.shape)
         return w
 
     def pack_params(self, values: dict[str, np.ndarray]) -> np.ndarray:
@@ -145,6 +143,12 @@ class NlpProblem:
                 if groups[lo].size == rows.size and (weight == 0 or groups[hi].size == rows.size):
                     out[rows] = _blend(lam_g[groups[lo]], lam_g[groups[hi]], weight)
         return out
+
+
+def variable_columns(var_index: dict[str, list[tuple[int, int]]]) -> dict[str, np.ndarray]:
+    """Each variable's positions in w, (size, occurrences), from its spans (start, size)."""
+    return {name: np.array([np.arange(i, i + n) for i, n in spans]).T
+            for name, spans in var_index.items()}
 
 
 def _bracket(pos: float, last: int) -> tuple[int, int, float]:
