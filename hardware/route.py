@@ -2,11 +2,14 @@
 (m; the block a square of half side `half` about its centre, the pushed face at x = -half, the
 pusher a disc of radius `radius` given by its centre).
 
-A pusher behind the pushed face goes straight to the standoff point in front of the face's
-centre. From anywhere else it goes round the block through waypoints `standoff` clear of it:
-from beside the block to the rear corner on its side, from ahead of the block first level with
-a side, from close to the block (touching a side or the front) first straight out from the
-nearest face. Every leg has both ends in one half-plane clear of the block, so none crosses it.
+A pusher in front of the pushed face (its disc within the face's ends), or more than 1.25
+`standoff` behind the face's plane, goes straight to the standoff point in front of the face's
+centre. From anywhere else it goes round the block through waypoints
+1.5 `standoff` clear of it (further out than the standoff point, so the leg to it from the
+rear corner stays more than the standoff in front of the face): from beside the block to the rear corner on its side, from
+ahead of the block first level with a side, from close to the block (touching a side or the
+front) first straight out from the nearest face. Every leg has both ends in one half-plane
+clear of the block, so none crosses it.
 """
 from __future__ import annotations
 
@@ -20,11 +23,12 @@ def standoff_point(half: float, radius: float, standoff: float) -> np.ndarray:
 
 def next_waypoint(p: np.ndarray, half: float, radius: float, standoff: float) -> np.ndarray:
     """Where the pusher centre at p = (bx, by) heads next on its way to the standoff point."""
-    clear = half + radius + standoff      # the waypoints' offset from the block's centre lines
-    near = half + radius + 0.5 * standoff  # inside this square the pusher is close to the block
+    clear = half + radius + 1.5 * standoff  # the waypoints' offset from the block's centre lines
+    behind = half + radius + 1.25 * standoff
+    near = half + radius + 0.5 * standoff   # inside this square the pusher is close to the block
     bx, by = float(p[0]), float(p[1])
     side = 1.0 if by >= 0.0 else -1.0
-    if bx <= -near:                        # behind the pushed face
+    if bx <= -behind or (bx <= -near and abs(by) <= half + radius):  # behind the pushed face
         return standoff_point(half, radius, standoff)
     if abs(by) >= near:                    # beside the block: to the rear corner of that side
         return np.array([-clear, side * clear])

@@ -38,7 +38,7 @@ from hardware.clock import RigClock
 from hardware.estimator import Estimator
 from hardware.mcap_log import McapLog
 from hardware.messages import planar, status, velocity_command
-from hardware.route import away, next_waypoint
+from hardware.route import away, next_waypoint, standoff_point
 from hardware.safety import Safety, SafetyLimits, clip_norm
 
 
@@ -170,11 +170,14 @@ class Stage:
 
     def _approach(self, block: np.ndarray, pusher_xy: np.ndarray, gap: float) -> np.ndarray:
         """The approach's velocity (m/s, world): straight at the face's centre from in front
-        of it (within 2 mm of its centre line, the standoff or closer); else on to the route's
-        next waypoint."""
+        of the face (its disc within the face's ends) closer than the standoff, or from within
+        2 mm of the standoff point (so a pusher that fell back from the face returns to it at
+        once); else on to the route's next waypoint."""
         p, half = self.p, 0.5 * self.slider.side
         at = self.estimator.block_frame(block, pusher_xy)
-        aligned = abs(at[1]) < 2e-3 and at[0] < -half and gap < p.standoff_m + 2e-3
+        in_front = at[0] < -half and abs(at[1]) <= half + self.radius
+        near_standoff = np.hypot(*(at - standoff_point(half, self.radius, p.standoff_m))) < 2e-3
+        aligned = in_front and (gap < p.standoff_m or near_standoff)
         target = np.array([-(half + self.radius), 0.0]) if aligned else \
             next_waypoint(at, half, self.radius, p.standoff_m)
         return self._move_to(self._world(block, target), pusher_xy, p.approach_speed_mps)

@@ -126,6 +126,25 @@ def test_the_approach_goes_round_the_block_to_the_face_never_across_it(start):
         assert _square_distance(at + 0.01 * out, side / 2) > _square_distance(at, side / 2)
 
 
+def test_a_pusher_fallen_back_in_front_of_the_face_returns_to_it_at_once():
+    """After a separation in front of the face (noise, a shove along the push) the regain goes
+    straight back to the face, not round by the standoff point (with 5 mm of tracker noise
+    that detour, 3 s a time, took most of a lap)."""
+    radius, params = 0.005, StageParams(safety=LIMITS)
+    stage = Stage(params, None, None, 1.0, SliderParams(side=0.1, mass=1.0, mu_ground=0.4),
+                  radius, link=None, clock=None)
+    block = np.zeros(3)
+    pusher = np.array([-0.05 - radius - 0.012, 0.025])
+    for _ in range(300):
+        gap = stage.estimator.gap(block, pusher)
+        if gap < params.contact_tol_m:
+            break
+        step = params.period_s * stage._approach(block, pusher, gap)
+        assert step[0] > 0  # always towards the face
+        pusher = pusher + step
+    assert stage.estimator.on_face(block, pusher) and gap < params.contact_tol_m
+
+
 def test_a_pusher_off_the_face_is_not_in_contact_however_close():
     est = Estimator(SliderParams(side=0.1, mass=1.0, mu_ground=0.4), pusher_radius_m=0.005)
     block = np.zeros(3)
