@@ -4,12 +4,12 @@ pusher a disc of radius `radius` given by its centre).
 
 A pusher in front of the pushed face (its disc within the face's ends), or more than 1.25
 `standoff` behind the face's plane, goes straight to the standoff point in front of the face's
-centre. From anywhere else it goes round the block through waypoints
-1.5 `standoff` clear of it (further out than the standoff point, so the leg to it from the
-rear corner stays more than the standoff in front of the face): from beside the block to the rear corner on its side, from
+centre. From anywhere else it goes round the block through waypoints 1.5 `standoff` clear of
+it (further out than the standoff point, so the leg to it from the rear corner stays more than
+the standoff in front of the face): from beside the block to the rear corner on its side, from
 ahead of the block first level with a side, from close to the block (touching a side or the
-front) first straight out from the nearest face. Every leg has both ends in one half-plane
-clear of the block, so none crosses it.
+front) first straight out from the nearest face, from off the pushed face's end straight back.
+Every leg has both ends in one half-plane clear of the block, so none crosses it.
 """
 from __future__ import annotations
 
@@ -34,7 +34,9 @@ def next_waypoint(p: np.ndarray, half: float, radius: float, standoff: float) ->
         return np.array([-clear, side * clear])
     if bx >= near:                         # ahead of the block: level with a side first
         return np.array([bx, side * clear])
-    if abs(bx) >= abs(by):                 # close to the front or the pushed face: straight out
+    if abs(bx) >= abs(by) or (bx < 0.0 and abs(by) > half + radius):
+        # close to the front or the pushed face, or off the pushed face's end beside the block:
+        # straight out along the block's x (clear of it: the disc is beyond a side or a face)
         return np.array([np.sign(bx) * clear, by])
     return np.array([bx, side * clear])    # close to a side: straight out from it
 

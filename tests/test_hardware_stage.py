@@ -12,7 +12,7 @@ from hardware.estimator import Estimator
 from hardware.mcap_log import read, ros2msg
 from hardware.replay import replay
 from hardware.messages import PoseStamped, velocity
-from hardware.route import away
+from hardware.route import away, next_waypoint
 from hardware.safety import Safety, SafetyLimits
 from hardware.stage import Stage, StageParams
 from pipeline.config import load_experiment
@@ -94,6 +94,7 @@ def _square_distance(p: np.ndarray, half: float) -> float:
     (0.12, 0.0),      # ahead of the block (where the letter e's regain left it)
     (0.03, -0.066),   # beside it, close to its side
     (-0.05, -0.063),  # beside the block at the pushed face's end, its disc past it
+    (-0.049, -0.057), # where the letter e's loop left it: off the face's end, level with it
     (0.06, 0.058),    # at a front corner
     (-0.09, 0.03),    # behind the pushed face, off its centre
 ])
@@ -143,6 +144,13 @@ def test_a_pusher_fallen_back_in_front_of_the_face_returns_to_it_at_once():
         assert step[0] > 0  # always towards the face
         pusher = pusher + step
     assert stage.estimator.on_face(block, pusher) and gap < params.contact_tol_m
+
+
+def test_a_pusher_off_the_face_s_end_backs_straight_out():
+    """Off the pushed face's end, level with it (the letter e), the route backs straight out
+    along the face's normal instead of going down the block's side to its rear corner."""
+    assert np.allclose(next_waypoint(np.array([-0.049, -0.057]), 0.05, 0.005, 0.02),
+                       [-0.085, -0.057])
 
 
 def test_a_pusher_off_the_face_is_not_in_contact_however_close():
