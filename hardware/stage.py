@@ -2,13 +2,12 @@
 rig, in the rig's clock (hardware.clock), through the rig protocol (hardware.bus).
 
 Phases: 'wait' (until both poses arrive), 'approach' (the pusher to `standoff_m` in front of the
-pushed face's centre, round the block if it is not behind that face (hardware.route), then
-forward until it touches the face), 'track' (the reference from time 0), 'regain' (contact
-lost during tracking, a gap above `contact_lost_m` or the pusher's centre past the face's
-end: the approach again, then tracking resumes along the reference's clock), 'retract' (at
-the reference's end, the pusher `retract_m` straight away from the block), then 'done' or
-'stopped'. The stage is armed
-before it is built: nothing moves until `run`. The first plan is solved at the end of 'wait',
+pushed face's centre, round the block if it is not in front of that face (hardware.route),
+then forward until it touches the face), 'track' (the reference from time 0), 'regain'
+(contact lost during tracking, a gap above `contact_lost_m` or the pusher's disc past the
+face's end: the approach again, then tracking resumes along the reference's clock), 'retract'
+(at the reference's end, the pusher `retract_m` straight away from the block), then 'done' or
+'stopped'. The stage is armed before it is built: nothing moves until `run`. The first plan is solved at the end of 'wait',
 before the first command (a cold solve, far longer than a period).
 
 Each control period k (its boundary t_k = start + k period): take the latest poses; check
@@ -163,8 +162,7 @@ class Stage:
 
     @staticmethod
     def _world(block: np.ndarray, point: np.ndarray) -> np.ndarray:
-        """A point (or, with the block's position zeroed, a direction) of the block's frame
-        in the world frame."""
+        """A point of the block's frame in the world frame (m)."""
         c, s = math.cos(block[2]), math.sin(block[2])
         return block[:2] + np.array([c * point[0] - s * point[1], s * point[0] + c * point[1]])
 
@@ -175,10 +173,10 @@ class Stage:
         once); else on to the route's next waypoint."""
         p, half = self.p, 0.5 * self.slider.side
         at = self.estimator.block_frame(block, pusher_xy)
-        in_front = at[0] < -half and abs(at[1]) <= half + self.radius
+        in_front = at[0] < -half and self.estimator.on_face(block, pusher_xy)
         near_standoff = np.hypot(*(at - standoff_point(half, self.radius, p.standoff_m))) < 2e-3
         aligned = in_front and (gap < p.standoff_m or near_standoff)
-        target = np.array([-(half + self.radius), 0.0]) if aligned else \
+        target = standoff_point(half, self.radius, 0.0) if aligned else \
             next_waypoint(at, half, self.radius, p.standoff_m)
         return self._move_to(self._world(block, target), pusher_xy, p.approach_speed_mps)
 
@@ -283,9 +281,9 @@ class Stage:
             tau = now - self.log.track_start
             if tau >= self.duration_s:
                 self.phase = "retract"
-                out = away(self.estimator.block_frame(x[:3], pusher_xy), 0.5 * self.slider.side)
-                self.retract_target = pusher_xy + p.retract_m * (
-                    self._world(np.r_[0.0, 0.0, x[2]], out))
+                at = self.estimator.block_frame(x[:3], pusher_xy)
+                self.retract_target = self._world(
+                    x[:3], at + p.retract_m * away(at, 0.5 * self.slider.side))
                 v = np.zeros(2)
             elif gap > p.contact_lost_m or not on_face:
                 self.phase, v = "regain", np.zeros(2)

@@ -90,6 +90,12 @@ def _square_distance(p: np.ndarray, half: float) -> float:
     return float(np.hypot(*np.maximum(q, 0.0)) + min(max(q[0], q[1]), 0.0))
 
 
+def _kinematic_stage(radius: float = 0.005) -> Stage:
+    """A stage for its approach alone: no controller, no rig (the 0.1 m block)."""
+    return Stage(StageParams(safety=LIMITS), None, None, 1.0,
+                 SliderParams(side=0.1, mass=1.0, mu_ground=0.4), radius, link=None, clock=None)
+
+
 @pytest.mark.parametrize("start", [
     (0.12, 0.0),      # ahead of the block (where the letter e's regain left it)
     (0.03, -0.066),   # beside it, close to its side
@@ -103,9 +109,8 @@ def test_the_approach_goes_round_the_block_to_the_face_never_across_it(start):
     gets into the block and ends touching the pushed face; the retract then leads straight
     away from the block."""
     side, radius = 0.1, 0.005
-    params = StageParams(safety=LIMITS)
-    stage = Stage(params, None, None, 1.0, SliderParams(side=side, mass=1.0, mu_ground=0.4),
-                  radius, link=None, clock=None)
+    stage = _kinematic_stage(radius)
+    params = stage.p
     block = np.array([0.3, -0.1, 0.7])
     c, s = np.cos(block[2]), np.sin(block[2])
     rot = np.array([[c, -s], [s, c]])
@@ -131,9 +136,9 @@ def test_a_pusher_fallen_back_in_front_of_the_face_returns_to_it_at_once():
     """After a separation in front of the face (noise, a shove along the push) the regain goes
     straight back to the face, not round by the standoff point (with 5 mm of tracker noise
     that detour, 3 s a time, took most of a lap)."""
-    radius, params = 0.005, StageParams(safety=LIMITS)
-    stage = Stage(params, None, None, 1.0, SliderParams(side=0.1, mass=1.0, mu_ground=0.4),
-                  radius, link=None, clock=None)
+    radius = 0.005
+    stage = _kinematic_stage(radius)
+    params = stage.p
     block = np.zeros(3)
     pusher = np.array([-0.05 - radius - 0.012, 0.025])
     for _ in range(300):
