@@ -10,6 +10,7 @@ EXPERIMENTS := experiments/qs_planning.yaml experiments/fig3_line.yaml experimen
                experiments/fig3_line_mujoco.yaml \
                experiments/fig3_eight_mujoco.yaml experiments/table1_contact_activation.yaml \
                experiments/table1_friction.yaml experiments/table1_start_faces.yaml \
+               experiments/table1_stage_solver.yaml \
                experiments/contact_candidates.yaml experiments/hw_line.yaml \
                experiments/hw_circle.yaml experiments/hw_letters.yaml \
                experiments/hw_camera_study.yaml
@@ -18,7 +19,7 @@ EXP ?= qs_planning
 RUN_FLAGS ?=
 BENCH_FLAGS ?=
 
-.PHONY: setup test test-all qs-planning fig3 fig3-h003 fig3-mujoco fig4 tracking-at-speed table1 table1-start-faces candidates hardware-sim hardware-camera reproduce report reference bench view check clean
+.PHONY: setup test test-all qs-planning fig3 fig3-h003 fig3-mujoco fig4 tracking-at-speed table1 table1-start-faces table1-stage-solver candidates hardware-sim hardware-camera reproduce report reference bench view check clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -70,6 +71,9 @@ table1: setup                     ## Table 1: UR3e dynamic pushing, contact acti
 
 table1-start-faces: setup         ## Table 1's translation task with the tip starting beside a side face
 	$(PY) -m pipeline run experiments/table1_start_faces.yaml $(RUN_FLAGS)
+
+table1-stage-solver: setup        ## Table 1's friction task on its stage-structured form: IPOPT against Fatrop
+	$(PY) -m pipeline run experiments/table1_stage_solver.yaml $(RUN_FLAGS)
 
 candidates: setup                 ## time and success against the number of contact candidates (results/candidates.png)
 	$(PY) -m pipeline run experiments/contact_candidates.yaml $(RUN_FLAGS)

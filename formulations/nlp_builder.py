@@ -57,8 +57,9 @@ class NlpBuilder:
         parameters in the same order) in the current stage. The first occurrences of the
         template's variables named in `bound` are the given variables of this builder (the
         previous stage's end state, say); its other variables are declared here with its bounds
-        and guesses, in its order. Its rows join this stage's path constraints with their tags,
-        its cost the cost. Returns every occurrence of every template variable by name."""
+        and guesses, in its order. Its gap-closing rows (`gap()` in the template, which must
+        come before its path rows) are this stage's gaps at once, its other rows join this
+        stage's path constraints with their tags, its cost the cost. Returns every occurrence of every template variable by name."""
         if template.param_shapes != self._param_shapes:
             raise ValueError(f"the template's parameters {template.param_shapes} are not this "
                              f"problem's {self._param_shapes}")
@@ -86,8 +87,11 @@ class NlpBuilder:
         tags = _row_tags(template)
         start = 0
         for end in [k for k in range(1, len(tags)) if tags[k] != tags[k - 1]] + [len(tags)]:
-            self._pending.append((g[start:end], template.lbg[start:end],
-                                  template.ubg[start:end], tags[start], copy[2]))
+            if tags[start] == "gap":  # the template's own gap-closing rows, in at once
+                copy[2].extend(self._append(g[start:end], 0.0, 0.0, "gap"))
+            else:
+                self._pending.append((g[start:end], template.lbg[start:end],
+                                      template.ubg[start:end], tags[start], copy[2]))
             start = end
         return out
 

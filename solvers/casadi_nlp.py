@@ -104,11 +104,13 @@ def objective_scale(problem: NlpProblem, scaling: str) -> float:
     return float(min(1.0, MAX_GRADIENT / max(np.max(np.abs(grad)), 1e-12)))
 
 
-def make_solve(name: str, option_map: Callable, carries_state: Callable[[dict], bool]):
+def make_solve(name: str, option_map: Callable, carries_state: Callable[[dict], bool],
+               compiled_derivatives: Callable[[NlpProblem], dict] = derivative_functions):
     """A backend's `solve` for the CasADi plugin that `option_map(tol, max_iter, native,
     time_limit_s, problem) -> (plugin, options)` configures; `carries_state(options)` tells
     whether a solver built with those options gives results that depend on its earlier solves
-    (then it is dropped at each trial's start)."""
+    (then it is dropped at each trial's start); `compiled_derivatives(problem)` gives the
+    plugin's options that hand it the compiled stage derivatives (solvers.compiled_stages)."""
     def solve(problem: NlpProblem, settings: SolverSettings,
               time_limit_s: float | None = None) -> SolveResult:
         check_optional_settings(name, settings)
@@ -125,7 +127,7 @@ def make_solve(name: str, option_map: Callable, carries_state: Callable[[dict], 
                 opts.pop("convexify_strategy", None)
                 opts.update(hess_lag=gauss_newton_hessian(problem))
             if settings.derivatives == "compiled_stages":
-                opts.update(derivative_functions(problem))
+                opts.update(compiled_derivatives(problem))
             scale = ca.SX.sym("objective_scale")  # a parameter: one build serves every scale
             nlp = {"x": problem.w, "p": ca.vertcat(problem.p, scale), "f": scale * problem.f,
                    "g": problem.g}
@@ -181,10 +183,11 @@ def make_solve(name: str, option_map: Callable, carries_state: Callable[[dict], 
 
 
 def register_casadi(name: str, plugin: str, option_map: Callable, optional: tuple[str, ...],
-                    quiet: dict, carries_state: Callable[[dict], bool] = lambda opts: False
+                    quiet: dict, carries_state: Callable[[dict], bool] = lambda opts: False,
+                    compiled_derivatives: Callable[[NlpProblem], dict] = derivative_functions
                     ) -> None:
     """Register the CasADi NLP backend `name` (nlpsol plugin `plugin`)."""
-    solve = make_solve(name, option_map, carries_state)
+    solve = make_solve(name, option_map, carries_state, compiled_derivatives)
     register(SolverBackend(name=name, problem_kind="nlp", solve=solve,
                            availability=lambda: _plugin_reason(plugin),
                            optional_settings=frozenset(optional),

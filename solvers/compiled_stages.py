@@ -176,3 +176,25 @@ def _assemble(n_rows: int, n_cols: int, values: list, rows: np.ndarray,
     pattern = ca.Sparsity.triplet(n_rows, n_cols, (positions % n_rows).tolist(),
                                   (positions // n_rows).tolist())
     return ca.MX(pattern, ca.mtimes(_scatter(positions.size, target), ca.vertcat(*values)))
+
+
+def cached_functions(problem: NlpProblem) -> dict[str, dict[str, ca.Function]]:
+    """The same derivatives for the nlpsol plugins without `grad_f`, `jac_g` and `hess_lag`
+    options (Fatrop), as their function cache (option `cache`, by the names they look up),
+    with the outputs they take: nlp_grad_f the gradient alone, nlp_jac_g as above, and
+    nlp_hess_l the Lagrangian's gradient and its full symmetric Hessian."""
+    fns = derivative_functions(problem)
+    nw, ng, n_p = problem.w.shape[0], problem.g.shape[0], problem.p.shape[0]
+    w, p = ca.MX.sym("w", nw), ca.MX.sym("p", n_p + 1)
+    lam_f, lam_g = ca.MX.sym("lam_f"), ca.MX.sym("lam_g", ng)
+    _, grad = fns["grad_f"](w, p)
+    _, jac = fns["jac_g"](w, p)
+    upper = fns["hess_lag"](w, p, lam_f, lam_g)
+    hess = upper + upper.T - ca.diag(ca.diag(upper))
+    return {"cache": {
+        "nlp_grad_f": ca.Function("nlp_grad_f", [w, p], [grad], ["x", "p"], ["grad_f_x"]),
+        "nlp_jac_g": fns["jac_g"],
+        "nlp_hess_l": ca.Function("nlp_hess_l", [w, p, lam_f, lam_g],
+                                  [lam_f * grad + ca.mtimes(jac.T, lam_g), hess],
+                                  ["x", "p", "lam_f", "lam_g"],
+                                  ["grad_gamma_x", "hess_gamma_x_x"])}}

@@ -347,3 +347,39 @@ def test_the_final_box_speed_is_bounded_as_a_norm(translation):
     g = np.asarray(ca.Function("g", [problem.w, problem.p], [problem.g])(
         problem.encode({"x": x}), problem.p_value)).ravel()
     assert g[-1] <= problem.ubg[-1]
+
+
+def test_the_explicit_form_writes_the_same_equations(translation):
+    """At a point whose knots obey the position updates, the explicit form (v_next a stage
+    variable, the next state its gap row) has the implicit form's dynamics, contact and
+    clearance rows and objective, and its gap rows close; the forms differ in layout only."""
+    cond = translation.condition("ipopt_with_ca")
+    task = cond.task
+    forms = {gaps: build(cond.formulation.model_copy(update={"gaps": gaps}), task.scene,
+                         task.horizon, task.limits, arm_pushing.start_state(task),
+                         np.array([0.8, 0.1]))
+             for gaps in ("implicit", "explicit")}
+    implicit, explicit = forms["implicit"], forms["explicit"]
+    rng = np.random.default_rng(3)
+    values = implicit.decode(rng.uniform(0.0, 0.5, implicit.w.shape[0]))
+    x, h = values["x"], task.horizon.h
+    x[:, 0] = arm_pushing.start_state(task)
+    for k in range(task.horizon.n):                  # q_{k+1} = q_k + h v_{k+1}, arm and box
+        x[0:6, k + 1] = x[0:6, k] + h * x[6:12, k + 1]
+        x[12:14, k + 1] = x[12:14, k] + h * x[14:16, k + 1]
+    v_next = np.r_[x[6:12, 1:], x[14:16, 1:]]
+    points = {"implicit": implicit.encode(values),
+              "explicit": explicit.encode({**values, "v_next": v_next})}
+    out = {}
+    for gaps, prob in forms.items():
+        g, f = ca.Function("gf", [prob.w, prob.p], [prob.g, prob.f])(points[gaps], prob.p_value)
+        g = np.asarray(g).ravel()
+        out[gaps] = float(f), {tag: g[np.concatenate(rows)]
+                               for tag, rows in prob.row_groups.items()}
+    assert out["explicit"][0] == pytest.approx(out["implicit"][0], rel=1e-12)
+    rows_i, rows_e = out["implicit"][1], out["explicit"][1]
+    assert set(rows_e) == set(rows_i) - {"arm_position", "box_position"} | {"gap"}
+    for tag in set(rows_i) & set(rows_e):
+        np.testing.assert_allclose(rows_e[tag], rows_i[tag], rtol=1e-10, atol=1e-10)
+    assert np.abs(rows_i["arm_position"]).max() < 1e-12
+    assert np.abs(rows_e["gap"]).max() < 1e-12

@@ -26,7 +26,18 @@ def _stage(b: NlpBuilder, x_k, x_next, u) -> None:
     b.cost += ca.sumsqr(x_next) + u ** 2 + x_k[0] ** 4 + x_k[0] * x_next[1]
 
 
-def _toy(key: str, repeated: bool = True):
+def _gap_stage(t: NlpBuilder) -> None:
+    """The same kind of step in Fatrop's form: the input, then the next state closed by a gap
+    row, every other row a function of the stage's own state and input."""
+    x_k = t.var("x", 2, lb=-5, ub=5)
+    u = t.var("u", 1, lb=-1.5, ub=1.5, init=0.1)
+    x_next = t.var("x", 2, lb=-5, ub=5)
+    t.gap(x_next - x_k - H * ca.vertcat(x_k[1] * u, ca.sin(x_k[0]) + u))
+    t.at_most(x_k[0] ** 2 + u ** 2 - 4.0)
+    t.cost += ca.sumsqr(x_k) * u ** 2 + u ** 2 + x_k[0] ** 4
+
+
+def _toy(key: str, repeated: bool = True, gaps: bool = False):
     b = NlpBuilder()
     x_init = b.param("x_init", np.zeros(2))
     x_k = b.var("x", 2, lb=-5, ub=5)
@@ -34,9 +45,12 @@ def _toy(key: str, repeated: bool = True):
     if repeated:
         t = NlpBuilder()
         t.param("x_init", np.zeros(2))
-        tx, tn = t.var("x", 2, lb=-5, ub=5), t.var("x", 2, lb=-5, ub=5)
-        _stage(t, tx, tn, t.var("u", 1, lb=-1.5, ub=1.5, init=0.1))
-        template = t.build("toy stage")
+        if gaps:
+            _gap_stage(t)
+        else:
+            tx, tn = t.var("x", 2, lb=-5, ub=5), t.var("x", 2, lb=-5, ub=5)
+            _stage(t, tx, tn, t.var("u", 1, lb=-1.5, ub=1.5, init=0.1))
+        template = t.build("toy stage" + " gaps" * gaps)
     for _ in range(N):
         if repeated:
             x_k = b.repeat(template, {"x": [x_k]})["x"][1]
@@ -122,12 +136,31 @@ def test_the_library_is_compiled_once_and_then_taken_from_the_cache(monkeypatch)
     assert list(compiled_stages.cache_dir().glob("stages_*.so")) == libraries
 
 
-@pytest.mark.parametrize("solver, tol", [("ipopt", 1e-10), ("snopt", 1e-8)])
-def test_a_solve_with_compiled_stages_finds_the_symbolic_solution(solver, tol):
+def test_a_templates_gap_rows_are_gaps_of_every_stage_ahead_of_its_path_rows():
+    """What Fatrop's structure detection reads: per stage its gap-closing rows, then the
+    rows of that stage's state and input (the first stage's initial state among them)."""
+    prob = _toy("toy gap rows", gaps=True)
+    gaps, paths = prob.row_groups["gap"], prob.row_groups["path"]
+    assert len(gaps) == N and all(rows.size == 2 for rows in gaps)
+    for k in range(N):
+        assert gaps[k].max() < paths[k].min()
+        assert k == 0 or gaps[k].min() > paths[k - 1].max()
+    assert all(prob.equality[r] for rows in gaps for r in rows)
+    # a copy's rows are in its template's order (the compiled stage's rows): gap, then path
+    block = prob.stages.blocks[0]
+    assert [list(rows) for rows in block.g_rows] == \
+        [[*gaps[k], *paths[k][-1:]] for k in range(N)]
+
+
+@pytest.mark.parametrize("solver, tol, gaps", [("ipopt", 1e-10, False), ("snopt", 1e-8, False),
+                                               ("fatrop", 1e-9, True)])
+def test_a_solve_with_compiled_stages_finds_the_symbolic_solution(solver, tol, gaps):
+    """The same solution; Fatrop, which takes the derivatives as its function cache (with the
+    Lagrangian's gradient and full Hessian), on a problem in its stage-structured form."""
     backend = get_solver(solver)
     if backend.availability() is not None:
         pytest.skip(backend.availability())
-    prob = _toy(f"toy solve {solver}")
+    prob = _toy(f"toy solve {solver}", gaps=gaps)
     symbolic = backend.solve(prob, SolverSettings(tol=tol))
     compiled = backend.solve(prob, SolverSettings(tol=tol, derivatives="compiled_stages"))
     assert symbolic.success and compiled.success, (symbolic.status, compiled.status)
@@ -138,7 +171,7 @@ def test_compiled_stages_is_refused_where_it_cannot_apply():
     with pytest.raises(ValueError, match="jit and derivatives: compiled_stages"):
         SolverSettings(jit=True, derivatives="compiled_stages")
     with pytest.raises(ValueError, match="derivatives 'compiled_stages' is supported by solver"):
-        SolverConfig(name="fatrop", derivatives="compiled_stages")
+        SolverConfig(name="sqp", derivatives="compiled_stages")
     with pytest.raises(ValueError, match="built from a stage template"):
         derivative_functions(_toy("toy inline, no template", repeated=False))
 

@@ -1,11 +1,11 @@
 """Contact-implicit trajectory optimisation of the arm pushing the box: the NLP (2) with contact
 activation by STCs (5), distance-triggered activation (6) and friction as STC (8) or CC (1).
 
-Knots k = 0..N, step h (s). Decision variables per stage k = 0..N-1: joint torques tau_k (6,
+Knots k = 0..N, step h (s). Decision variables per stage k = 0..N-1: the state at knot k+1
+(arm q, v (rad, rad/s) and box q_box, v_box (m, m/s or rad, rad/s)), joint torques tau_k (6,
 N m), per contact pair c the normal force fn_c >= 0 and the tangential parts ft_plus_c,
 ft_minus_c >= 0 along (t1, t2) (N), the pair's slack s_c >= 0, the friction law's slack and
-auxiliaries, then the state at knot k+1: arm q, v (rad, rad/s) and box q_box, v_box (m, m/s or
-rad, rad/s). Backward Euler as (2b), the forces of stage k acting at knot k+1:
+auxiliaries. Backward Euler as (2b), the forces of stage k acting at knot k+1:
 
     q_{k+1} = q_k + h v_{k+1}
     ID(q_{k+1}, v_{k+1}, (v_{k+1} - v_k) / h) = tau_k - J_tip(q_{k+1})^T sum_c F_c
@@ -19,6 +19,10 @@ whose trigger is exactly zero (n^T d = 0: a side face, the box at its goal) keep
 counts as active. The tip's centre stays outside the box grown by the tip radius, the link
 frames above the table, the box at its goal at the last knot with its speed (the norm of
 its velocity) within a bound.
+
+The explicit form (`gaps: explicit`) writes the same equations for a stage-structured solver:
+knot k+1's velocities are a stage variable v_next, x_{k+1} = (q_k + h v_next, v_next) is the
+stage's gap-closing row, and every other row is a function of x_k and the stage's variables.
 """
 from __future__ import annotations
 
@@ -64,6 +68,11 @@ class ArmCitoFormulation(Strict):
     activation: Activation = Activation()
     velocity_weight: float = Field(1.0, ge=0, description="w1")
     slack_weight: float = Field(1e4, ge=0, description="w2, the L1 weight of the pair slacks")
+    gaps: Literal["implicit", "explicit"] = Field("implicit", description=(
+        "'implicit': backward Euler on the states of both knots, as (2b); 'explicit': the "
+        "same equations with the next knot's velocities a stage variable v_next, the next "
+        "state x_{k+1} = (q_k + h v_next, v_next) a gap-closing row and the dynamics path "
+        "rows of (x_k, stage variables): the stage structure a Riccati solver (Fatrop) needs"))
 
 
 class ArmHorizon(Strict):
@@ -120,8 +129,21 @@ def stage_template(cfg: ArmCitoFormulation, scene: ArmScene, horizon: ArmHorizon
     b = NlpBuilder()
     x_init, goal = _params(b, scene)
     x_lb, x_ub = _state_bounds(scene)
-    x_k, x_next = b.var("x", x_lb.size, lb=x_lb, ub=x_ub), b.var("x", x_lb.size, lb=x_lb, ub=x_ub)
-    _add_stage(b, cfg, scene, horizon.h, limits, x_k, x_next, x_init, goal)
+    n_arm, n_box, h = len(JOINTS), geo.box_dofs(scene), horizon.h
+    x_k = b.var("x", x_lb.size, lb=x_lb, ub=x_ub)
+    if cfg.gaps == "implicit":
+        x_next = b.var("x", x_lb.size, lb=x_lb, ub=x_ub)
+        _add_stage(b, cfg, scene, h, limits, x_k, _split(x_next, n_arm, n_box), x_init, goal)
+    else:
+        q0, _, qb0, _ = _split(x_k, n_arm, n_box)
+        v_lb, v_ub = x_lb[n_arm:2 * n_arm], x_ub[n_arm:2 * n_arm]
+        v_next = b.var("v_next", n_arm + n_box, lb=np.r_[v_lb, np.full(n_box, -np.inf)],
+                       ub=np.r_[v_ub, np.full(n_box, np.inf)])
+        v1, vb1 = v_next[:n_arm], v_next[n_arm:]
+        q1, qb1 = q0 + h * v1, qb0 + h * vb1
+        _add_stage(b, cfg, scene, h, limits, x_k, (q1, v1, qb1, vb1), x_init, goal)
+        x_next = b.var("x", x_lb.size, lb=x_lb, ub=x_ub)
+        b.gap(x_next - ca.vertcat(q1, v1, qb1, vb1))
     return b.build(structure_key="stage " + repr((cfg, scene, horizon, limits)))
 
 
@@ -149,15 +171,18 @@ def symbolic_nlp(cfg: ArmCitoFormulation, scene: ArmScene, horizon: ArmHorizon,
 
 
 def _add_stage(b: NlpBuilder, cfg: ArmCitoFormulation, scene: ArmScene, h: float,
-               limits: ArmLimits, x_k, x_next, x_init, goal) -> None:
-    """Step k -> k+1: torques, forces and slacks, backward Euler, contact and clearance."""
+               limits: ArmLimits, x_k, next_state, x_init, goal) -> None:
+    """Step k -> k+1: torques, forces and slacks, backward Euler, contact and clearance;
+    `next_state` is knot k+1's (q, v, q_box, v_box), variables (the implicit form, which adds
+    the position updates here) or expressions of x_k and v_next (the explicit form)."""
     n_arm, n_box = len(JOINTS), geo.box_dofs(scene)
     lim = joint_limits()
     mu = scene.box.mu_robot
     fn_max = limits.normal_force_max_n or np.inf
     tau = b.var("tau", n_arm, lb=-lim.effort, ub=lim.effort)
     q0, v0, qb0, vb0 = _split(x_k, n_arm, n_box)
-    q1, v1, qb1, vb1 = _split(x_next, n_arm, n_box)
+    q1, v1, qb1, vb1 = next_state
+    implicit = cfg.gaps == "implicit"
     start_box = x_init[2 * n_arm:2 * n_arm + n_box]
     p_tip, j_tip = geo.tip(scene, q1)
     v_tip = j_tip @ v1
@@ -181,10 +206,12 @@ def _add_stage(b: NlpBuilder, cfg: ArmCitoFormulation, scene: ArmScene, h: float
         slip_velocity = v_tip - geo.box_point_velocity(scene, qb1, vb1, point)
         add_friction(b, fn, [ft_plus[0], ft_plus[1]], [ft_minus[0], ft_minus[1]],
                      [ca.dot(t1, slip_velocity), ca.dot(t2, slip_velocity)], mu, cfg.friction)
-    b.equal(q1 - q0 - h * v1, tag="arm_position")
+    if implicit:
+        b.equal(q1 - q0 - h * v1, tag="arm_position")
     b.equal(dynamics().inverse_dynamics(q1, v1, (v1 - v0) / h) - tau - j_tip.T @ on_tip,
             tag="arm_dynamics")
-    b.equal(qb1 - qb0 - h * vb1, tag="box_position")
+    if implicit:
+        b.equal(qb1 - qb0 - h * vb1, tag="box_position")
     b.equal(_box_mass_matrix(scene) @ (vb1 - vb0) / h - on_box, tag="box_dynamics")
     b.at_least(geo.box_exterior(scene, q1, qb1))
     b.at_least(p_tip[2] - scene.table_height_m - scene.tip.radius_m)
@@ -247,6 +274,8 @@ def label(cfg: ArmCitoFormulation) -> str:
         parts.append(f"ca-{act.task}")
     if act.distance_threshold_m is not None:
         parts.append(f"dist-{act.distance_threshold_m:g}")
+    if cfg.gaps == "explicit":
+        parts.append("explicit")
     return "/".join(parts)
 
 FORMULATIONS.register(FormulationKind(name="arm_cito", config=ArmCitoFormulation,
