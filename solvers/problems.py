@@ -71,6 +71,10 @@ class NlpProblem:
     # stages) where every stage has as many
     var_columns: dict[str, np.ndarray] | None = field(default=None, repr=False)
     row_columns: dict[str, np.ndarray] | None = field(default=None, repr=False)
+    # the same stacked by their number of occurrences (stages), so that a shift moves all
+    # of them in one `advance` (one per variable or tag cost the real-time step 0.24 ms)
+    shift_columns: list[np.ndarray] | None = field(default=None, repr=False)
+    shift_rows: list[np.ndarray] | None = field(default=None, repr=False)
 
     def __post_init__(self):
         if self.var_columns is None:
@@ -79,6 +83,11 @@ class NlpProblem:
             self.row_columns = {tag: np.stack(groups, axis=-1)
                                 for tag, groups in self.row_groups.items()
                                 if len({rows.size for rows in groups}) == 1}
+        if self.shift_columns is None:
+            self.shift_columns = _by_occurrences(c for c in self.var_columns.values()
+                                                 if c.shape[1] > 1)
+        if self.shift_rows is None:
+            self.shift_rows = _by_occurrences(self.row_columns.values())
 
     def encode(self, values: dict[str, np.ndarray], base: np.ndarray | None = None) -> np.ndarray:
         """A primal vector from named trajectories (as `decode` returns them); variables not
@@ -122,9 +131,8 @@ class NlpProblem:
         linearly between occurrences, the last one held."""
         w = np.asarray(w, float)
         out = w.copy()
-        for cols in self.var_columns.values():
-            if cols.shape[1] > 1:
-                out[cols] = advance(w[cols], stages)
+        for cols in self.shift_columns:
+            out[cols] = advance(w[cols], stages)
         return out
 
     def shift_constraints(self, lam_g: np.ndarray, stages: float = 1.0) -> np.ndarray:
@@ -133,7 +141,7 @@ class NlpProblem:
         as many rows; the rest are kept."""
         lam_g = np.asarray(lam_g, float)
         out = lam_g.copy()
-        for rows in self.row_columns.values():
+        for rows in self.shift_rows:
             out[rows] = advance(lam_g[rows], stages)
         for tag, groups in self.row_groups.items():
             if tag in self.row_columns:
@@ -149,6 +157,14 @@ def variable_columns(var_index: dict[str, list[tuple[int, int]]]) -> dict[str, n
     """Each variable's positions in w, (size, occurrences), from its spans (start, size)."""
     return {name: np.array([np.arange(i, i + n) for i, n in spans]).T
             for name, spans in var_index.items()}
+
+
+def _by_occurrences(matrices) -> list[np.ndarray]:
+    """Index matrices (size, occurrences) stacked into one per number of occurrences."""
+    groups: dict[int, list[np.ndarray]] = {}
+    for m in matrices:
+        groups.setdefault(m.shape[1], []).append(m)
+    return [np.concatenate(ms, axis=0) for ms in groups.values()]
 
 
 def _bracket(pos: float, last: int) -> tuple[int, int, float]:
