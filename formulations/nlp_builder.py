@@ -57,9 +57,9 @@ class NlpBuilder:
         parameters in the same order) in the current stage. The first occurrences of the
         template's variables named in `bound` are the given variables of this builder (the
         previous stage's end state, say); its other variables are declared here with its bounds
-        and guesses, in its order. Its gap-closing rows (`gap()` in the template, which must
-        come before its path rows) are this stage's gaps at once, its other rows join this
-        stage's path constraints with their tags, its cost the cost. Returns every occurrence of every template variable by name."""
+        and guesses, in its order. Its gap-closing rows (`gap()` in the template) are this
+        stage's gaps at once, its other rows join this stage's path constraints with their
+        tags, its cost the cost. Returns every occurrence of every template variable by name."""
         if template.param_shapes != self._param_shapes:
             raise ValueError(f"the template's parameters {template.param_shapes} are not this "
                              f"problem's {self._param_shapes}")
