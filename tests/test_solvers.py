@@ -105,6 +105,16 @@ def test_fatrop_with_objective_scaling_converges_where_unscaled_stalls():
     assert np.abs(scaled.lam_g).max() == pytest.approx(lam, rel=0.1)
 
 
+def test_fatrops_interface_options_reach_casadis_interface_not_fatrop():
+    """convexify_strategy is an option of CasADi's Fatrop interface; handed to Fatrop itself
+    it is refused at the solve ("Fatrop option not supported")."""
+    prob = _planning_problem()
+    settings = SolverSettings(max_iter=300, options={
+        "print_level": 0, "convexify_strategy": "eigen-clip", "convexify_margin": 1e-6})
+    res = get_solver("fatrop").solve(prob, settings)
+    assert res.iterations > 0 and np.all(np.isfinite(res.solution))
+
+
 def test_ipopt_refuses_a_second_objective_scaling():
     with pytest.raises(ValueError, match="scales the objective itself"):
         get_solver("ipopt").solve(_planning_problem(), SolverSettings(objective_scaling="gradient"))
