@@ -20,8 +20,6 @@ from typing import NamedTuple
 
 import numpy as np
 
-from hardware.mcap_log import read
-from hardware.messages import planar
 
 TOUCH_M = 1.5e-3       # the disc's gap to the face below which it counts as touching (m)
 MIN_SPEED_MPS = 5e-3   # the block's speed below which a sample is left out (m/s)
@@ -64,24 +62,13 @@ def fit_c(t: np.ndarray, block: np.ndarray, pusher: np.ndarray, side_m: float,
 
 def measured_poses(log: Path) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The log's block poses (3, n) at their stamps t (n,) and the pusher's centres (2, n)
-    interpolated at those stamps (world frame, s, m, rad)."""
-    block, pusher = [], []
-    for topic, _, msg in read(log):
-        if topic == "block_pose":
-            block.append(planar(msg))
-        elif topic == "pusher_pose":
-            pusher.append(planar(msg))
-    if len(block) < 3 or len(pusher) < 2:
-        raise ValueError(f"{log}: {len(block)} block and {len(pusher)} pusher poses; "
+    interpolated at those stamps (world frame, s, m, rad), as a rig's trial is judged on."""
+    from pipeline.tasks.hw_pushing import observed
+    seen = observed(log)
+    if len(seen["t"]) < 3 or not np.all(np.isfinite(seen["pusher"])):
+        raise ValueError(f"{log}: {len(seen['t'])} block poses and no pusher poses to match; "
                          "a fit needs a trial's worth")
-    tb = np.array([s for s, _ in block])
-    order = np.argsort(tb)
-    tb, xb = tb[order], np.array([p for _, p in block])[order].T
-    tp = np.array([s for s, _ in pusher])
-    order = np.argsort(tp)
-    tp, xp = tp[order], np.array([p for _, p in pusher])[order].T
-    keep = (tb >= tp[0]) & (tb <= tp[-1])
-    return tb[keep], xb[:, keep], np.vstack([np.interp(tb[keep], tp, xp[j]) for j in (0, 1)])
+    return seen["t"], seen["block"].T, seen["pusher"].T
 
 
 def main(argv: list[str] | None = None) -> int:
