@@ -71,10 +71,10 @@ class NlpProblem:
     # stages) where every stage has as many
     var_columns: dict[str, np.ndarray] | None = field(default=None, repr=False)
     row_columns: dict[str, np.ndarray] | None = field(default=None, repr=False)
-    # the same stacked by their number of occurrences (stages), so that a shift moves all
-    # of them in one `advance` (one per variable or tag cost the real-time step 0.24 ms)
-    shift_columns: list[np.ndarray] | None = field(default=None, repr=False)
-    shift_rows: list[np.ndarray] | None = field(default=None, repr=False)
+    # the same as one gather each (variables, rows), so that a shift moves every repeated
+    # entry at once (one `advance` per variable or tag cost the real-time step 0.24 ms)
+    shift_columns: "KnotShift | None" = field(default=None, repr=False)
+    shift_rows: "KnotShift | None" = field(default=None, repr=False)
 
     def __post_init__(self):
         if self.var_columns is None:
@@ -84,10 +84,11 @@ class NlpProblem:
                                 for tag, groups in self.row_groups.items()
                                 if len({rows.size for rows in groups}) == 1}
         if self.shift_columns is None:
-            self.shift_columns = _by_occurrences(c for c in self.var_columns.values()
-                                                 if c.shape[1] > 1)
+            self.shift_columns = KnotShift.of(c for c in self.var_columns.values()
+                                              if c.shape[1] > 1)
         if self.shift_rows is None:
-            self.shift_rows = _by_occurrences(self.row_columns.values())
+            self.shift_rows = KnotShift.of(c for c in self.row_columns.values()
+                                           if c.shape[1] > 1)
 
     def encode(self, values: dict[str, np.ndarray], base: np.ndarray | None = None) -> np.ndarray:
         """A primal vector from named trajectories (as `decode` returns them); variables not
@@ -119,9 +120,10 @@ class NlpProblem:
         multipliers), moved `stages` stages on first (a receding-horizon warm start: the
         elapsed time over the step h, interpolated between knots)."""
         if stages:
-            w = self.shift_variables(w, stages)
+            move = self.shift_columns.move(stages)  # the same for w and lam_x
+            w = self.shift_columns.apply(w, move)
             if lam_x is not None:
-                lam_x, lam_g = self.shift_variables(lam_x, stages), \
+                lam_x, lam_g = self.shift_columns.apply(lam_x, move), \
                     self.shift_constraints(lam_g, stages)
         return replace(self, w0=np.array(w, float), lam_x0=lam_x, lam_g0=lam_g)
 
@@ -129,20 +131,14 @@ class NlpProblem:
         """A vector in the variables' layout (a primal solution or lam_x) moved `stages` on:
         occurrence j of every repeated variable takes the value at j + stages, interpolated
         linearly between occurrences, the last one held."""
-        w = np.asarray(w, float)
-        out = w.copy()
-        for cols in self.shift_columns:
-            out[cols] = advance(w[cols], stages)
-        return out
+        return self.shift_columns.apply(w, self.shift_columns.move(stages))
 
     def shift_constraints(self, lam_g: np.ndarray, stages: float = 1.0) -> np.ndarray:
         """Constraint multipliers moved `stages` on: the rows of each tag in stage k take
         those at stage k + stages (interpolated, the last stage held) where those stages have
         as many rows; the rest are kept."""
         lam_g = np.asarray(lam_g, float)
-        out = lam_g.copy()
-        for rows in self.shift_rows:
-            out[rows] = advance(lam_g[rows], stages)
+        out = self.shift_rows.apply(lam_g, self.shift_rows.move(stages))
         for tag, groups in self.row_groups.items():
             if tag in self.row_columns:
                 continue
@@ -159,12 +155,51 @@ def variable_columns(var_index: dict[str, list[tuple[int, int]]]) -> dict[str, n
             for name, spans in var_index.items()}
 
 
-def _by_occurrences(matrices) -> list[np.ndarray]:
-    """Index matrices (size, occurrences) stacked into one per number of occurrences."""
-    groups: dict[int, list[np.ndarray]] = {}
-    for m in matrices:
-        groups.setdefault(m.shape[1], []).append(m)
-    return [np.concatenate(ms, axis=0) for ms in groups.values()]
+@dataclass(frozen=True)
+class KnotShift:
+    """Moves the repeated entries of a vector (a variable's occurrences, a tag's stages) knots
+    on, all in one gather: entry e sits at `dest[e]`, is occurrence `occurrence[e]` of a
+    sequence whose last occurrence is `last[e]`, and that sequence's occurrence k sits at
+    `dest[start[e] + k]` (the entries are stored sequence by sequence). The arithmetic is
+    `advance`'s, entry by entry, so the values are the same."""
+
+    dest: np.ndarray
+    occurrence: np.ndarray  # float, so that occurrence + stages is advance's knot position
+    last: np.ndarray
+    start: np.ndarray
+
+    @classmethod
+    def of(cls, matrices) -> "KnotShift":
+        """From index matrices (size, occurrences): row r of one holds where one entry's
+        occurrences sit."""
+        rows = [row for m in matrices for row in np.asarray(m, int)]
+        sizes = np.array([row.size for row in rows], int)
+        return cls(dest=np.concatenate(rows + [np.zeros(0, int)]),
+                   occurrence=np.concatenate([np.arange(n, dtype=float) for n in sizes]
+                                             + [np.zeros(0)]),
+                   last=np.repeat(sizes - 1, sizes),
+                   start=np.repeat(np.cumsum(sizes) - sizes, sizes))
+
+    def move(self, stages: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Where each entry takes its value from `stages` knots on: the lower and upper
+        source positions and the upper one's weight (0 past the end: the last one held)."""
+        pos = self.occurrence + stages
+        lo = np.floor(pos).astype(int)
+        past = lo >= self.last
+        weight = np.where(past, 0.0, pos - lo)
+        lo = np.where(past, self.last, lo)
+        hi = np.where(past, self.last, lo + 1)
+        return self.dest[self.start + lo], self.dest[self.start + hi], weight
+
+    def apply(self, v: np.ndarray, move: tuple[np.ndarray, np.ndarray, np.ndarray]) -> np.ndarray:
+        """A copy of v with its repeated entries moved as `move` says."""
+        v = np.asarray(v, float)
+        lo, hi, weight = move
+        out = v.copy()
+        with np.errstate(invalid="ignore", over="ignore"):  # held entries may be infinite
+            blended = (1 - weight) * v[lo] + weight * v[hi]
+        out[self.dest] = np.where(weight == 0, v[lo], blended)
+        return out
 
 
 def _bracket(pos: float, last: int) -> tuple[int, int, float]:

@@ -141,3 +141,46 @@ def test_advance_gives_the_knot_by_knot_values_exactly(stages):
     seq[1, 0, -1] = np.inf  # bounds and multipliers may be infinite
     seq[2, 1, 4] = -np.inf
     np.testing.assert_array_equal(advance(seq, stages), _advance_knot_by_knot(seq, stages))
+
+
+@pytest.mark.parametrize("stages", [0.1, 1.0, 1.0 / 9.0, 2.7, 40.0])
+def test_the_shift_in_one_gather_gives_advance_per_variable_and_tag_exactly(stages):
+    from solvers.problems import advance
+    b = NlpBuilder()
+    x = b.var("x", 2)
+    b.equal(x - 1.0, tag="initial_state")
+    for _ in range(5):
+        u = b.var("u", 3)
+        b.at_most(u - 2.0)
+        x_next = b.var("x", 2)
+        b.gap(x_next - x - u[:2])
+        b.end_stage()
+        x = x_next
+    b.cost += ca.sumsqr(x)
+    prob = b.build("staged_vector")
+    rng = np.random.default_rng(4)
+    w = rng.standard_normal(prob.w0.size)
+    w[prob.var_columns["u"][1, 3]] = np.inf  # bounds and multipliers may be infinite
+    lam_g = rng.standard_normal(prob.lbg.size)
+    expected_w = w.copy()
+    for cols in prob.var_columns.values():
+        expected_w[cols] = advance(w[cols], stages)
+    expected_g = lam_g.copy()
+    for rows in prob.row_columns.values():
+        expected_g[rows] = advance(lam_g[rows], stages)
+    np.testing.assert_array_equal(prob.shift_variables(w, stages), expected_w)
+    np.testing.assert_array_equal(prob.shift_constraints(lam_g, stages), expected_g)
+    started = prob.started_from(w, w, lam_g, stages)
+    np.testing.assert_array_equal(started.w0, expected_w)
+    np.testing.assert_array_equal(started.lam_x0, expected_w)
+    np.testing.assert_array_equal(started.lam_g0, expected_g)
+
+
+def test_a_problem_with_nothing_repeated_shifts_to_itself():
+    b = NlpBuilder()
+    x = b.var("x", 2)
+    b.equal(x - 1.0, tag="initial_state")
+    b.cost += ca.sumsqr(x)
+    prob = b.build("nothing_repeated")
+    w = np.array([3.0, 4.0])
+    np.testing.assert_array_equal(prob.started_from(w, w, np.ones(2), 0.5).w0, w)
