@@ -130,6 +130,26 @@ conditions:
     task: {slider: {c_m: 0.05}, reference: {kind: path, file: paths/letter_u.csv, speed_mps: 0.04},
            success: {tracking_error_mean_m: 0.0310}}
 
+  # added in session 14, before its first rig run: the classic real-time iteration, one SQP
+  # iteration a control step (Diehl's scheme), beside the two of nlp_stc_rti (see hw_line.yaml)
+  - name: nlp_stc_rti1_n
+    formulation: *stc
+    solver: {<<: *sqp_rti, max_iter: 1}
+    initial_solver: *ipopt_warm
+    task: {success: {tracking_error_mean_m: 0.0313}}
+  - name: nlp_stc_rti1_e
+    formulation: *stc
+    solver: {<<: *sqp_rti, max_iter: 1}
+    initial_solver: *ipopt_warm
+    task: {reference: {kind: path, file: paths/letter_e.csv, speed_mps: 0.04},
+           success: {tracking_error_mean_m: 0.0332}}
+  - name: nlp_stc_rti1_u
+    formulation: *stc
+    solver: {<<: *sqp_rti, max_iter: 1}
+    initial_solver: *ipopt_warm
+    task: {reference: {kind: path, file: paths/letter_u.csv, speed_mps: 0.04},
+           success: {tracking_error_mean_m: 0.0310}}
+
 report:
   paper:
     nlp_stc_n: {tracking_error_mean_m: 0.0313, compute_time_mean_s: 0.017}

@@ -114,6 +114,15 @@ conditions:
     initial_solver: *ipopt_warm
     task: {slider: {c_m: 0.05}}
 
+  # added in session 14, before its first rig run: the classic real-time iteration, one SQP
+  # iteration a control step (Diehl's scheme), beside the two of nlp_stc_rti. Offline, on one
+  # lap of the circle on the controllers' model, HPIPM's two QPs are 0.76 of the 0.85 ms
+  # CasADi call, and one iteration costs 1.03 ms a step against 1.38 at the same 7.5 mm error
+  - name: nlp_stc_rti1
+    formulation: *stc
+    solver: {<<: *sqp_rti, max_iter: 1}
+    initial_solver: *ipopt_warm
+
 report:
   metrics: [tracking_error_mean_m, tracking_error_max_m, path_error_mean_m, compute_time_mean_s,
             compute_time_p99_s, control_rate_hz, deadline_misses, measurement_age_mean_s,
