@@ -130,13 +130,30 @@ conditions:
     solver: *ipopt
     task: {scene: {pairs: *centre_pairs}}
 
+  # A homotopy on the slack weights, both sides (added in session 15, after the runs above):
+  # every slack weight (w2 and the friction law's) times 1e-4, then 1e-2, then the declared
+  # weights, each solve from the previous solution. Every failure of the two IPOPT columns is
+  # a converged plan paying slack to push from a distance; a low weight first lets the plan
+  # find a push that the rising weight then draws into contact. Chosen on the 9 goals that
+  # ipopt_with_ca fails, among three schedules tried once each (a scratch script): factors
+  # 1e-3, 1e-2, 1e-1 rescued 5 of the 9, 1e-2 alone 4, 1e-4 then 1e-2 7 (trials 0 and 88
+  # still fail). Declared here for both sides before its first full run on the 100 goals.
+  - name: ipopt_with_ca_slack_homotopy
+    formulation: {kind: arm_cito, friction: *stc, activation: *ca, slack_homotopy: [1.0e-4, 1.0e-2]}
+    solver: *ipopt
+  - name: ipopt_without_ca_slack_homotopy
+    formulation: {kind: arm_cito, friction: *stc, slack_homotopy: [1.0e-4, 1.0e-2]}
+    solver: *ipopt
+
 report:
   baseline: ipopt_without_ca
   layout: table1
   pairs: [[ipopt_with_ca, ipopt_without_ca], [snopt_with_ca, snopt_without_ca],
           [ipopt_with_ca, ipopt_fixed_mask], [ipopt_monotone_with_ca, ipopt_monotone_without_ca],
           [ipopt_with_ca_cc_friction, ipopt_without_ca_cc_friction],
-          [ipopt_with_ca_centre, ipopt_without_ca_centre], [ipopt_with_ca, ipopt_with_ca_centre]]
+          [ipopt_with_ca_centre, ipopt_without_ca_centre], [ipopt_with_ca, ipopt_with_ca_centre],
+          [ipopt_with_ca_slack_homotopy, ipopt_without_ca_slack_homotopy],
+          [ipopt_with_ca_slack_homotopy, ipopt_with_ca]]
   time_shift_s: 0.1
   metrics: [replay_success, replay_final_error, box_final_error_m, phantom_force_max_n, friction_violation_max_n, active_pairs,
             normal_force_max_n]

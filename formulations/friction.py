@@ -59,7 +59,7 @@ def friction_label(friction: CCFriction | STCFriction) -> str:
 
 
 def add_friction(b: NlpBuilder, fn, ft_plus, ft_minus, slip, mu: float,
-                 friction: CCFriction | STCFriction) -> None:
+                 friction: CCFriction | STCFriction, slack_scale=1.0) -> None:
     """Constrain the tangential components ft_plus[j], ft_minus[j] >= 0 along each direction
     j of a tangent basis by the friction law `friction` for one contact; `ft_plus`,
     `ft_minus` and `slip` are sequences with one entry per direction (or one expression each
@@ -74,13 +74,14 @@ def add_friction(b: NlpBuilder, fn, ft_plus, ft_minus, slip, mu: float,
     |.| smoothed as sqrt(. ^ 2 + eps ^ 2) (equal slips trigger nothing). CC (1) with one gamma
     shared by the directions (the polyhedral maximal-dissipation law itself). A
     penalised slack s >= 0 (weight `slack_weight`, L1 exact penalty) relaxes the triggered or
-    complementarity products when the weight is positive.
+    complementarity products when the weight is positive; `slack_scale` multiplies the weight
+    (a number, or a parameter: a step of a homotopy on the slack weights).
     """
     ft_plus, ft_minus, slip = (list(v) if isinstance(v, (list, tuple)) else [v]
                                for v in (ft_plus, ft_minus, slip))
     if friction.slack_weight > 0:
         slack = b.var("slack", 1, lb=0.0)
-        b.cost += friction.slack_weight * slack
+        b.cost += slack_scale * friction.slack_weight * slack
     else:
         slack = 0
     parts = [f for pair in zip(ft_plus, ft_minus) for f in pair]

@@ -206,6 +206,8 @@ def _edited(tmp_path, source: Path, old: str, new: str) -> Path:
      ("formulation.friction.homotopy", "qs_planning")),
     (TRANSLATION, '- {face: "-x", extent: face}',                                  # a point
      '- {face: "-x", extent: face, lateral_m: 0.02}', ("pairs", "extent: face", "lateral_m")),
+    (TRANSLATION, "slack_homotopy: [1.0e-4, 1.0e-2]", "slack_homotopy: [1.0e-2, 1.0e-4]",
+     ("slack_homotopy", "increasing")),                                           # decreasing
 ])
 def test_a_bad_scene_is_refused_naming_its_keys(tmp_path, source, old, new, expected):
     with pytest.raises(ConfigError) as exc:
@@ -383,3 +385,26 @@ def test_the_explicit_form_writes_the_same_equations(translation):
         np.testing.assert_allclose(rows_e[tag], rows_i[tag], rtol=1e-10, atol=1e-10)
     assert np.abs(rows_i["arm_position"]).max() < 1e-12
     assert np.abs(rows_e["gap"]).max() < 1e-12
+
+
+def test_the_slack_scale_multiplies_every_slack_weight(translation):
+    """The objective at one point with slack_scale 0.01 and 1 differs by 0.99 times the
+    weighted sum of the pair slacks (w2) and the friction law's slacks (its own weight)."""
+    cond = translation.condition("ipopt_with_ca")
+    task, form = cond.task, cond.formulation
+    start, goal = arm_pushing.start_state(task), np.array([0.8, 0.1])
+    problems = [build(form, task.scene, task.horizon, task.limits, start, goal, scale)
+                for scale in (0.01, 1.0)]
+    point = np.random.default_rng(5).uniform(0.0, 0.5, problems[0].w.shape[0])
+    f = [float(ca.Function("f", [p.w, p.p], [p.f])(point, p.p_value)) for p in problems]
+    values = problems[0].decode(point)
+    slacks = form.slack_weight * sum(values[f"s_{c}"].sum() for c in range(4)) \
+        + form.friction.slack_weight * values["slack"].sum()
+    assert f[1] - f[0] == pytest.approx(0.99 * slacks, rel=1e-9)
+
+
+def test_a_slack_homotopy_solves_at_each_factor_then_at_the_declared_weights(translation):
+    cond = translation.condition("ipopt_with_ca_slack_homotopy")
+    out = arm_pushing.run(cond, {"goal_x": 0.656, "goal_y": -0.038}, 120)
+    assert out.metrics["solver_homotopy_solves"] == len(cond.formulation.slack_homotopy) + 1
+    assert out.metrics["success"], out.metrics["failure_reason"]

@@ -31,7 +31,7 @@ from typing import Literal
 
 import casadi as ca
 import numpy as np
-from pydantic import Field
+from pydantic import Field, model_validator
 
 from formulations.arm import geometry as geo
 from formulations.arm.scene import ArmScene
@@ -68,11 +68,25 @@ class ArmCitoFormulation(Strict):
     activation: Activation = Activation()
     velocity_weight: float = Field(1.0, ge=0, description="w1")
     slack_weight: float = Field(1e4, ge=0, description="w2, the L1 weight of the pair slacks")
+    slack_homotopy: tuple[float, ...] = Field((), description=(
+        "factors on every slack weight (w2 and the friction law's), increasing in (0, 1): the "
+        "NLP is solved at each in turn, every solve from the previous solution, before the "
+        "solve at the declared weights"))
     gaps: Literal["implicit", "explicit"] = Field("implicit", description=(
         "'implicit': backward Euler on the states of both knots, as (2b); 'explicit': the "
         "same equations with the next knot's velocities a stage variable v_next, the next "
         "state x_{k+1} = (q_k + h v_next, v_next) a gap-closing row and the dynamics path "
         "rows of (x_k, stage variables): the stage structure a Riccati solver (Fatrop) needs"))
+
+
+    @model_validator(mode="after")
+    def _homotopy_increasing(self):
+        steps = [*self.slack_homotopy, 1.0]
+        if any(not 0 < f < 1 for f in self.slack_homotopy) or \
+                any(b <= a for a, b in zip(steps, steps[1:])):
+            raise ValueError(f"slack_homotopy: factors increasing in (0, 1), got "
+                             f"{list(self.slack_homotopy)}")
+        return self
 
 
 class ArmHorizon(Strict):
@@ -117,23 +131,25 @@ def _state_bounds(scene: ArmScene) -> tuple[np.ndarray, np.ndarray]:
 
 
 def _params(b: NlpBuilder, scene: ArmScene):
-    """The parameters 'x_init' (the start state) and 'goal' (the box's goal coordinates)."""
+    """The parameters 'x_init' (the start state), 'goal' (the box's goal coordinates) and
+    'slack_scale' (a factor on every slack weight, 1 but in a homotopy's earlier solves)."""
     n_box = geo.box_dofs(scene)
     return (b.param("x_init", np.zeros(2 * len(JOINTS) + 2 * n_box)),
-            b.param("goal", np.zeros(n_box)))
+            b.param("goal", np.zeros(n_box)), b.param("slack_scale", np.ones(1)))
 
 
 def stage_template(cfg: ArmCitoFormulation, scene: ArmScene, horizon: ArmHorizon,
                    limits: ArmLimits) -> NlpProblem:
     """One stage k -> k+1 as its own NLP, variables x_k, x_{k+1} and the stage's inputs."""
     b = NlpBuilder()
-    x_init, goal = _params(b, scene)
+    x_init, goal, slack_scale = _params(b, scene)
     x_lb, x_ub = _state_bounds(scene)
     n_arm, n_box, h = len(JOINTS), geo.box_dofs(scene), horizon.h
     x_k = b.var("x", x_lb.size, lb=x_lb, ub=x_ub)
     if cfg.gaps == "implicit":
         x_next = b.var("x", x_lb.size, lb=x_lb, ub=x_ub)
-        _add_stage(b, cfg, scene, h, limits, x_k, _split(x_next, n_arm, n_box), x_init, goal)
+        _add_stage(b, cfg, scene, h, limits, x_k, _split(x_next, n_arm, n_box), x_init, goal,
+                   slack_scale)
     else:
         q0, _, qb0, _ = _split(x_k, n_arm, n_box)
         v_lb, v_ub = x_lb[n_arm:2 * n_arm], x_ub[n_arm:2 * n_arm]
@@ -141,7 +157,8 @@ def stage_template(cfg: ArmCitoFormulation, scene: ArmScene, horizon: ArmHorizon
                        ub=np.r_[v_ub, np.full(n_box, np.inf)])
         v1, vb1 = v_next[:n_arm], v_next[n_arm:]
         q1, qb1 = q0 + h * v1, qb0 + h * vb1
-        _add_stage(b, cfg, scene, h, limits, x_k, (q1, v1, qb1, vb1), x_init, goal)
+        _add_stage(b, cfg, scene, h, limits, x_k, (q1, v1, qb1, vb1), x_init, goal,
+                   slack_scale)
         x_next = b.var("x", x_lb.size, lb=x_lb, ub=x_ub)
         b.gap(x_next - ca.vertcat(q1, v1, qb1, vb1))
     return b.build(structure_key="stage " + repr((cfg, scene, horizon, limits)))
@@ -156,7 +173,7 @@ def symbolic_nlp(cfg: ArmCitoFormulation, scene: ArmScene, horizon: ArmHorizon,
     stage = stage_template(cfg, scene, horizon, limits)
     x_lb, x_ub = _state_bounds(scene)
     b = NlpBuilder()
-    x_init, goal = _params(b, scene)
+    x_init, goal, _ = _params(b, scene)
     x_k = b.var("x", x_lb.size, lb=x_lb, ub=x_ub)
     b.equal(x_k - x_init, tag="initial_state")
     for _ in range(horizon.n):
@@ -171,8 +188,9 @@ def symbolic_nlp(cfg: ArmCitoFormulation, scene: ArmScene, horizon: ArmHorizon,
 
 
 def _add_stage(b: NlpBuilder, cfg: ArmCitoFormulation, scene: ArmScene, h: float,
-               limits: ArmLimits, x_k, next_state, x_init, goal) -> None:
-    """Step k -> k+1: torques, forces and slacks, backward Euler, contact and clearance;
+               limits: ArmLimits, x_k, next_state, x_init, goal, slack_scale) -> None:
+    """Step k -> k+1: torques, forces and slacks (their weights times `slack_scale`), backward
+    Euler, contact and clearance;
     `next_state` is knot k+1's (q, v, q_box, v_box), variables (the implicit form, which adds
     the position updates here) or expressions of x_k and v_next (the explicit form)."""
     n_arm, n_box = len(JOINTS), geo.box_dofs(scene)
@@ -193,7 +211,7 @@ def _add_stage(b: NlpBuilder, cfg: ArmCitoFormulation, scene: ArmScene, h: float
         ft_plus = b.var(f"ft_plus_{c}", 2, lb=0.0)
         ft_minus = b.var(f"ft_minus_{c}", 2, lb=0.0)
         slack = b.var(f"s_{c}", 1, lb=0.0)
-        b.cost += cfg.slack_weight * slack
+        b.cost += slack_scale * cfg.slack_weight * slack
         point, normal, t1, t2 = geo.pair_frame(scene, pair, qb1, p_tip)
         ft = ft_plus - ft_minus
         force = fn * normal + ft[0] * t1 + ft[1] * t2
@@ -205,7 +223,8 @@ def _add_stage(b: NlpBuilder, cfg: ArmCitoFormulation, scene: ArmScene, h: float
         _add_activation(b, cfg.activation, normal, goal, qb1, start_box, scene, phi, fn, slack)
         slip_velocity = v_tip - geo.box_point_velocity(scene, qb1, vb1, point)
         add_friction(b, fn, [ft_plus[0], ft_plus[1]], [ft_minus[0], ft_minus[1]],
-                     [ca.dot(t1, slip_velocity), ca.dot(t2, slip_velocity)], mu, cfg.friction)
+                     [ca.dot(t1, slip_velocity), ca.dot(t2, slip_velocity)], mu, cfg.friction,
+                     slack_scale)
     if implicit:
         b.equal(q1 - q0 - h * v1, tag="arm_position")
     b.equal(dynamics().inverse_dynamics(q1, v1, (v1 - v0) / h) - tau - j_tip.T @ on_tip,
@@ -241,12 +260,14 @@ def _add_activation(b: NlpBuilder, act: Activation, normal, goal, q_box, start_b
 
 
 def build(cfg: ArmCitoFormulation, scene: ArmScene, horizon: ArmHorizon, limits: ArmLimits,
-          x_init: np.ndarray, goal: np.ndarray) -> NlpProblem:
+          x_init: np.ndarray, goal: np.ndarray, slack_scale: float = 1.0) -> NlpProblem:
     """The NLP of one trial from the trivial guess: every knot at the start state (the arm
-    still, the box at rest where it starts), zero torques, forces and slacks."""
+    still, the box at rest where it starts), zero torques, forces and slacks; every slack
+    weight times `slack_scale`."""
     base = symbolic_nlp(cfg, scene, horizon, limits)
     guess = {"x": np.repeat(np.asarray(x_init, float)[:, None], horizon.n + 1, axis=1)}
-    return base.with_values({"x_init": x_init, "goal": goal}, guess)
+    return base.with_values({"x_init": x_init, "goal": goal, "slack_scale": slack_scale},
+                            guess)
 
 
 def plan(problem: NlpProblem, solution: np.ndarray) -> dict[str, np.ndarray]:
@@ -276,6 +297,8 @@ def label(cfg: ArmCitoFormulation) -> str:
         parts.append(f"dist-{act.distance_threshold_m:g}")
     if cfg.gaps == "explicit":
         parts.append("explicit")
+    if cfg.slack_homotopy:
+        parts.append("slack-homotopy")
     return "/".join(parts)
 
 FORMULATIONS.register(FormulationKind(name="arm_cito", config=ArmCitoFormulation,

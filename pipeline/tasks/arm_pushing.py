@@ -25,6 +25,7 @@ from pipeline.tasks.arm_recording import record_arm
 from pipeline.tasks.outcome import TrialOutcome, solve_columns
 from pipeline.tasks.registry import TASKS, TaskKind
 from solvers.compiled_stages import compile_stages
+from solvers.homotopy import solve_in_turn
 from solvers.registry import get_solver
 
 
@@ -281,9 +282,10 @@ def replay_metrics(task: ArmPushingTask, traj: dict, x_init: np.ndarray,
 def run(condition, sample: dict, time_limit_s: float) -> TrialOutcome:
     task = condition.task
     x_init, goal = start_state(task), goal_of(task, sample)
-    problem = build(condition.formulation, task.scene, task.horizon, task.limits, x_init, goal)
-    cfg = condition.solver
-    res = get_solver(cfg.name).solve(problem, cfg, time_limit_s)
+    form, cfg = condition.formulation, condition.solver
+    problem, res = solve_in_turn(
+        (build(form, task.scene, task.horizon, task.limits, x_init, goal, scale)
+         for scale in (*form.slack_homotopy, 1.0)), get_solver(cfg.name), cfg, time_limit_s)
     traj = plan(problem, res.solution)
     geo = knot_geometry(task.scene, traj["q"], traj["v"], traj["q_box"], traj["v_box"])
     m = evaluate(task, traj, geo, goal)

@@ -8,7 +8,6 @@ within tolerance of the goal and the friction law within tolerance at every knot
 """
 from __future__ import annotations
 
-from dataclasses import replace
 from typing import Literal
 
 import numpy as np
@@ -24,6 +23,7 @@ from pipeline.tasks.outcome import TrialOutcome, solve_columns
 from pipeline.tasks.pushing.recording import record_pushing
 from pipeline.tasks.registry import TASKS, TaskKind
 from plants.exact_plant import ExactPlant, execute_step
+from solvers.homotopy import solve_in_turn
 from solvers.problems import NlpProblem
 from solvers.registry import get_solver
 from solvers.result import SolveResult
@@ -75,26 +75,11 @@ def sample(task, rng: np.random.Generator) -> dict:
 
 def solve_plan(build, friction, backend, settings: SolverSettings,
                time_limit_s: float) -> tuple[NlpProblem, SolveResult]:
-    """Solve the planning NLP `build(friction)`; with a homotopy, solve at each width in turn,
-    every solve starting from the previous solution. Times and iterations are summed over the
-    solves."""
+    """Solve the planning NLP `build(friction)`; with a homotopy, at each width in turn, every
+    solve from the previous solution (solvers.homotopy)."""
     widths = [*getattr(friction, "homotopy", ()), getattr(friction, "eps", None)]
-    results, w0 = [], None
-    for eps in widths:
-        problem = build(friction if eps is None else friction.model_copy(update={"eps": eps}))
-        if w0 is not None:
-            problem = replace(problem, w0=w0)
-        # the trial's limit for every solve, so one built solver serves every trial (the
-        # sandbox enforces the trial's own limit)
-        res = backend.solve(problem, settings, time_limit_s)
-        results.append(res)
-        w0 = res.solution
-    return problem, replace(res, iterations=sum(r.iterations for r in results),
-                            wall_time_s=sum(r.wall_time_s for r in results),
-                            solver_time_s=sum(r.solver_time_s for r in results),
-                            extras={**res.extras, "homotopy_solves": len(results),
-                                    "build_time_s": sum(r.extras.get("build_time_s", 0.0)
-                                                        for r in results)})
+    return solve_in_turn((build(friction if eps is None else friction.model_copy(
+        update={"eps": eps})) for eps in widths), backend, settings, time_limit_s)
 
 
 def plan_modes(u: np.ndarray, slip_threshold: float) -> np.ndarray:
