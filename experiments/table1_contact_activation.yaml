@@ -144,6 +144,16 @@ conditions:
   - name: ipopt_without_ca_slack_homotopy
     formulation: {kind: arm_cito, friction: *stc, slack_homotopy: [1.0e-4, 1.0e-2]}
     solver: *ipopt
+  # the same homotopy on the CC-friction extra, both sides (declared after the two columns
+  # above ran: with CA 97%, without 92%; the schedule unchanged)
+  - name: ipopt_with_ca_cc_friction_slack_homotopy
+    formulation: {kind: arm_cito, friction: {kind: cc, slack_weight: 1.0e4}, activation: *ca,
+                  slack_homotopy: [1.0e-4, 1.0e-2]}
+    solver: *ipopt
+  - name: ipopt_without_ca_cc_friction_slack_homotopy
+    formulation: {kind: arm_cito, friction: {kind: cc, slack_weight: 1.0e4},
+                  slack_homotopy: [1.0e-4, 1.0e-2]}
+    solver: *ipopt
 
 report:
   baseline: ipopt_without_ca
@@ -153,7 +163,8 @@ report:
           [ipopt_with_ca_cc_friction, ipopt_without_ca_cc_friction],
           [ipopt_with_ca_centre, ipopt_without_ca_centre], [ipopt_with_ca, ipopt_with_ca_centre],
           [ipopt_with_ca_slack_homotopy, ipopt_without_ca_slack_homotopy],
-          [ipopt_with_ca_slack_homotopy, ipopt_with_ca]]
+          [ipopt_with_ca_slack_homotopy, ipopt_with_ca],
+          [ipopt_with_ca_cc_friction_slack_homotopy, ipopt_without_ca_cc_friction_slack_homotopy]]
   time_shift_s: 0.1
   metrics: [replay_success, replay_final_error, box_final_error_m, phantom_force_max_n, friction_violation_max_n, active_pairs,
             normal_force_max_n]
