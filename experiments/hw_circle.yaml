@@ -36,6 +36,7 @@ anchors:                            # as in hw_line.yaml
     options: {qpsol: hpipm, print_iteration: false, print_header: false, print_status: false,
               qpsol_options: {hpipm: {mode: speed_abs, res_g_max: 1.0e-6, res_b_max: 1.0e-6,
                                       res_d_max: 1.0e-6, res_m_max: 1.0e-6}}}
+  sqp_rti1: &sqp_rti1 {<<: *sqp_rti, max_iter: 1}   # the classic RTI: one SQP iteration a step
 
 task:
   reference: {kind: circle, radius_m: 0.15, laps: 5, angular_velocity_radps: 0.3}
@@ -103,16 +104,14 @@ conditions:
     task: {slider: {c_m: 0.05}, rig: {sim: {profile: {pushes: *pushes}}}}
 
   # added in session 14, before its first rig run: the classic real-time iteration, one SQP
-  # iteration a control step (Diehl's scheme), beside the two of nlp_stc_rti. Offline, on one
-  # lap of the circle on the controllers' model, HPIPM's two QPs are 0.76 of the 0.85 ms
-  # CasADi call, and one iteration costs 1.03 ms a step against 1.38 at the same 7.5 mm error
+  # iteration a control step (Diehl's scheme), beside the two of nlp_stc_rti (see hw_line.yaml)
   - name: nlp_stc_rti1
     formulation: *stc
-    solver: {<<: *sqp_rti, max_iter: 1}
+    solver: *sqp_rti1
     initial_solver: *ipopt_warm
   - name: nlp_stc_rti1_pushed
     formulation: *stc
-    solver: {<<: *sqp_rti, max_iter: 1}
+    solver: *sqp_rti1
     initial_solver: *ipopt_warm
     task: {rig: {sim: {profile: {pushes: *pushes}}}}
 

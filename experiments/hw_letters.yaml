@@ -39,6 +39,7 @@ anchors:                            # as in hw_line.yaml
     options: {qpsol: hpipm, print_iteration: false, print_header: false, print_status: false,
               qpsol_options: {hpipm: {mode: speed_abs, res_g_max: 1.0e-6, res_b_max: 1.0e-6,
                                       res_d_max: 1.0e-6, res_m_max: 1.0e-6}}}
+  sqp_rti1: &sqp_rti1 {<<: *sqp_rti, max_iter: 1}   # the classic RTI: one SQP iteration a step
 
 task:
   reference: {kind: path, file: paths/letter_n.csv, speed_mps: 0.04}
@@ -134,18 +135,18 @@ conditions:
   # iteration a control step (Diehl's scheme), beside the two of nlp_stc_rti (see hw_line.yaml)
   - name: nlp_stc_rti1_n
     formulation: *stc
-    solver: {<<: *sqp_rti, max_iter: 1}
+    solver: *sqp_rti1
     initial_solver: *ipopt_warm
     task: {success: {tracking_error_mean_m: 0.0313}}
   - name: nlp_stc_rti1_e
     formulation: *stc
-    solver: {<<: *sqp_rti, max_iter: 1}
+    solver: *sqp_rti1
     initial_solver: *ipopt_warm
     task: {reference: {kind: path, file: paths/letter_e.csv, speed_mps: 0.04},
            success: {tracking_error_mean_m: 0.0332}}
   - name: nlp_stc_rti1_u
     formulation: *stc
-    solver: {<<: *sqp_rti, max_iter: 1}
+    solver: *sqp_rti1
     initial_solver: *ipopt_warm
     task: {reference: {kind: path, file: paths/letter_u.csv, speed_mps: 0.04},
            success: {tracking_error_mean_m: 0.0310}}

@@ -40,6 +40,7 @@ anchors:
     options: {qpsol: hpipm, print_iteration: false, print_header: false, print_status: false,
               qpsol_options: {hpipm: {mode: speed_abs, res_g_max: 1.0e-6, res_b_max: 1.0e-6,
                                       res_d_max: 1.0e-6, res_m_max: 1.0e-6}}}
+  sqp_rti1: &sqp_rti1 {<<: *sqp_rti, max_iter: 1}   # the classic RTI: one SQP iteration a step
 
 task:
   kind: hw_pushing
@@ -120,7 +121,7 @@ conditions:
   # CasADi call, and one iteration costs 1.03 ms a step against 1.38 at the same 7.5 mm error
   - name: nlp_stc_rti1
     formulation: *stc
-    solver: {<<: *sqp_rti, max_iter: 1}
+    solver: *sqp_rti1
     initial_solver: *ipopt_warm
 
 report:

@@ -78,7 +78,6 @@ class ArmCitoFormulation(Strict):
         "state x_{k+1} = (q_k + h v_next, v_next) a gap-closing row and the dynamics path "
         "rows of (x_k, stage variables): the stage structure a Riccati solver (Fatrop) needs"))
 
-
     @model_validator(mode="after")
     def _homotopy_increasing(self):
         steps = [*self.slack_homotopy, 1.0]
@@ -190,9 +189,9 @@ def symbolic_nlp(cfg: ArmCitoFormulation, scene: ArmScene, horizon: ArmHorizon,
 def _add_stage(b: NlpBuilder, cfg: ArmCitoFormulation, scene: ArmScene, h: float,
                limits: ArmLimits, x_k, next_state, x_init, goal, slack_scale) -> None:
     """Step k -> k+1: torques, forces and slacks (their weights times `slack_scale`), backward
-    Euler, contact and clearance;
-    `next_state` is knot k+1's (q, v, q_box, v_box), variables (the implicit form, which adds
-    the position updates here) or expressions of x_k and v_next (the explicit form)."""
+    Euler, contact and clearance; `next_state` is knot k+1's (q, v, q_box, v_box), variables
+    (the implicit form, which adds the position updates here) or expressions of x_k and v_next
+    (the explicit form)."""
     n_arm, n_box = len(JOINTS), geo.box_dofs(scene)
     lim = joint_limits()
     mu = scene.box.mu_robot
