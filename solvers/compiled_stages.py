@@ -3,14 +3,16 @@ that stage's compiled derivatives: the solver setting `derivatives: compiled_sta
 
 CasADi's own derivatives of the arm's NLP are evaluated by its SX virtual machine, about 12 ms
 an IPOPT iteration, most of it the Hessian; compiling the whole expanded problem makes tens of
-megabytes of C that gcc does not finish. One stage's Jacobian, gradient and Lagrangian Hessian
-(upper triangle) are generated as C, compiled once with gcc -O1 (`STC_CIP_GCC_OPT` names another
-level: the tests use -O0, 7x faster to compile, 4x slower to run) and kept in a cache directory
-named by the hash of the source and the compiler (`STC_CIP_COMPILED_DIR`, default
-`.cache/compiled` in the project), so a condition compiles once on a machine. The whole problem's
-`jac_g`, `grad_f` and `hess_lag` (the nlpsol options that replace CasADi's own) map the stage
-functions over the copies and scatter their nonzeros into the problem's patterns with constant
-sparse matrices (the Hessian's overlapping entries, a state shared by two stages, are summed).
+megabytes of C that gcc does not finish. One stage's constraints, Jacobian, gradient and
+Lagrangian Hessian (upper triangle) are generated as C, compiled once with gcc -O1
+(`STC_CIP_GCC_OPT` names another level: the tests use -O0, 7x faster to compile, 4x slower to
+run) and kept in a cache directory named by the hash of the source and the compiler
+(`STC_CIP_COMPILED_DIR`, default `.cache/compiled` in the project), so a condition compiles
+once on a machine. The whole problem's
+`jac_g`, `grad_f`, `hess_lag` and `nlp_g` (the nlpsol options and cache entry that replace
+CasADi's own) map the stage functions over the copies and scatter their nonzeros into the
+problem's patterns with constant sparse matrices (the Hessian's overlapping entries, a state
+shared by two stages, are summed).
 The rows and the cost in no stage (boundary conditions) keep CasADi's symbolic derivatives.
 The functions take the parameters followed by the objective's scale factor, as
 solvers.casadi_nlp passes them.
@@ -56,10 +58,11 @@ def _compiler() -> str:
 
 
 def _stage_functions(block: StageBlock, i: int) -> list[ca.Function]:
-    """The stage's (g, dg/dz), (f, df/dz) and triu(d2(lam_f f + lam_g'g)/dz2)."""
+    """The stage's g, (g, dg/dz), (f, df/dz) and triu(d2(lam_f f + lam_g'g)/dz2)."""
     lam_f, lam_g = ca.SX.sym("lam_f"), ca.SX.sym("lam_g", block.g.shape[0])
     hess = ca.triu(ca.hessian(lam_f * block.f + ca.dot(lam_g, block.g), block.z)[0])
-    return [ca.Function(f"stage{i}_jac", [block.z, block.p], [block.g, ca.jacobian(block.g, block.z)]),
+    return [ca.Function(f"stage{i}_g", [block.z, block.p], [block.g]),
+            ca.Function(f"stage{i}_jac", [block.z, block.p], [block.g, ca.jacobian(block.g, block.z)]),
             ca.Function(f"stage{i}_grad", [block.z, block.p], [block.f, ca.gradient(block.f, block.z)]),
             ca.Function(f"stage{i}_hess", [block.z, block.p, lam_f, lam_g], [hess])]
 
@@ -127,7 +130,7 @@ def derivative_functions(problem: NlpProblem) -> dict[str, ca.Function]:
     g_r, jac_r = rest_jac(w, p)
     f_r, grad_r = rest_grad(w, p)
     hess_r = rest_hess(w, p, scale * lam_f, lam_g[rest_rows.tolist()])
-    g_parts, g_order = [g_r], [rest_rows]
+    g_parts, g_only, g_order = [g_r], [rest_jac(w, p)[0]], [rest_rows]
     rr, rc = _triplets(rest_jac.sparsity_out(1))
     jac_vals, jac_rows, jac_cols = [jac_r.nz[:]], [rest_rows[rr]], [rc]
     f_val, grad_vals, grad_targets = f_r, [grad_r.nz[:]], [_triplets(rest_grad.sparsity_out(1))[0]]
@@ -141,6 +144,7 @@ def derivative_functions(problem: NlpProblem) -> dict[str, ca.Function]:
         f_k, grad_k = compiled[f"stage{i}_grad"].map(copies)(z, p)
         hess_k = compiled[f"stage{i}_hess"].map(copies)(z, p, scale * lam_f, lam)
         g_parts.append(ca.vec(g_k))
+        g_only.append(ca.vec(compiled[f"stage{i}_g"].map(copies)(z, p)))
         g_order.append(block.g_rows.ravel())
         jr, jc = _triplets(compiled[f"stage{i}_jac"].sparsity_out(1))
         jac_vals.append(jac_k.nz[:])
@@ -154,7 +158,8 @@ def derivative_functions(problem: NlpProblem) -> dict[str, ca.Function]:
         hess_vals.append(hess_k.nz[:])
         hess_rows += [idx[sr] for idx in block.w_index]
         hess_cols += [idx[sc] for idx in block.w_index]
-    g = ca.vertcat(*g_parts)[np.argsort(np.concatenate(g_order)).tolist()]
+    order = np.argsort(np.concatenate(g_order)).tolist()
+    g = ca.vertcat(*g_parts)[order]
     jac = _assemble(ng, nw, jac_vals, np.concatenate(jac_rows), np.concatenate(jac_cols))
     grad = ca.mtimes(_scatter(nw, np.concatenate(grad_targets)), ca.vertcat(*grad_vals))
     rows, cols = np.concatenate(hess_rows), np.concatenate(hess_cols)
@@ -164,7 +169,11 @@ def derivative_functions(problem: NlpProblem) -> dict[str, ca.Function]:
         "grad_f": ca.Function("nlp_grad_f", [w, p_all], [scale * f_val, scale * grad],
                               ["x", "p"], ["f", "grad_f_x"]),
         "hess_lag": ca.Function("nlp_hess_l", [w, p_all, lam_f, lam_g], [hess],
-                                ["x", "p", "lam_f", "lam_g"], ["triu_hess_gamma_x_x"])}
+                                ["x", "p", "lam_f", "lam_g"], ["triu_hess_gamma_x_x"]),
+        # the constraints alone, which IPOPT evaluates at every trial point (CasADi's virtual
+        # machine took 12% of a Table 1 solve on them); nlpsol takes it from its cache
+        "cache": {"nlp_g": ca.Function("nlp_g", [w, p_all], [ca.vertcat(*g_only)[order]],
+                                       ["x", "p"], ["g"])}}
     return _FUNCTIONS[key]
 
 
@@ -192,6 +201,7 @@ def cached_functions(problem: NlpProblem) -> dict[str, dict[str, ca.Function]]:
     upper = fns["hess_lag"](w, p, lam_f, lam_g)
     hess = upper + upper.T - ca.diag(ca.diag(upper))
     return {"cache": {
+        **fns["cache"],
         "nlp_grad_f": ca.Function("nlp_grad_f", [w, p], [grad], ["x", "p"], ["grad_f_x"]),
         "nlp_jac_g": fns["jac_g"],
         "nlp_hess_l": ca.Function("nlp_hess_l", [w, p, lam_f, lam_g],

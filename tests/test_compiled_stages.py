@@ -100,6 +100,7 @@ def test_assembled_derivatives_equal_casadis_own():
     g, jac, f, grad, hess = (np.array(v) for v in ref(w, prob.p_value, scale * lam_f, lam_g))
     p = np.r_[prob.p_value, scale]
     g2, jac2 = (np.array(v) for v in d["jac_g"](w, p))
+    np.testing.assert_array_equal(np.array(d["cache"]["nlp_g"](w, p)), g2)
     f2, grad2 = (np.array(v) for v in d["grad_f"](w, p))
     hess2 = d["hess_lag"](w, p, lam_f, lam_g)
     assert hess2.sparsity().is_triu()
