@@ -62,6 +62,13 @@ anchors:
   ipopt: &ipopt {name: ipopt, tol: 1.0e-6, max_iter: 3000, derivatives: compiled_stages, options: {mu_strategy: adaptive}}
   ipopt_monotone: &ipopt_monotone {name: ipopt, tol: 1.0e-6, max_iter: 3000, derivatives: compiled_stages}    # IPOPT's default iteration limit
   snopt: &snopt {name: snopt, tol: 1.0e-6, max_iter: 3000, derivatives: compiled_stages}    # major iterations
+  # SNOPT with rook pivoting in its LU factors (native option; the default is partial
+  # pivoting), declared in session 16 on both friction laws before its run on the 100 goals:
+  # most of the SNOPT columns' failures are info 44 (an ill-conditioned null-space basis), the
+  # remedy SNOPT's guide gives. Chosen after two looks: rook and complete pivoting on 5 of
+  # snopt_stc's info-44 goals (rook rescued 4), then rook against the default on goals 0-29 of
+  # both columns in one run (STC 29 against 26 of 30, CC 29 against 30)
+  snopt_lu_rook: &snopt_lu_rook {<<: *snopt, options: {LU rook pivoting: 0}}
   stc: &stc {kind: stc, form: smooth, eps: 0.01, slack_weight: 1.0e4}
   cc: &cc {kind: cc, slack_weight: 1.0e4}
 
@@ -84,11 +91,18 @@ conditions:
   - name: snopt_cc
     formulation: {kind: arm_cito, friction: *cc}
     solver: *snopt
+  - name: snopt_stc_lu_rook
+    formulation: {kind: arm_cito, friction: *stc}
+    solver: *snopt_lu_rook
+  - name: snopt_cc_lu_rook
+    formulation: {kind: arm_cito, friction: *cc}
+    solver: *snopt_lu_rook
 
 report:
   baseline: ipopt_cc
   layout: table1
-  pairs: [[ipopt_stc, ipopt_cc], [snopt_stc, snopt_cc], [ipopt_monotone_stc, ipopt_monotone_cc]]
+  pairs: [[ipopt_stc, ipopt_cc], [snopt_stc, snopt_cc], [ipopt_monotone_stc, ipopt_monotone_cc],
+          [snopt_stc_lu_rook, snopt_cc_lu_rook]]
   time_shift_s: 0.1
   metrics: [replay_success, replay_final_error, box_final_error_rad, friction_violation_max_n, normal_force_max_n,
             friction_split_max_n, phantom_force_max_n]
