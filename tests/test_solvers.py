@@ -1,6 +1,7 @@
-"""Solver backends: JIT builds keep the working directory clean; SNOPT counts iterations;
-the SQP backend with a Gauss-Newton Hessian and HPIPM converges, and runs real-time iterations;
-Fatrop with IPOPT's objective scaling converges where it stalled."""
+"""Solver backends: JIT builds keep the working directory clean; SNOPT counts iterations and
+takes a valueless native option; the SQP backend with a Gauss-Newton Hessian and HPIPM
+converges, and runs real-time iterations; Fatrop with IPOPT's objective scaling converges where
+it stalled."""
 
 
 import numpy as np
@@ -32,6 +33,20 @@ def test_snopt_reports_its_major_iterations():
     res = get_solver("snopt").solve(b.build("snopt-test"), SolverSettings())
     assert res.success and np.hypot(*res.solution) == pytest.approx(1.0, abs=1e-6)
     assert 1 <= res.iterations < 50
+
+
+@pytest.mark.parametrize("options, pivoting", [({}, "LU partial  pivoting"),
+                                               ({"LU rook pivoting": 0}, "LU rook     pivoting")])
+def test_a_snopt_native_option_without_a_value_reaches_snopt(capsys, options, pivoting):
+    # table1_friction's snopt_*_lu_rook columns name SNOPT's valueless option with a 0, as
+    # Drake's SetOption needs a value: SNOPT's print file (the trial log) shows it took effect
+    b = NlpBuilder()
+    x = b.var("x", 2, lb=-5, ub=5, init=0.0)
+    b.cost += (x[0] - 1) ** 2 + (x[1] - 2) ** 2
+    b.constrain(x[0] ** 2 + x[1] ** 2, lb=-np.inf, ub=1.0)
+    res = get_solver("snopt").solve(b.build("snopt-options"), SolverSettings(options=options))
+    assert res.success
+    assert pivoting in capsys.readouterr().out
 
 
 def _planning_problem(goal=(0.15, 0.02, 0.1), n=20):
