@@ -8,11 +8,10 @@ Lagrangian Hessian (upper triangle) are generated as C, compiled once with gcc -
 (`STC_CIP_GCC_OPT` names another level: the tests use -O0, 7x faster to compile, 4x slower to
 run) and kept in a cache directory named by the hash of the source and the compiler
 (`STC_CIP_COMPILED_DIR`, default `.cache/compiled` in the project), so a condition compiles
-once on a machine. The whole problem's
-`jac_g`, `grad_f`, `hess_lag` and `nlp_g` (the nlpsol options and cache entry that replace
-CasADi's own) map the stage functions over the copies and scatter their nonzeros into the
-problem's patterns with constant sparse matrices (the Hessian's overlapping entries, a state
-shared by two stages, are summed).
+once on a machine. The whole problem's `jac_g`, `grad_f`, `hess_lag` and `nlp_g` (the nlpsol
+options and cache entry that replace CasADi's own) map the stage functions over the copies and
+scatter their nonzeros into the problem's patterns with constant sparse matrices (the Hessian's
+overlapping entries, a state shared by two stages, are summed).
 The rows and the cost in no stage (boundary conditions) keep CasADi's symbolic derivatives.
 The functions take the parameters followed by the objective's scale factor, as
 solvers.casadi_nlp passes them.
@@ -121,6 +120,7 @@ def derivative_functions(problem: NlpProblem) -> dict[str, ca.Function]:
     g_rest = problem.g[rest_rows.tolist()]
     f_rest = problem.stages.rest_cost
     lam_rest, lam_f_sx = ca.SX.sym("lam_rest", rest_rows.size), ca.SX.sym("lam_f")
+    rest_g = ca.Function("rest_g", [problem.w, problem.p], [g_rest])
     rest_jac = ca.Function("rest_jac", [problem.w, problem.p],
                            [g_rest, ca.jacobian(g_rest, problem.w)])
     rest_grad = ca.Function("rest_grad", [problem.w, problem.p],
@@ -130,7 +130,7 @@ def derivative_functions(problem: NlpProblem) -> dict[str, ca.Function]:
     g_r, jac_r = rest_jac(w, p)
     f_r, grad_r = rest_grad(w, p)
     hess_r = rest_hess(w, p, scale * lam_f, lam_g[rest_rows.tolist()])
-    g_parts, g_only, g_order = [g_r], [rest_jac(w, p)[0]], [rest_rows]
+    g_parts, g_only, g_order = [g_r], [rest_g(w, p)], [rest_rows]
     rr, rc = _triplets(rest_jac.sparsity_out(1))
     jac_vals, jac_rows, jac_cols = [jac_r.nz[:]], [rest_rows[rr]], [rc]
     f_val, grad_vals, grad_targets = f_r, [grad_r.nz[:]], [_triplets(rest_grad.sparsity_out(1))[0]]

@@ -24,13 +24,18 @@ def test_jit_build_leaves_no_files_in_the_working_directory(tmp_path, monkeypatc
     assert list(tmp_path.iterdir()) == []
 
 
-def test_snopt_reports_its_major_iterations():
-    # regression: Drake's result has no iteration count, and every SNOPT row said -1
+def _nearest_point_on_the_unit_disc(name: str):
+    """min |x - (1, 2)|^2 subject to |x| <= 1: the solution is on the circle."""
     b = NlpBuilder()
     x = b.var("x", 2, lb=-5, ub=5, init=0.0)
     b.cost += (x[0] - 1) ** 2 + (x[1] - 2) ** 2
     b.constrain(x[0] ** 2 + x[1] ** 2, lb=-np.inf, ub=1.0)
-    res = get_solver("snopt").solve(b.build("snopt-test"), SolverSettings())
+    return b.build(name)
+
+
+def test_snopt_reports_its_major_iterations():
+    # regression: Drake's result has no iteration count, and every SNOPT row said -1
+    res = get_solver("snopt").solve(_nearest_point_on_the_unit_disc("snopt-test"), SolverSettings())
     assert res.success and np.hypot(*res.solution) == pytest.approx(1.0, abs=1e-6)
     assert 1 <= res.iterations < 50
 
@@ -40,11 +45,8 @@ def test_snopt_reports_its_major_iterations():
 def test_a_snopt_native_option_without_a_value_reaches_snopt(capsys, options, pivoting):
     # table1_friction's snopt_*_lu_rook columns name SNOPT's valueless option with a 0, as
     # Drake's SetOption needs a value: SNOPT's print file (the trial log) shows it took effect
-    b = NlpBuilder()
-    x = b.var("x", 2, lb=-5, ub=5, init=0.0)
-    b.cost += (x[0] - 1) ** 2 + (x[1] - 2) ** 2
-    b.constrain(x[0] ** 2 + x[1] ** 2, lb=-np.inf, ub=1.0)
-    res = get_solver("snopt").solve(b.build("snopt-options"), SolverSettings(options=options))
+    res = get_solver("snopt").solve(_nearest_point_on_the_unit_disc("snopt-options"),
+                                    SolverSettings(options=options))
     assert res.success
     assert pivoting in capsys.readouterr().out
 
