@@ -9,8 +9,9 @@ solver's `hessian` ('exact', or 'gauss_newton': the cost's Hessian alone) and
 `real_time_iteration` (stopping at `max_iter` is a success with the last iterate, a fixed number
 of iterations per control step), and for solvers without NLP scaling of their own
 `objective_scaling` ('gradient': IPOPT's gradient-based rule, see
-solvers.casadi_nlp.objective_scale), and for IPOPT and SNOPT `derivatives` ('compiled_stages':
-the derivatives assembled from one stage's compiled ones, see solvers.compiled_stages).
+solvers.casadi_nlp.objective_scale), for IPOPT and SNOPT `derivatives` ('compiled_stages':
+the derivatives assembled from one stage's compiled ones, see solvers.compiled_stages), and for
+SNOPT `constraint_block_columns` (how the constraint is cut for Drake, see solvers.snopt_blocks).
 `SolverConfig` adds the registered solver's `name`.
 """
 from __future__ import annotations
@@ -37,6 +38,10 @@ class SolverSettings(BaseModel):
     derivatives: Literal["symbolic", "compiled_stages"] = Field(
         "symbolic", description="ipopt and snopt: 'compiled_stages' assembles the problem's "
         "derivatives from one stage's, compiled (solvers.compiled_stages)")
+    constraint_block_columns: int = Field(
+        0, ge=0, description="snopt only: the constraint handed to Drake in contiguous row "
+        "blocks, each bound to the columns its rows use, at most this many (or the widest "
+        "row's); 0: one block over every column (solvers.snopt_blocks)")
     options: dict[str, Any] = {}
 
     @model_validator(mode="after")
@@ -50,7 +55,7 @@ class SolverSettings(BaseModel):
 # settings only some backends support (SolverBackend.optional_settings), with their defaults
 OPTIONAL_SETTINGS = {name: SolverSettings.model_fields[name].default
                      for name in ("hessian", "real_time_iteration", "objective_scaling",
-                                 "derivatives")}
+                                 "derivatives", "constraint_block_columns")}
 
 
 def optional_settings_used(settings: SolverSettings) -> list[str]:

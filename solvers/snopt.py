@@ -1,8 +1,9 @@
 """`snopt` backend: SNOPT through the Drake wheel's SnoptSolver (optional extra `snopt`).
 
-The CasADi NLP is handed to a Drake MathematicalProgram as one vector cost and one vector
-constraint whose values and Jacobians (with their sparsity pattern) come from CasADi functions; Drake passes
-AutoDiffXd arrays, which are answered with InitializeAutoDiff(value, gradient). Drake's result
+The CasADi NLP is handed to a Drake MathematicalProgram as one cost and its constraint, one
+block or cut into row blocks (`constraint_block_columns`, solvers.snopt_blocks), whose values
+and Jacobians (with their sparsity pattern) come from CasADi functions; Drake passes AutoDiffXd arrays, which are answered with
+InitializeAutoDiff(value, gradient). Drake's result
 has no iteration count: SNOPT writes its print file to a scratch directory, the major
 iterations are read from its summary, and the file goes to stdout (the trial's solver log).
 """
@@ -23,6 +24,7 @@ from solvers.compiled_stages import derivative_functions
 from solvers.native_options import nlp_refusal
 from solvers.registry import SolverBackend, check_optional_settings, register
 from solvers.result import SolveResult
+from solvers.snopt_blocks import chain, row_blocks
 from solvers.settings import SolverSettings
 
 _CACHE: dict[str, tuple] = {}
@@ -60,19 +62,6 @@ def _functions(problem: NlpProblem, derivatives: str):
     return _CACHE[key]
 
 
-def _dense(values: ca.DM, pattern: tuple[np.ndarray, np.ndarray], shape) -> np.ndarray:
-    """A sparse Jacobian as a dense array, scattered from its nonzeros (converting the DM
-    whole cost 9 ms a call on the arm problems, most of SNOPT's time)."""
-    out = np.zeros(shape)
-    out[pattern] = np.asarray(values.nonzeros())
-    return out
-
-
-def _unit(d: np.ndarray, i: int, n: int) -> bool:
-    """Whether d is the i-th unit vector of length n."""
-    return d.size == n and d[i] == 1.0 and np.count_nonzero(d) == 1
-
-
 def major_iterations(print_file: str) -> int:
     """SNOPT's major iteration count from its print file's summary (-1 if it has none)."""
     found = re.findall(r"No\. of major iterations\s+(\d+)", print_file)
@@ -81,7 +70,7 @@ def major_iterations(print_file: str) -> int:
 
 def solve(problem: NlpProblem, settings: SolverSettings,
           time_limit_s: float | None = None) -> SolveResult:
-    from pydrake.autodiffutils import ExtractGradient, ExtractValue, InitializeAutoDiff
+    from pydrake.autodiffutils import ExtractValue, InitializeAutoDiff
     from pydrake.solvers import CommonSolverOption, MathematicalProgram, SnoptSolver, SolverOptions
 
     t_build = time.perf_counter()
@@ -91,37 +80,26 @@ def solve(problem: NlpProblem, settings: SolverSettings,
     prog = MathematicalProgram()
     w = prog.NewContinuousVariables(problem.w.shape[0], "w")
 
-    n = problem.w.shape[0]
-    seeded: list[bool] = []  # the first call's seed was the identity (checked in full)
-
-    def chain(jac: np.ndarray, z) -> np.ndarray:
-        """jac (rows, n) times dz/dw. Drake's SNOPT wrapper seeds the decision variables with
-        the identity: checked in full once a solve, then at three entries (extracting the
-        whole n x n seed at every call was 10% of SNOPT's time), and the product skipped."""
-        if seeded and all(_unit(z[i].derivatives(), i, n) for i in (0, n // 2, n - 1)):
-            return jac
-        dz = ExtractGradient(z)
-        if dz.shape == (n, n) and np.array_equal(dz, np.eye(n)):
-            seeded.append(True)
-            return jac
-        return jac @ dz
+    seeded: list[bool] = []
+    at: dict[str, np.ndarray] = {}
 
     def cost(z):
+        """f and its gradient; g and its Jacobian at the same point, for the blocks below
+        (Drake evaluates the cost first at every point SNOPT asks for)."""
         v = ExtractValue(z).ravel()
         fv, gf = f_fun(v, p_val)
-        return InitializeAutoDiff(np.array([float(fv)]), chain(np.asarray(gf).T, z))[0, 0]
-
-    jac_shape = (problem.g.shape[0], problem.w.shape[0])
-
-    def constraint(z):
-        v = ExtractValue(z).ravel()
         gv, jg = g_fun(v, p_val)
-        return InitializeAutoDiff(np.asarray(gv), chain(_dense(jg, pattern, jac_shape), z)).ravel()
+        at.update(x=v, g=np.asarray(gv).ravel(), nz=np.asarray(jg.nonzeros()).ravel())
+        grad = chain(np.asarray(gf).T, z, seeded)
+        return InitializeAutoDiff(np.array([float(fv)]), grad)[0, 0]
 
     prog.AddCost(cost, w)
-    binding = prog.AddConstraint(constraint, problem.lbg, problem.ubg, w)
-    # SNOPT then factorises sparsely
-    binding.evaluator().SetGradientSparsityPattern(list(zip(*(a.tolist() for a in pattern))))
+    columns = settings.constraint_block_columns or problem.w.shape[0]
+    for block in row_blocks(*pattern, problem.g.shape[0], min_columns=columns):
+        binding = prog.AddConstraint(block.evaluator(at), problem.lbg[block.rows],
+                                     problem.ubg[block.rows], w[block.cols])
+        # SNOPT then factorises sparsely
+        binding.evaluator().SetGradientSparsityPattern(block.sparsity())
     prog.AddBoundingBoxConstraint(problem.lbw, problem.ubw, w)
     prog.SetInitialGuess(w, problem.w0)
     opts = SolverOptions()
@@ -158,5 +136,5 @@ def solve(problem: NlpProblem, settings: SolverSettings,
 
 
 register(SolverBackend(name="snopt", problem_kind="nlp", solve=solve, availability=_availability,
-                       optional_settings=frozenset({"derivatives"}),
+                       optional_settings=frozenset({"derivatives", "constraint_block_columns"}),
                        check_options=lambda s: nlp_refusal(solve, s)))

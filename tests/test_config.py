@@ -176,6 +176,7 @@ def test_check_piped_into_a_reader_that_stops_prints_no_traceback():
 @pytest.mark.parametrize("key, message", [
     ("hessian: gauss_newton", "supported by solver 'sqp' only"),
     ("real_time_iteration: true", "supported by solver 'sqp' only"),
+    ("constraint_block_columns: 64", "supported by solver 'snopt' only"),
     ("objective_scaling: gradient", "for solvers without their own ('fatrop', 'sqp')")])
 def test_solver_specific_settings_are_refused_for_other_solvers(tmp_path, key, message):
     p = write(tmp_path, BASE.replace("solver: {name: ipopt}\n  - name: cc",
