@@ -83,7 +83,13 @@ anchors:
   # columns keep IPOPT's defaults, on both sides
   ipopt: &ipopt {name: ipopt, tol: 1.0e-6, max_iter: 3000, derivatives: compiled_stages, options: {mu_strategy: adaptive}}
   ipopt_monotone: &ipopt_monotone {name: ipopt, tol: 1.0e-6, max_iter: 3000, derivatives: compiled_stages}
-  snopt: &snopt {name: snopt, tol: 1.0e-6, max_iter: 3000, derivatives: compiled_stages}
+  # SNOPT's constraint handed to Drake in row blocks of at most 64 columns, on both SNOPT
+  # columns (added in session 18 after the 100-goal runs, for speed alone: Drake moves rows x
+  # bound variables derivative numbers through Python at each call, and on goal 1 a major
+  # iteration fell from 227 to 117 ms; the Jacobian's entries then reach SNOPT in another
+  # order, which changes its path, so both columns were rerun; the friction half keeps one
+  # block, where it gave 0.93x a major iteration, within the noise)
+  snopt: &snopt {name: snopt, tol: 1.0e-6, max_iter: 3000, derivatives: compiled_stages, constraint_block_columns: 64}
   stc: &stc {kind: stc, form: smooth, eps: 0.01, slack_weight: 1.0e4}
   ca: &ca {task: state, form: smooth, eps: 0.01}             # m: the trigger n^T d
   fixed_mask: &fixed_mask {task: start, form: smooth, eps: 0.01}
