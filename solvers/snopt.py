@@ -2,8 +2,8 @@
 
 The CasADi NLP is handed to a Drake MathematicalProgram as one cost and its constraint, one
 block or cut into row blocks (`constraint_block_columns`, solvers.snopt_blocks), whose values
-and Jacobians (with their sparsity pattern) come from CasADi functions; Drake passes AutoDiffXd arrays, which are answered with
-InitializeAutoDiff(value, gradient). Drake's result
+and Jacobians (with their sparsity pattern) come from CasADi functions; Drake passes
+AutoDiffXd arrays, which are answered with InitializeAutoDiff(value, gradient). Drake's result
 has no iteration count: SNOPT writes its print file to a scratch directory, the major
 iterations are read from its summary, and the file goes to stdout (the trial's solver log).
 """

@@ -14,6 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+
 @dataclass(frozen=True)
 class RowBlock:
     """Rows `rows` (a slice of g) and the columns `cols` (ascending) they use; the block's
