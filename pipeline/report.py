@@ -38,6 +38,14 @@ def paired(df: pd.DataFrame, a: str, b: str, limit: float) -> tuple[float, float
             wilcoxon_signed_rank(ta, tb), len(common))
 
 
+def _median_reported(iterations: pd.Series) -> float:
+    """The median over the trials that report a count: a trial killed at its time limit or
+    crashed has none (recorded as -1, pipeline.trial.failed_row); NaN if no trial has one."""
+    counts = iterations.to_numpy(dtype=float)
+    counts = counts[counts >= 0]
+    return float(np.median(counts)) if counts.size else float("nan")
+
+
 def condition_table(df: pd.DataFrame, exp: Experiment) -> pd.DataFrame:
     """One row of statistics per condition, in the YAML's order."""
     shift = exp.report.time_shift_s
@@ -60,7 +68,7 @@ def condition_table(df: pd.DataFrame, exp: Experiment) -> pd.DataFrame:
                "time_max_s": t_ok.max() if t_ok.size else np.nan,
                "time_median_s": np.median(t_ok) if t_ok.size else np.nan,
                "time_sgm_all_s": shifted_geometric_mean(t_all, shift),
-               "iterations_median": float(np.median(d.iterations)),
+               "iterations_median": _median_reported(d.iterations),
                "timeouts": int((d.status == "timeout").sum()),
                "crashes": int(d.status.isin(["crashed", "error"]).sum())}
         for m in exp.report.metrics:

@@ -56,3 +56,18 @@ def test_condition_table_by_hand():
     assert stc.time_sgm_all_s == pytest.approx(expected_sgm)
     assert stc.mcnemar_p_vs_baseline == pytest.approx(mcnemar_exact(2, 0))
     assert stc.iterations_median == 11.5
+
+
+def test_iterations_median_leaves_out_trials_killed_at_the_limit():
+    """A trial killed at its time limit records -1 iterations (no count); the median is over
+    the trials that report one, and NaN when none does."""
+    exp = load_experiment(DATA / "qs_small.yaml")
+    rows = [{"condition": "stc_smooth-ipopt", "trial": i, "success": it > 0, "solver_time_s": 1.0,
+             "formulation": "f", "solver": "ipopt", "iterations": it,
+             "status": "ok" if it > 0 else "timeout"} for i, it in enumerate([-1, -1, 30, 50])]
+    rows += [{"condition": "cc-ipopt", "trial": i, "success": False, "solver_time_s": float("nan"),
+              "formulation": "f", "solver": "ipopt", "iterations": -1, "status": "timeout"}
+             for i in range(2)]
+    table = condition_table(pd.DataFrame(rows), exp).set_index("condition")
+    assert table.loc["stc_smooth-ipopt"].iterations_median == 40
+    assert np.isnan(table.loc["cc-ipopt"].iterations_median)
