@@ -3,19 +3,22 @@
 import signal
 import socket
 import subprocess
-import sys
 import time
 from pathlib import Path
 
 import numpy as np
 import pytest
+import rerun_cli
 
 from hardware.live_view import LIVE_ENV, QUEUE_STEPS, LiveView
 from pipeline.recording import read_series, read_strips
 from pipeline.tasks import hw_pushing
 from test_hardware_stage import _condition
 
-RERUN = Path(sys.executable).with_name("rerun")
+# the viewer binary itself, so that Ctrl-C reaches the server (it then finishes the file) and
+# so does the kill: the `rerun` script in the venv's bin runs it as a child and kills it
+# outright on Ctrl-C, and a kill of the script would leave it running
+RERUN = Path(rerun_cli.__file__).with_name("rerun")
 
 
 def _free_port() -> int:
@@ -50,6 +53,28 @@ def viewer(tmp_path):
         return saved
     yield url, close
     close()
+
+
+def _running(pattern: str) -> list[int]:
+    """The pids of this machine's processes whose command line contains `pattern`."""
+    pids = []
+    for proc in Path("/proc").iterdir():
+        try:
+            command = (proc / "cmdline").read_bytes().replace(b"\0", b" ").decode()
+        except OSError:  # gone meanwhile, or not a process
+            continue
+        if proc.name.isdigit() and pattern in command:
+            pids.append(int(proc.name))
+    return pids
+
+
+@pytest.mark.skipif(not Path("/proc").is_dir(), reason="reads the process table from /proc")
+def test_the_viewer_stops_with_every_process_it_started(viewer):
+    url, close = viewer
+    server = f"--port {url.split(':')[2].split('/')[0]} --save"
+    assert _running(server)
+    close()
+    assert not _running(server)
 
 
 def test_a_running_trial_streams_every_step_to_the_viewer(viewer, monkeypatch):
