@@ -2,6 +2,7 @@
 
 Usage: python -m pipeline.reference EXPERIMENT.yaml [--only PATTERN] [--out ROOT]
        [--reference ROOT] [--allow-dirty]
+       python -m pipeline.reference EXPERIMENT.yaml --retabulate [--reference ROOT]
 
 The fresh run's rows (results/<name>/trials.parquet) must cover the YAML's whole matrix (every
 available condition selected by --only, trials 0..trials-1) and come from the code as it is
@@ -10,6 +11,8 @@ as '-dirty'). With --only the selected conditions' rows replace theirs and the o
 kept. The condition tables are rebuilt and `MANIFEST.json` records each file's sha256 and,
 per regeneration, the commit, the machine, the date and the conditions; a test checks every
 reference against its manifest, so this is the only way results/reference/ changes.
+--retabulate rebuilds only the condition tables from the reference's own rows (after a fix to
+the report), and records that in the history too.
 """
 from __future__ import annotations
 
@@ -61,10 +64,7 @@ def regenerate(yaml_path: Path, fresh_root: Path, reference_root: Path, only: st
     """Write the reference of `yaml_path` from its fresh rows; return a report of what moved."""
     exp = load_experiment(yaml_path)
     fresh_dir, ref_dir = fresh_root / exp.name, reference_root / exp.name
-    dirty = uncommitted([*code_folders(), str(Path(yaml_path).resolve().parent)])
-    if dirty and not allow_dirty:
-        raise ReferenceRefused(f"uncommitted changes in the code or the experiments:\n{dirty}\n"
-                               "commit them first: a reference names the commit that made it")
+    _require_committed(yaml_path, allow_dirty)
     fresh = load_table(fresh_dir)
     skipped = json.loads((fresh_dir / SKIPPED_FILE).read_text()) \
         if (fresh_dir / SKIPPED_FILE).exists() else {}
@@ -96,6 +96,40 @@ def regenerate(yaml_path: Path, fresh_root: Path, reference_root: Path, only: st
     _write_atomic(ref_dir / SKIPPED_FILE, lambda p: p.write_text(json.dumps(merged_skipped,
                                                                             indent=2)))
     write_report(exp, ref_dir)
+    _record(exp, ref_dir, {"conditions": selected, "trials": exp.trials, "rows": int(len(rows)),
+                           "from": str(fresh_dir)})
+    if old.empty:
+        return f"{ref_dir}: new reference, {len(rows)} rows"
+    moved = diff_trials(exp.name, table, old, only=only)
+    return f"{ref_dir}: {len(rows)} rows replaced\nwhat moved against the previous reference:\n" + \
+        format_diff(moved, ref_dir, Path("(previous reference)"))
+
+
+def retabulate(yaml_path: Path, reference_root: Path, allow_dirty: bool) -> str:
+    """Rebuild a reference's condition tables from its own rows with the report code as it is
+    now (after a fix to the report); the rows are not touched. Return which files changed."""
+    exp = load_experiment(yaml_path)
+    ref_dir = reference_root / exp.name
+    _require_committed(yaml_path, allow_dirty)
+    table = load_table(ref_dir)
+    before = file_hashes(ref_dir)
+    write_report(exp, ref_dir)
+    after = file_hashes(ref_dir)
+    _record(exp, ref_dir, {"retabulated": True, "rows": int(len(table))})
+    changed = sorted(name for name in after if before.get(name) != after[name])
+    return f"{ref_dir}: tables rebuilt from its {len(table)} rows; changed: " + \
+        (", ".join(changed) or "none")
+
+
+def _require_committed(yaml_path: Path, allow_dirty: bool) -> None:
+    dirty = uncommitted([*code_folders(), str(Path(yaml_path).resolve().parent)])
+    if dirty and not allow_dirty:
+        raise ReferenceRefused(f"uncommitted changes in the code or the experiments:\n{dirty}\n"
+                               "commit them first: a reference names the commit that made it")
+
+
+def _record(exp, ref_dir: Path, entry: dict) -> None:
+    """Update the manifest's file hashes and append this regeneration to its history."""
     manifest = read_manifest(ref_dir)
     manifest["experiment"] = exp.name
     manifest["files"] = file_hashes(ref_dir)
@@ -103,15 +137,9 @@ def regenerate(yaml_path: Path, fresh_root: Path, reference_root: Path, only: st
         "date": utc_now(), "commit": git_commit(), "code_hash": code_hash(),
         "machine": {"cpu": cpu_model(), "cores": len(os.sched_getaffinity(0)),
                     "hostname": platform.node(), "python": platform.python_version()},
-        "conditions": selected, "trials": exp.trials, "rows": int(len(rows)),
-        "from": str(fresh_dir)})
+        **entry})
     _write_atomic(ref_dir / MANIFEST, lambda p: p.write_text(json.dumps(manifest, indent=2)
                                                              + "\n"))
-    if old.empty:
-        return f"{ref_dir}: new reference, {len(rows)} rows"
-    moved = diff_trials(exp.name, table, old, only=only)
-    return f"{ref_dir}: {len(rows)} rows replaced\nwhat moved against the previous reference:\n" + \
-        format_diff(moved, ref_dir, Path("(previous reference)"))
 
 
 def _write_atomic(path: Path, write) -> None:
@@ -129,11 +157,17 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--reference", help="reference root (default: results/reference/)")
     ap.add_argument("--allow-dirty", action="store_true",
                     help="accept uncommitted code (the commit is recorded as '-dirty')")
+    ap.add_argument("--retabulate", action="store_true",
+                    help="rebuild the reference's tables from its own rows (no fresh run)")
     args = ap.parse_args(argv)
+    if args.retabulate and (args.only or args.out):
+        ap.error("--retabulate rebuilds every table of the reference from its own rows; "
+                 "it takes no --only or --out")
+    reference_root = Path(args.reference) if args.reference else REFERENCE
     try:
-        print(regenerate(Path(args.file), Path(args.out) if args.out else RESULTS,
-                         Path(args.reference) if args.reference else REFERENCE, args.only,
-                         args.allow_dirty))
+        print(retabulate(Path(args.file), reference_root, args.allow_dirty) if args.retabulate
+              else regenerate(Path(args.file), Path(args.out) if args.out else RESULTS,
+                              reference_root, args.only, args.allow_dirty))
     except ConfigError as exc:
         print("\n".join([f"{args.file}: {len(exc.errors)} error(s):", *exc.errors]),
               file=sys.stderr)

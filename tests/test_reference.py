@@ -59,3 +59,25 @@ def test_refuses_uncommitted_code(fresh, tmp_path, monkeypatch):
     monkeypatch.setattr(reference, "uncommitted", lambda paths: " M pipeline/trial.py")
     with pytest.raises(ReferenceRefused, match="commit them first"):
         regenerate(PROBE, fresh, tmp_path / "ref", "ok", allow_dirty=False)
+
+
+def test_retabulates_from_the_reference_rows_alone(fresh, tmp_path):
+    ref = tmp_path / "ref"
+    regenerate(PROBE, fresh, ref, "[or]*", allow_dirty=True)
+    rows = (ref / "probe" / "trials.parquet").read_bytes()
+    (ref / "probe" / "table.md").write_text("made by older report code\n")
+    out = reference.retabulate(PROBE, ref, allow_dirty=True)
+    assert "changed: table.md" in out
+    assert (ref / "probe" / "trials.parquet").read_bytes() == rows
+    assert "made by older" not in (ref / "probe" / "table.md").read_text()
+    manifest = json.loads((ref / "probe" / MANIFEST).read_text())
+    assert manifest["files"] == file_hashes(ref / "probe")
+    assert manifest["history"][-1]["retabulated"] and manifest["history"][-1]["rows"] == 6
+    assert "changed: none" in reference.retabulate(PROBE, ref, allow_dirty=True)
+
+
+def test_retabulate_refuses_uncommitted_code(fresh, tmp_path, monkeypatch):
+    regenerate(PROBE, fresh, tmp_path / "ref", "[or]*", allow_dirty=True)
+    monkeypatch.setattr(reference, "uncommitted", lambda paths: " M pipeline/report.py")
+    with pytest.raises(ReferenceRefused, match="commit them first"):
+        reference.retabulate(PROBE, tmp_path / "ref", allow_dirty=False)
