@@ -160,6 +160,27 @@ conditions:
     formulation: {kind: arm_cito, friction: {kind: cc, slack_weight: 1.0e4},
                   slack_homotopy: [1.0e-4, 1.0e-2]}
     solver: *ipopt
+  # The tip lifted, both sides of both solvers (added in session 21, after the runs above):
+  # tip_variables makes the tip centre's position and velocity at each knot stage variables
+  # with equality rows p = FK(q), v_tip = J(q) v, the same NLP with the arm's kinematics
+  # written once a knot instead of in every contact, friction and clearance row (guessed at
+  # the start state, so the trivial guess stays the same point). Screened on tuning goals of
+  # seed 13, not the experiment's: IPOPT on 20 goals a side took 0.88x (with CA) and 0.76x
+  # (without) the time at the median, 8.0 against 9.2 ms an iteration, 16 / 16 and 17 / 18
+  # successes; SNOPT on 6 goals a side succeeded on 4 and 5 of 6 against 1 and 2 within the
+  # 120 s. Declared here before its first full run on the 100 goals; nothing else changed.
+  - name: ipopt_tip_with_ca
+    formulation: {kind: arm_cito, friction: *stc, activation: *ca, tip_variables: true}
+    solver: *ipopt
+  - name: ipopt_tip_without_ca
+    formulation: {kind: arm_cito, friction: *stc, tip_variables: true}
+    solver: *ipopt
+  - name: snopt_tip_with_ca
+    formulation: {kind: arm_cito, friction: *stc, activation: *ca, tip_variables: true}
+    solver: *snopt
+  - name: snopt_tip_without_ca
+    formulation: {kind: arm_cito, friction: *stc, tip_variables: true}
+    solver: *snopt
 
 report:
   baseline: ipopt_without_ca
@@ -170,7 +191,10 @@ report:
           [ipopt_with_ca_centre, ipopt_without_ca_centre], [ipopt_with_ca, ipopt_with_ca_centre],
           [ipopt_with_ca_slack_homotopy, ipopt_without_ca_slack_homotopy],
           [ipopt_with_ca_slack_homotopy, ipopt_with_ca],
-          [ipopt_with_ca_cc_friction_slack_homotopy, ipopt_without_ca_cc_friction_slack_homotopy]]
+          [ipopt_with_ca_cc_friction_slack_homotopy, ipopt_without_ca_cc_friction_slack_homotopy],
+          [ipopt_tip_with_ca, ipopt_tip_without_ca], [snopt_tip_with_ca, snopt_tip_without_ca],
+          [ipopt_tip_with_ca, ipopt_with_ca], [snopt_tip_with_ca, snopt_with_ca],
+          [snopt_tip_without_ca, snopt_without_ca]]
   time_shift_s: 0.1
   metrics: [replay_success, replay_final_error, box_final_error_m, phantom_force_max_n, friction_violation_max_n, active_pairs,
             normal_force_max_n]

@@ -387,6 +387,45 @@ def test_the_explicit_form_writes_the_same_equations(translation):
     assert np.abs(rows_e["gap"]).max() < 1e-12
 
 
+def test_the_lifted_tip_writes_the_same_equations(translation):
+    """With tip_variables the NLP has the unlifted one's rows and objective at any point whose
+    lifted tip is the arm's (p = FK(q), v_tip = J(q) v at every knot), its tip rows close
+    there, and the trivial guess is such a point."""
+    cond = translation.condition("ipopt_with_ca")
+    task = cond.task
+    start = arm_pushing.start_state(task)
+    forms = {lift: build(cond.formulation.model_copy(update={"tip_variables": lift}),
+                         task.scene, task.horizon, task.limits, start, np.array([0.8, 0.1]))
+             for lift in (False, True)}
+    plain, lifted = forms[False], forms[True]
+    values = plain.decode(np.random.default_rng(4).uniform(0.0, 0.5, plain.w.shape[0]))
+    q, v = values["x"][0:6, 1:], values["x"][6:12, 1:]
+    p_tip = np.array([np.asarray(geo.tip(task.scene, ca.DM(q[:, k]))[0]).ravel()
+                      for k in range(q.shape[1])]).T
+    v_tip = np.array([np.asarray(geo.tip(task.scene, ca.DM(q[:, k]))[1] @ v[:, k]).ravel()
+                      for k in range(q.shape[1])]).T
+    points = {False: plain.encode(values),
+              True: lifted.encode({**values, "p_tip": p_tip, "v_tip": v_tip})}
+    out = {}
+    for lift, prob in forms.items():
+        g, f = ca.Function("gf", [prob.w, prob.p], [prob.g, prob.f])(points[lift],
+                                                                      prob.p_value)
+        g = np.asarray(g).ravel()
+        out[lift] = float(f), {tag: g[np.concatenate(rows)]
+                               for tag, rows in prob.row_groups.items()}
+    assert out[True][0] == pytest.approx(out[False][0], rel=1e-12)
+    rows_plain, rows_lifted = out[False][1], out[True][1]
+    assert set(rows_lifted) == set(rows_plain) | {"tip_position", "tip_velocity"}
+    for tag in rows_plain:
+        np.testing.assert_allclose(rows_lifted[tag], rows_plain[tag], rtol=1e-10, atol=1e-10)
+    assert np.abs(np.r_[rows_lifted["tip_position"], rows_lifted["tip_velocity"]]).max() < 1e-12
+    g0 = np.asarray(ca.Function("g", [lifted.w, lifted.p], [lifted.g])(
+        lifted.w0, lifted.p_value)).ravel()
+    tip_rows = np.concatenate(lifted.row_groups["tip_position"] +
+                              lifted.row_groups["tip_velocity"])
+    assert np.abs(g0[tip_rows]).max() < 1e-12
+
+
 def test_the_slack_scale_multiplies_every_slack_weight(translation):
     """The objective at one point with slack_scale 0.01 and 1 differs by 0.99 times the
     weighted sum of the pair slacks (w2) and the friction law's slacks (its own weight)."""

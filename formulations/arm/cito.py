@@ -72,6 +72,11 @@ class ArmCitoFormulation(Strict):
         "factors on every slack weight (w2 and the friction law's), increasing in (0, 1): the "
         "NLP is solved at each in turn, every solve from the previous solution, before the "
         "solve at the declared weights"))
+    tip_variables: bool = Field(False, description=(
+        "the tip centre's position (m) and velocity (m/s) at each knot k+1, scene frame, as "
+        "stage variables tied to the arm's state by equality rows (p = FK(q), v_tip = J(q) v): "
+        "the same NLP lifted, every contact, clearance and friction row then reads them "
+        "instead of repeating the arm's kinematics; guessed at the start state"))
     gaps: Literal["implicit", "explicit"] = Field("implicit", description=(
         "'implicit': backward Euler on the states of both knots, as (2b); 'explicit': the "
         "same equations with the next knot's velocities a stage variable v_next, the next "
@@ -203,6 +208,14 @@ def _add_stage(b: NlpBuilder, cfg: ArmCitoFormulation, scene: ArmScene, h: float
     start_box = x_init[2 * n_arm:2 * n_arm + n_box]
     p_tip, j_tip = geo.tip(scene, q1)
     v_tip = j_tip @ v1
+    if cfg.tip_variables:
+        lifted = b.var("p_tip", 3), b.var("v_tip", 3)
+        b.equal(lifted[0] - p_tip, tag="tip_position")
+        b.equal(lifted[1] - v_tip, tag="tip_velocity")
+        p_tip, v_tip = lifted
+
+    def tip_centre():  # unlifted, the distance rows keep their own copy of FK(q1), as the
+        return p_tip if cfg.tip_variables else geo.tip(scene, q1)[0]  # references were made
     on_tip = ca.SX.zeros(3)
     on_box = _support_friction(scene, vb1)
     for c, pair in enumerate(scene.pairs):
@@ -216,7 +229,7 @@ def _add_stage(b: NlpBuilder, cfg: ArmCitoFormulation, scene: ArmScene, h: float
         force = fn * normal + ft[0] * t1 + ft[1] * t2
         on_tip -= force
         on_box += _box_generalised_force(scene, qb1, point, force)
-        phi = geo.pair_distance(scene, pair, q1, qb1)
+        phi = geo.pair_distance(scene, pair, tip_centre(), qb1)
         b.at_least(phi)                                   # (2d)
         b.at_most(phi * fn - slack)                       # (2e)
         _add_activation(b, cfg.activation, normal, goal, qb1, start_box, scene, phi, fn, slack)
@@ -231,7 +244,7 @@ def _add_stage(b: NlpBuilder, cfg: ArmCitoFormulation, scene: ArmScene, h: float
     if implicit:
         b.equal(qb1 - qb0 - h * vb1, tag="box_position")
     b.equal(_box_mass_matrix(scene) @ (vb1 - vb0) / h - on_box, tag="box_dynamics")
-    b.at_least(geo.box_exterior(scene, q1, qb1))
+    b.at_least(geo.box_exterior(scene, tip_centre(), qb1))
     b.at_least(p_tip[2] - scene.table_height_m - scene.tip.radius_m)
     for link in scene.arm.link_clearance:
         b.at_least(geo.frame_position(scene, link.frame, q1)[2] - scene.table_height_m
@@ -261,10 +274,13 @@ def _add_activation(b: NlpBuilder, act: Activation, normal, goal, q_box, start_b
 def build(cfg: ArmCitoFormulation, scene: ArmScene, horizon: ArmHorizon, limits: ArmLimits,
           x_init: np.ndarray, goal: np.ndarray, slack_scale: float = 1.0) -> NlpProblem:
     """The NLP of one trial from the trivial guess: every knot at the start state (the arm
-    still, the box at rest where it starts), zero torques, forces and slacks; every slack
-    weight times `slack_scale`."""
+    still, the box at rest where it starts; the lifted tip, if any, where the arm's start puts
+    it, at rest), zero torques, forces and slacks; every slack weight times `slack_scale`."""
     base = symbolic_nlp(cfg, scene, horizon, limits)
     guess = {"x": np.repeat(np.asarray(x_init, float)[:, None], horizon.n + 1, axis=1)}
+    if cfg.tip_variables:
+        start_tip = np.asarray(geo.tip(scene, ca.DM(x_init[:len(JOINTS)]))[0], float)
+        guess["p_tip"] = np.repeat(start_tip, horizon.n, axis=1)
     return base.with_values({"x_init": x_init, "goal": goal, "slack_scale": slack_scale},
                             guess)
 
@@ -294,6 +310,8 @@ def label(cfg: ArmCitoFormulation) -> str:
         parts.append(f"ca-{act.task}")
     if act.distance_threshold_m is not None:
         parts.append(f"dist-{act.distance_threshold_m:g}")
+    if cfg.tip_variables:
+        parts.append("tip-variables")
     if cfg.gaps == "explicit":
         parts.append("explicit")
     if cfg.slack_homotopy:

@@ -106,22 +106,21 @@ def _smooth_clamp(x, half: float, eps: float):
     return x - excess(x - half) + excess(-x - half)
 
 
-def pair_distance(scene: ArmScene, pair: ContactPair, q, q_box) -> ca.SX:
-    """phi (m): the distance from the tip sphere's surface to the pair's point (>= 0 when the
-    sphere does not contain the point)."""
-    p_tip = tip(scene, q)[0]
+def pair_distance(scene: ArmScene, pair: ContactPair, p_tip, q_box) -> ca.SX:
+    """phi (m): the distance from the tip sphere's surface, centred at `p_tip` (3,), to the
+    pair's point (>= 0 when the sphere does not contain the point)."""
     d = p_tip - pair_frame(scene, pair, q_box, p_tip)[0]
     return ca.sqrt(ca.sumsqr(d) + 1e-12) - scene.tip.radius_m
 
 
-def box_exterior(scene: ArmScene, q, q_box, order: int = 8) -> ca.SX:
-    """A smooth measure of the tip's centre outside the box grown by the tip radius: the
-    `order`-norm of its offset from the box centre in the box frame over (side / 2 + radius),
-    minus 1. Zero on the grown box's faces at their centres, >= 0 outside the grown box; the
-    norm rounds the corners inwards (a corner region of size ~ (2^(1/order) - 1) of the
-    half side stays allowed)."""
+def box_exterior(scene: ArmScene, p_tip, q_box, order: int = 8) -> ca.SX:
+    """A smooth measure of the tip's centre `p_tip` (3,) outside the box grown by the tip
+    radius: the `order`-norm of its offset from the box centre in the box frame over
+    (side / 2 + radius), minus 1. Zero on the grown box's faces at their centres, >= 0
+    outside the grown box; the norm rounds the corners inwards (a corner region of size
+    ~ (2^(1/order) - 1) of the half side stays allowed)."""
     rot = _yaw(box_angle(scene, q_box))
-    offset = rot.T @ (tip(scene, q)[0] - box_centre(scene, q_box))
+    offset = rot.T @ (p_tip - box_centre(scene, q_box))
     scale = 0.5 * scene.box.side_m + scene.tip.radius_m
     return ca.sum1((offset / scale) ** order) ** (1.0 / order) - 1.0
 
@@ -196,14 +195,14 @@ def knot_function(scene: ArmScene) -> ca.Function:
     for pair in scene.pairs:
         point, normal, t1, t2 = pair_frame(scene, pair, q_box, p_tip)
         rel = v_tip - box_point_velocity(scene, q_box, v_box, point)
-        cols["phi"].append(pair_distance(scene, pair, q, q_box))
+        cols["phi"].append(pair_distance(scene, pair, p_tip, q_box))
         cols["slip"].append(ca.vertcat(ca.dot(t1, rel), ca.dot(t2, rel)))
         cols["point"].append(point)
         cols["normal"].append(normal)
         cols["t1"].append(t1)
     skeleton = ca.horzcat(*[frame_position(scene, f, q) for f in SKELETON], p_tip)
     outs = [p_tip, skeleton] + [ca.horzcat(*cols[k]) for k in cols] + [
-        box_exterior(scene, q, q_box)]
+        box_exterior(scene, p_tip, q_box)]
     return ca.Function("knot_geometry", [q, v, q_box, v_box], outs,
                        ["q", "v", "q_box", "v_box"],
                        ["tip", "skeleton", *cols, "exterior"])
