@@ -351,6 +351,13 @@ def test_the_final_box_speed_is_bounded_as_a_norm(translation):
     assert g[-1] <= problem.ubg[-1]
 
 
+def _objective_and_rows(prob, point):
+    """(objective, {tag: constraint values}) of the NLP `prob` at the primal `point`."""
+    g, f = ca.Function("gf", [prob.w, prob.p], [prob.g, prob.f])(point, prob.p_value)
+    g = np.asarray(g).ravel()
+    return float(f), {tag: g[np.concatenate(rows)] for tag, rows in prob.row_groups.items()}
+
+
 def test_the_explicit_form_writes_the_same_equations(translation):
     """At a point whose knots obey the position updates, the explicit form (v_next a stage
     variable, the next state its gap row) has the implicit form's dynamics, contact and
@@ -372,12 +379,7 @@ def test_the_explicit_form_writes_the_same_equations(translation):
     v_next = np.r_[x[6:12, 1:], x[14:16, 1:]]
     points = {"implicit": implicit.encode(values),
               "explicit": explicit.encode({**values, "v_next": v_next})}
-    out = {}
-    for gaps, prob in forms.items():
-        g, f = ca.Function("gf", [prob.w, prob.p], [prob.g, prob.f])(points[gaps], prob.p_value)
-        g = np.asarray(g).ravel()
-        out[gaps] = float(f), {tag: g[np.concatenate(rows)]
-                               for tag, rows in prob.row_groups.items()}
+    out = {gaps: _objective_and_rows(prob, points[gaps]) for gaps, prob in forms.items()}
     assert out["explicit"][0] == pytest.approx(out["implicit"][0], rel=1e-12)
     rows_i, rows_e = out["implicit"][1], out["explicit"][1]
     assert set(rows_e) == set(rows_i) - {"arm_position", "box_position"} | {"gap"}
@@ -400,19 +402,12 @@ def test_the_lifted_tip_writes_the_same_equations(translation):
     plain, lifted = forms[False], forms[True]
     values = plain.decode(np.random.default_rng(4).uniform(0.0, 0.5, plain.w.shape[0]))
     q, v = values["x"][0:6, 1:], values["x"][6:12, 1:]
-    p_tip = np.array([np.asarray(geo.tip(task.scene, ca.DM(q[:, k]))[0]).ravel()
-                      for k in range(q.shape[1])]).T
-    v_tip = np.array([np.asarray(geo.tip(task.scene, ca.DM(q[:, k]))[1] @ v[:, k]).ravel()
-                      for k in range(q.shape[1])]).T
+    kinematics = [geo.tip(task.scene, ca.DM(q[:, k])) for k in range(q.shape[1])]
+    p_tip = np.hstack([np.asarray(pos) for pos, _ in kinematics])
+    v_tip = np.hstack([np.asarray(jac @ v[:, k]) for k, (_, jac) in enumerate(kinematics)])
     points = {False: plain.encode(values),
               True: lifted.encode({**values, "p_tip": p_tip, "v_tip": v_tip})}
-    out = {}
-    for lift, prob in forms.items():
-        g, f = ca.Function("gf", [prob.w, prob.p], [prob.g, prob.f])(points[lift],
-                                                                      prob.p_value)
-        g = np.asarray(g).ravel()
-        out[lift] = float(f), {tag: g[np.concatenate(rows)]
-                               for tag, rows in prob.row_groups.items()}
+    out = {lift: _objective_and_rows(prob, points[lift]) for lift, prob in forms.items()}
     assert out[True][0] == pytest.approx(out[False][0], rel=1e-12)
     rows_plain, rows_lifted = out[False][1], out[True][1]
     assert set(rows_lifted) == set(rows_plain) | {"tip_position", "tip_velocity"}

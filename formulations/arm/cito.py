@@ -214,8 +214,11 @@ def _add_stage(b: NlpBuilder, cfg: ArmCitoFormulation, scene: ArmScene, h: float
         b.equal(lifted[1] - v_tip, tag="tip_velocity")
         p_tip, v_tip = lifted
 
-    def tip_centre():  # unlifted, the distance rows keep their own copy of FK(q1), as the
-        return p_tip if cfg.tip_variables else geo.tip(scene, q1)[0]  # references were made
+    def tip_centre():
+        """The lifted tip, or a fresh copy of FK(q1): unlifted, each distance row keeps its
+        own copy, as the shipped references were made (one shared copy would change the
+        derivatives' rounding and so the solvers' paths)."""
+        return p_tip if cfg.tip_variables else geo.tip(scene, q1)[0]
     on_tip = ca.SX.zeros(3)
     on_box = _support_friction(scene, vb1)
     for c, pair in enumerate(scene.pairs):
