@@ -78,11 +78,11 @@ def test_casadi_dynamics_equal_pinocchio_with_their_derivatives(pinocchio_model)
         m = pin.crba(model, data, qn)
         m = np.triu(m) + np.triu(m, 1).T
         np.testing.assert_allclose(dyn.mass_matrix(qn), m, atol=1e-9)
-        np.testing.assert_allclose(np.ravel(dyn.bias_forces(qn, vn)),
+        np.testing.assert_allclose(np.asarray(dyn.bias_forces(qn, vn)).ravel(),
                                    pin.rnea(model, data, qn, vn, np.zeros(6)), atol=1e-9)
-        np.testing.assert_allclose(np.ravel(dyn.forward_dynamics(qn, vn, tn)),
+        np.testing.assert_allclose(np.asarray(dyn.forward_dynamics(qn, vn, tn)).ravel(),
                                    pin.aba(model, data, qn, vn, tn), atol=1e-9)
-        np.testing.assert_allclose(np.ravel(dyn.inverse_dynamics(qn, vn, tn)),
+        np.testing.assert_allclose(np.asarray(dyn.inverse_dynamics(qn, vn, tn)).ravel(),
                                    pin.rnea(model, data, qn, vn, tn), atol=1e-9)
         drdq, drdv, _ = pin.computeRNEADerivatives(model, data, qn, vn, tn)
         dq, dv = rnea_d(qn, vn, tn)
@@ -107,7 +107,7 @@ def test_frame_position_and_jacobian_equal_pinocchio(pinocchio_model, frame):
         pin.computeJointJacobians(model, data, qn)
         pin.updateFramePlacements(model, data)
         jac = pin.getFrameJacobian(model, data, fid, pin.LOCAL_WORLD_ALIGNED)
-        np.testing.assert_allclose(np.ravel(position(qn)), data.oMf[fid].translation, atol=1e-12)
+        np.testing.assert_allclose(np.asarray(position(qn)).ravel(), data.oMf[fid].translation, atol=1e-12)
         np.testing.assert_allclose(jacobian(qn), jac, atol=1e-9)
         np.testing.assert_allclose(d_position(qn), jac[:3], atol=1e-9)  # exact derivative
 
@@ -126,6 +126,6 @@ def test_tip_position_and_jacobian_equal_pinocchio_for_a_frame_at_the_offset(pin
     for qn, _, _ in STATES:
         pin.computeJointJacobians(model, data, qn)
         pin.updateFramePlacements(model, data)
-        np.testing.assert_allclose(np.ravel(position(qn)), data.oMf[fid].translation, atol=1e-12)
+        np.testing.assert_allclose(np.asarray(position(qn)).ravel(), data.oMf[fid].translation, atol=1e-12)
         np.testing.assert_allclose(jacobian(qn), pin.getFrameJacobian(
             model, data, fid, pin.LOCAL_WORLD_ALIGNED)[:3], atol=1e-9)
