@@ -5,8 +5,8 @@
 SETUP.json holds `profile` (a RigProfile), `block_start` [x, y, theta] (m, m, rad),
 `pusher_start` [x, y] (m), `domain`, `namespace`, `origin` (the clock's origin, host seconds)
 and `duration_s` (rig seconds after which it exits). Every `tick_s` of its clock it takes the
-commands that arrived, applies the watchdog, moves the pusher's drive (PusherDrive) towards the
-command and steps MuJoCo (plants.mujoco_pusher, the block on its support grid) over the tick;
+commands that arrived (each at the tick of its stamp), applies the watchdog, moves the pusher's
+drive (PusherDrive) towards the command and steps MuJoCo (plants.mujoco_pusher, the block on its support grid) over the tick;
 it applies the scripted pushes when due (their times count from the first stage status saying
 'track', as an operator pushes once the trial runs); it captures the block's pose at the tracker's rate
 with noise and drops and publishes it after the tracker's latency, the pusher's pose likewise,
@@ -36,6 +36,9 @@ from hardware.messages import planar_pose, status, velocity
 from hardware.rig_profile import PusherDrive, RigProfile
 from hardware.safety import clip_norm
 from plants.mujoco_pusher import MujocoPushingPlant
+
+
+STAMP_RESOLUTION_S = 1e-6  # a stamp less the clock's start, both near 1.7e9 s: 0.2 us apart
 
 
 class DriveState:
@@ -78,6 +81,7 @@ class SimulatedRig:
         self.heartbeat = 0
         self.pushes = sorted(p.pushes, key=lambda e: e.time_s)
         self.outbox: list[tuple[float, int, str, object]] = []  # (due, seq, topic, message)
+        self.arrived: list[tuple[float, int, np.ndarray]] = []  # commands: (due, seq, v)
         self._seq = itertools.count()
         self.truth: dict[str, list] = {k: [] for k in ("t", "block", "pusher", "v")}
         self.applied: list[tuple[float, float, float, float, float]] = []
@@ -129,8 +133,16 @@ class SimulatedRig:
         self._save_truth()
 
     def _read_commands(self, t: float) -> None:
+        """Apply the commands that have arrived by rig time `t` (s since the start): each at
+        the first tick at or after its stamp, so a rig process that fell behind its clock (a
+        loaded machine) and catches up tick by tick sees them when they were sent, not all at
+        its first late tick followed by a silence its own watchdog would stop on."""
         for msg in take(self.commands):
-            _, v = velocity(msg)
+            stamp, v = velocity(msg)
+            due = stamp - self.t0 if math.isfinite(stamp) else t
+            heapq.heappush(self.arrived, (due, next(self._seq), v))
+        while self.arrived and self.arrived[0][0] <= t + STAMP_RESOLUTION_S:
+            v = heapq.heappop(self.arrived)[2]
             if not np.all(np.isfinite(v)):
                 self.stop("a command that is not a finite number")
                 continue

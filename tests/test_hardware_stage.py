@@ -169,16 +169,20 @@ def test_a_pusher_off_the_face_is_not_in_contact_however_close():
 
 
 def _condition(**changes):
-    """hw_line.yaml's condition with its rig slowed to a quarter, a 5 cm line and no stop on
-    missed deadlines or failed solves, the task's fields changed by `changes` (dotted paths:
-    values)."""
+    """hw_line.yaml's condition with its rig slowed to a quarter, a 5 cm line, no stop on
+    missed deadlines or failed solves, and the stale-pose limit and the rig's watchdog at 1 s
+    and 2 s of rig time (4 and 8 s on the host), the task's fields changed by `changes`
+    (dotted paths: values)."""
     cond = load_experiment(ROOT / "experiments" / "hw_line.yaml").condition("nlp_stc")
     task = cond.task.model_dump()
     task["reference"] = {"kind": "line", "length_m": 0.05, "speed_mps": 0.05}
     task["rig"]["sim"]["profile"]["time_scale"] = 0.25
     task["rig"]["sim"]["profile"]["pushes"] = []
-    # a slow machine misses deadlines: no test but the one about misses stops on them
-    task["stage"]["safety"].update(deadline_misses_max=1000, solve_failures_max=1000)
+    # a slow machine misses deadlines and stalls a process now and then (CI: the rig's
+    # watchdog stopped a regain trial): no test but the one about each stop stops on it
+    task["stage"]["safety"].update(deadline_misses_max=1000, solve_failures_max=1000,
+                                   pose_age_max_s=1.0)
+    task["rig"]["sim"]["profile"]["watchdog_s"] = 2.0
     for path, value in changes.items():
         node = task
         *parents, last = path.split(".")
@@ -239,7 +243,8 @@ def test_the_controller_sees_the_tracker_not_the_truth():
 
 
 def test_a_stale_pose_stops_the_trial_before_anything_is_pushed():
-    out = hw_pushing.run(_condition(**{"rig.sim.profile.tracker.latency_s": 0.5}), {}, 300)
+    out = hw_pushing.run(_condition(**{"rig.sim.profile.tracker.latency_s": 0.5,
+                                       "stage.safety.pose_age_max_s": 0.25}), {}, 300)
     assert not out.metrics["success"]
     assert out.metrics["stops"].startswith("stale pose")
     assert out.metrics["control_steps"] == 0

@@ -16,7 +16,8 @@ from hardware.bus import Bus, take
 from hardware.clock import RigClock
 from hardware.messages import planar, planar_pose, status, velocity, velocity_command
 from hardware.rig_profile import HARDWARE_BLOCK, PusherDrive, RigProfile
-from hardware.sim_rig import DriveState
+from hardware import sim_rig
+from hardware.sim_rig import DriveState, SimulatedRig
 from plants.mujoco_pusher import MujocoPushingPlant
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -79,6 +80,28 @@ def test_a_push_changes_the_blocks_velocity_by_impulse_over_mass():
     # off the centre the block turns as well, the right way round
     plant.apply_impulse(np.array([0.05, 0.0]), np.array([0.0, 0.2]))
     assert plant.data.qvel[body_dof + 5] > 0
+
+
+def test_a_rig_that_fell_behind_its_clock_takes_each_command_at_its_stamp(tmp_path, monkeypatch):
+    """A rig process stalled by a loaded machine reads at one late tick every command sent
+    meanwhile; catching up tick by tick, it applies each at the tick of its stamp (taking them
+    all at once, it then heard nothing for the rest of the stall and its watchdog stopped it
+    while the stage was commanding every period)."""
+    rig = SimulatedRig({"profile": {"time_scale": SCALE, "watchdog_s": 0.2},
+                        "block_start": [0.0, 0.0, 0.0], "pusher_start": [-0.3, 0.0],
+                        "domain": _domain(), "namespace": f"lag{os.getpid()}",
+                        "duration_s": 1.0})
+    sent = [(k / 30, np.array([0.01 * k, 0.0])) for k in range(10)]  # 0.3 s of a stage's
+    queued = [[velocity_command(rig.t0 + t, *v) for t, v in sent]]
+    monkeypatch.setattr(sim_rig, "take", lambda reader: queued.pop() if queued else [])
+    tick = rig.profile.tick_s
+    for k in range(int(0.3 / tick) + 1):
+        t = k * tick
+        rig._read_commands(t)
+        latest = max(i for i, (stamp, _) in enumerate(sent) if stamp <= t + 1e-6)
+        np.testing.assert_array_equal(rig.command, sent[latest][1])
+        assert t - rig.last_command_t <= rig.profile.watchdog_s
+    assert rig.state == "active" and not rig.arrived
 
 
 COMMANDER = """
