@@ -6,11 +6,11 @@ SETUP.json holds `profile` (a RigProfile), `block_start` [x, y, theta] (m, m, ra
 `pusher_start` [x, y] (m), `domain`, `namespace`, `origin` (the clock's origin, host seconds)
 and `duration_s` (rig seconds after which it exits). Every `tick_s` of its clock it takes the
 commands that arrived (each at the tick of its stamp), applies the watchdog, moves the pusher's
-drive (PusherDrive) towards the command and steps MuJoCo (plants.mujoco_pusher, the block on its support grid) over the tick;
-it applies the scripted pushes when due (their times count from the first stage status saying
-'track', as an operator pushes once the trial runs); it captures the block's pose at the tracker's rate
-with noise and drops and publishes it after the tracker's latency, the pusher's pose likewise,
-and its status at STATUS_RATE_HZ. Only the rig knows the true pose: it writes it, with every
+drive (PusherDrive) towards the command and steps MuJoCo (plants.mujoco_pusher, the block on its
+support grid) over the tick; it applies the scripted pushes when due (their times count from
+the first stage status saying 'track', as an operator pushes once the trial runs); it captures
+the block's pose at the tracker's rate with noise and drops and publishes it after the
+tracker's latency, the pusher's pose likewise, and its status at STATUS_RATE_HZ. Only the rig knows the true pose: it writes it, with every
 push applied, to `truth` (a .npz) at exit for the recorder, never to the bus.
 
 States: 'idle' (no command received yet, the pusher held still), 'active', 'stopped' (latched:

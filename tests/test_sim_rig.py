@@ -82,7 +82,7 @@ def test_a_push_changes_the_blocks_velocity_by_impulse_over_mass():
     assert plant.data.qvel[body_dof + 5] > 0
 
 
-def test_a_rig_that_fell_behind_its_clock_takes_each_command_at_its_stamp(tmp_path, monkeypatch):
+def test_a_rig_that_fell_behind_its_clock_takes_each_command_at_its_stamp(monkeypatch):
     """A rig process stalled by a loaded machine reads at one late tick every command sent
     meanwhile; catching up tick by tick, it applies each at the tick of its stamp (taking them
     all at once, it then heard nothing for the rest of the stall and its watchdog stopped it
@@ -91,14 +91,15 @@ def test_a_rig_that_fell_behind_its_clock_takes_each_command_at_its_stamp(tmp_pa
                         "block_start": [0.0, 0.0, 0.0], "pusher_start": [-0.3, 0.0],
                         "domain": _domain(), "namespace": f"lag{os.getpid()}",
                         "duration_s": 1.0})
-    sent = [(k / 30, np.array([0.01 * k, 0.0])) for k in range(10)]  # 0.3 s of a stage's
+    sent = [(k / 30, np.array([0.01 * k, 0.0])) for k in range(10)]  # 0.3 s of commands, 30 Hz
     queued = [[velocity_command(rig.t0 + t, *v) for t, v in sent]]
     monkeypatch.setattr(sim_rig, "take", lambda reader: queued.pop() if queued else [])
     tick = rig.profile.tick_s
     for k in range(int(0.3 / tick) + 1):
         t = k * tick
         rig._read_commands(t)
-        latest = max(i for i, (stamp, _) in enumerate(sent) if stamp <= t + 1e-6)
+        latest = max(i for i, (stamp, _) in enumerate(sent)
+                     if stamp <= t + sim_rig.STAMP_RESOLUTION_S)
         np.testing.assert_array_equal(rig.command, sent[latest][1])
         assert t - rig.last_command_t <= rig.profile.watchdog_s
     assert rig.state == "active" and not rig.arrived
