@@ -10,8 +10,9 @@ drive (PusherDrive) towards the command and steps MuJoCo (plants.mujoco_pusher, 
 support grid) over the tick; it applies the scripted pushes when due (their times count from
 the first stage status saying 'track', as an operator pushes once the trial runs); it captures
 the block's pose at the tracker's rate with noise and drops and publishes it after the
-tracker's latency, the pusher's pose likewise, and its status at STATUS_RATE_HZ. Only the rig knows the true pose: it writes it, with every
-push applied, to `truth` (a .npz) at exit for the recorder, never to the bus.
+tracker's latency, the pusher's pose likewise, and its status at STATUS_RATE_HZ. Only the rig
+knows the true pose: it writes it, with every push applied, to `truth` (a .npz) at exit for
+the recorder, never to the bus.
 
 States: 'idle' (no command received yet, the pusher held still), 'active', 'stopped' (latched:
 the watchdog saw no command for `watchdog_s`, or SIGTERM/SIGINT arrived; the pusher brought to
