@@ -9,11 +9,12 @@ from solvers.result import SolveResult
 
 
 def miqp_result(miqp, problem, solution, status_ok: bool, wall: float, gap: float,
-            time_limited: bool, extras: dict) -> SolveResult:
+                time_limited: bool, extras: dict, status: str | None = None) -> SolveResult:
+    """`status` replaces cvxpy's where the backend reads its solver's own better."""
     stats = problem.solver_stats
     v = solution() if status_ok else np.array([])
     return SolveResult(
-        success=status_ok, status=str(problem.status),
+        success=status_ok, status=status or str(problem.status),
         iterations=int(stats.num_iters or -1) if stats is not None else -1,
         wall_time_s=wall,
         solver_time_s=float(stats.solve_time) if stats is not None and stats.solve_time else wall,

@@ -1,5 +1,7 @@
 """The hybrid MIQP baseline: tracking a straight nominal push, mode choices with known
 answers, and backends / condensed form agreeing on the optimum."""
+import warnings
+
 import numpy as np
 import pytest
 
@@ -95,6 +97,19 @@ def test_condensed_and_full_forms_and_backends_agree_on_the_optimum():
         assert daqp.objective == pytest.approx(cond.objective, rel=1e-5)
         np.testing.assert_array_equal(daqp_sol["modes"], cond_sol["modes"])
         assert daqp.constraint_violation < 1e-6
+
+
+def test_a_scip_stop_on_the_declared_gap_is_an_optimum_without_cvxpys_warning():
+    # cvxpy maps SCIP's `gaplimit` to optimal_inaccurate and warns "may be inaccurate"
+    x_nom, u_nom = nominal(ft=0.03)
+    x0 = x_nom[:, 0] + np.array([0.005, -0.01, 0.1, 0.01])
+    cond_hyb = HYB.model_copy(update={"condensed": True})
+    tight = {"numerics/feastol": 1e-9, "numerics/dualfeastol": 1e-9}
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        res, _ = solve(x0, x_nom, u_nom, hybrid=cond_hyb, options=tight)
+    assert res.extras["scip_status"] == "gaplimit"  # the case under test
+    assert res.success and res.status == "optimal" and res.extras["mip_gap"] <= 1e-6
 
 
 def test_daqp_needs_the_hessian_regularisation_and_reports_its_failure_without_it():
