@@ -2,10 +2,11 @@
 
 Every command is clipped to the pusher's speed limit and to the acceleration limit against the
 previous command over the control period. The stage stops, latched, with the reason recorded,
-when: the pusher or the block is outside the workspace, or the next command would take the
-pusher outside it; the newest pose is older than `pose_age_max_s`; `solve_failures_max` solves
-in a row failed; `deadline_misses_max` periods in a row missed their deadline; the rig reports
-it stopped; the operator interrupts (Ctrl-C). After a stop only zero commands are sent.
+when: a pose or a wanted command is not a finite number; the pusher or the block is outside
+the workspace, or the next command would take the pusher outside it; the newest pose is older
+than `pose_age_max_s`; `solve_failures_max` solves in a row failed; `deadline_misses_max`
+periods in a row missed their deadline; the rig reports it stopped; the operator interrupts
+(Ctrl-C). After a stop only zero commands are sent.
 """
 from __future__ import annotations
 
@@ -48,6 +49,8 @@ class Safety:
         return bool(x0 <= xy[0] <= x1 and y0 <= xy[1] <= y1)
 
     def check_poses(self, block_xy: np.ndarray, pusher_xy: np.ndarray, age_s: float) -> None:
+        if not (np.all(np.isfinite(block_xy)) and np.all(np.isfinite(pusher_xy))):
+            self.stop("pose: not a finite number")
         if not self.inside(block_xy):
             self.stop(f"workspace: the block at ({block_xy[0]:.3f}, {block_xy[1]:.3f}) m")
         if not self.inside(pusher_xy):
@@ -69,6 +72,8 @@ class Safety:
         """The command to send for wanted velocity v (m/s): zero once stopped, else clipped to
         the speed and acceleration limits; a command leaving the workspace within the period
         stops the trial."""
+        if self.reason is None and not np.all(np.isfinite(v)):
+            self.stop("command: not a finite number")
         if self.reason is None:
             lim = self.limits
             want = np.asarray(v, float)

@@ -258,6 +258,9 @@ class Stage:
         pusher_xy = link.pusher[1]
         age = now - block_t
         self.safety.check_poses(block[:2], pusher_xy, age)
+        if self.safety.reason is not None:  # nothing estimated or solved from such poses
+            self._send(np.zeros(2), pusher_xy)
+            return "stopping"
         x = self.estimator.state(block, pusher_xy)
         x_pred = self.estimator.predict(x, self.u_applied if self.phase == "track" else None, age)
         gap = self.estimator.gap(x[:3], pusher_xy)

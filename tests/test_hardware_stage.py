@@ -10,7 +10,7 @@ import pytest
 from formulations.pusher_slider.model import SliderParams
 from hardware.estimator import Estimator
 from hardware.mcap_log import read, ros2msg
-from hardware.replay import replay
+from hardware.replay import ReplayClock, ReplayLink, replay
 from hardware.messages import PoseStamped, velocity
 from hardware.route import away, next_waypoint
 from hardware.safety import Safety, SafetyLimits
@@ -35,6 +35,8 @@ LIMITS = SafetyLimits(workspace_x_m=(-0.3, 0.8), workspace_y_m=(-0.3, 0.3), spee
     (lambda s: [s.count_deadline(False) for _ in range(3)], "deadline: 3 missed"),
     (lambda s: s.shape(np.array([0.2, 0.0]), np.array([0.795, 0.0]), 0.1),
      "workspace: the command"),
+    (lambda s: s.shape(np.array([np.nan, 0.0]), np.zeros(2), 0.1), "command: not a finite"),
+    (lambda s: s.check_poses(np.array([0.0, np.nan]), np.zeros(2), 0.0), "pose: not a finite"),
 ])
 def test_every_safety_stop_fires_on_its_cause(act, reason):
     safety = Safety(LIMITS)
@@ -424,3 +426,19 @@ def test_the_solvers_are_built_before_the_rig_starts(monkeypatch):
     with pytest.raises(RigStarted) as started:
         hw_pushing.run(cond, {}, 300)
     assert started.value.args[0] == 2  # the first plan's IPOPT and the tracking one (its limit)
+
+
+@pytest.mark.parametrize("block, pusher", [
+    ([np.nan, 0.0, 0.0], [-0.1, 0.0]),   # a tracker that lost the block
+    ([0.0, 0.0, 0.0], [np.inf, 0.0]),
+])
+def test_a_pose_that_is_not_a_number_stops_the_step_before_any_plan(block, pusher):
+    link, clock = ReplayLink(), ReplayClock(1.0)
+    stage = make_stage(_condition(), link, clock)
+    stage.first_plan = stage.ctrl.solve = lambda *a: pytest.fail("planned from such a pose")
+    link.block, link.pusher = (0.0, np.array(block)), (0.0, np.array(pusher))
+    stage.start = 0.0
+    clock.readings.append(0.0)
+    assert stage.step(0.0, 0.0)
+    assert stage.safety.reason == "pose: not a finite number"
+    np.testing.assert_array_equal(link.sent, [np.zeros(2)])
