@@ -200,25 +200,34 @@ class Stage:
         self.log.first_plan_s = self.clock.scale * (time.perf_counter() - t0)
 
     def run(self) -> StageLog:
-        """The trial in real time on the rig's clock: a step at every period's boundary."""
+        """The trial in real time on the rig's clock: a step at every period's boundary. An
+        error inside the loop stops the trial: a zero command and the stop go out at once
+        (not after the rig's watchdog), then the error is raised."""
         p, clock, link = self.p, self.clock, self.link
         self.start = clock.now()
         k, next_status = 0, self.start
-        while True:
-            boundary = self.start + k * p.period_s
-            clock.sleep_until(boundary)
-            link.poll()
-            now = clock.now()
-            if now >= next_status:
-                link.publish_status(now, self.phase, self.safety.reason or "", clock.scale)
-                next_status += 1.0 / STATUS_RATE_HZ
-            if not self.step(now, boundary):
-                break
-            k += 1
-            late = math.floor((clock.now() - self.start) / p.period_s) + 1
-            if late > k:
-                self.log.missed_boundaries += late - k
-                k = late
+        try:
+            while True:
+                boundary = self.start + k * p.period_s
+                clock.sleep_until(boundary)
+                link.poll()
+                now = clock.now()
+                if now >= next_status:
+                    link.publish_status(now, self.phase, self.safety.reason or "", clock.scale)
+                    next_status += 1.0 / STATUS_RATE_HZ
+                if not self.step(now, boundary):
+                    break
+                k += 1
+                late = math.floor((clock.now() - self.start) / p.period_s) + 1
+                if late > k:
+                    self.log.missed_boundaries += late - k
+                    k = late
+        except BaseException as exc:
+            self.safety.stop(f"stage error: {type(exc).__name__}: {exc}")
+            self.phase, self.log.stop_reason = "stopped", self.safety.reason
+            link.send(clock.now(), np.zeros(2))
+            link.publish_status(clock.now(), self.phase, self.safety.reason, clock.scale)
+            raise
         link.publish_status(clock.now(), self.phase, self.safety.reason or "", clock.scale)
         return self.log
 

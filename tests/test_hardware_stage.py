@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from formulations.pusher_slider.model import SliderParams
+from hardware.clock import RigClock
 from hardware.estimator import Estimator
 from hardware.mcap_log import read, ros2msg
 from hardware.replay import ReplayClock, ReplayLink, replay
@@ -442,3 +443,40 @@ def test_a_pose_that_is_not_a_number_stops_the_step_before_any_plan(block, pushe
     assert stage.step(0.0, 0.0)
     assert stage.safety.reason == "pose: not a finite number"
     np.testing.assert_array_equal(link.sent, [np.zeros(2)])
+
+
+class _Link:
+    """The rig protocol's stage end without a bus: what the stage sends and publishes kept."""
+
+    block = pusher = None
+    rig_state, rig_reason = "unknown", ""
+
+    def __init__(self):
+        self.sent, self.states = [], []
+
+    def poll(self):
+        pass
+
+    def send(self, t, v):
+        self.sent.append(np.asarray(v, float))
+
+    def publish_status(self, t, state, reason, scale):
+        self.states.append((state, reason))
+
+    def record_step(self, *args):
+        pass
+
+
+def test_an_error_in_the_control_loop_sends_a_zero_command_and_the_stop_then_raises():
+    link = _Link()
+    stage = make_stage(_condition(), link, RigClock(1.0))
+
+    def broken(now, boundary):
+        raise RuntimeError("boom")
+
+    stage._step = broken
+    with pytest.raises(RuntimeError, match="boom"):
+        stage.run()
+    np.testing.assert_array_equal(link.sent, [np.zeros(2)])
+    assert link.states[-1] == ("stopped", "stage error: RuntimeError: boom")
+    assert stage.log.stop_reason == "stage error: RuntimeError: boom"
