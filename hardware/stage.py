@@ -255,6 +255,11 @@ class Stage:
         have = link.block is not None and link.pusher is not None
         if self.phase == "wait" and not have and now - self.start > p.ready_timeout_s:
             self.safety.stop(f"no poses from the rig within {p.ready_timeout_s} s")
+        if have:  # checked before anything is estimated or solved from them
+            block_t, block = link.block
+            pusher_xy = link.pusher[1]
+            age = now - block_t
+            self.safety.check_poses(block[:2], pusher_xy, age)
         if self.safety.reason is not None:
             if self.stop_until is None:
                 self.stop_until, self.phase = now + p.stop_hold_s, "stopped"
@@ -263,13 +268,6 @@ class Stage:
             return "over" if now >= self.stop_until else "stopping"
         if not have:
             return "waiting"
-        block_t, block = link.block
-        pusher_xy = link.pusher[1]
-        age = now - block_t
-        self.safety.check_poses(block[:2], pusher_xy, age)
-        if self.safety.reason is not None:  # nothing estimated or solved from such poses
-            self._send(np.zeros(2), pusher_xy)
-            return "stopping"
         x = self.estimator.state(block, pusher_xy)
         x_pred = self.estimator.predict(x, self.u_applied if self.phase == "track" else None, age)
         gap = self.estimator.gap(x[:3], pusher_xy)

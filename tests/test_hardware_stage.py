@@ -445,26 +445,18 @@ def test_a_pose_that_is_not_a_number_stops_the_step_before_any_plan(block, pushe
     np.testing.assert_array_equal(link.sent, [np.zeros(2)])
 
 
-class _Link:
-    """The rig protocol's stage end without a bus: what the stage sends and publishes kept."""
-
-    block = pusher = None
-    rig_state, rig_reason = "unknown", ""
+class _Link(ReplayLink):
+    """A replay's link that a live run can drive: nothing to poll, the statuses kept."""
 
     def __init__(self):
-        self.sent, self.states = [], []
+        super().__init__()
+        self.states = []
 
     def poll(self):
         pass
 
-    def send(self, t, v):
-        self.sent.append(np.asarray(v, float))
-
     def publish_status(self, t, state, reason, scale):
         self.states.append((state, reason))
-
-    def record_step(self, *args):
-        pass
 
 
 def test_an_error_in_the_control_loop_sends_a_zero_command_and_the_stop_then_raises():
