@@ -19,7 +19,7 @@ EXP ?= qs_planning
 RUN_FLAGS ?=
 BENCH_FLAGS ?=
 
-.PHONY: setup test test-all qs-planning fig3 fig3-h003 fig3-mujoco fig4 tracking-at-speed table1 table1-start-faces table1-stage-solver candidates hardware-sim hardware-camera reproduce report reference bench view check clean
+.PHONY: setup test test-all qs-planning fig3 fig3-h003 fig3-mujoco fig4 tracking-at-speed table1 table1-strict table1-start-faces table1-stage-solver candidates hardware-sim hardware-camera reproduce report reference bench view check clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -63,11 +63,17 @@ tracking-at-speed: setup         ## the eight at 0.18 m/s: the paper's input cos
 	$(PY) -m pipeline run experiments/eight_at_speed.yaml $(RUN_FLAGS)
 	$(PY) -m pipeline run experiments/eight_at_speed_mujoco.yaml $(RUN_FLAGS)
 
-table1: setup                     ## Table 1: UR3e dynamic pushing, contact activation and friction models (100 goals a column)
+table1: setup                     ## Table 1 as the paper ran it: IFOPT's solver settings, activation (5) as written (100 goals a column)
 	@start=$$(date +%s); \
-	$(PY) -m pipeline run experiments/table1_contact_activation.yaml $(RUN_FLAGS) || exit 1; \
-	$(PY) -m pipeline run experiments/table1_friction.yaml $(RUN_FLAGS) || exit 1; \
+	$(PY) -m pipeline run experiments/table1_contact_activation.yaml --only 'paper_*' $(RUN_FLAGS) || exit 1; \
+	$(PY) -m pipeline run experiments/table1_friction.yaml --only 'paper_*' $(RUN_FLAGS) || exit 1; \
 	echo "make table1: total $$(( $$(date +%s) - start )) s"
+
+table1-strict: setup              ## Table 1's strict columns: exact-Hessian IPOPT and SNOPT at 1e-6, every variant (100 goals a column)
+	@start=$$(date +%s); \
+	$(PY) -m pipeline run experiments/table1_contact_activation.yaml --only '[!p]*' $(RUN_FLAGS) || exit 1; \
+	$(PY) -m pipeline run experiments/table1_friction.yaml --only '[!p]*' $(RUN_FLAGS) || exit 1; \
+	echo "make table1-strict: total $$(( $$(date +%s) - start )) s"
 
 table1-start-faces: setup         ## Table 1's translation task with the tip starting beside a side face
 	$(PY) -m pipeline run experiments/table1_start_faces.yaml $(RUN_FLAGS)

@@ -92,6 +92,41 @@ anchors:
   snopt: &snopt {name: snopt, tol: 1.0e-6, max_iter: 3000, derivatives: compiled_stages, constraint_block_columns: 64}
   stc: &stc {kind: stc, form: smooth, eps: 0.01, slack_weight: 1.0e4}
   ca: &ca {task: state, form: smooth, eps: 0.01}             # m: the trigger n^T d
+  # The paper's setup (declared 2026-12-23, before its first full run; `make table1`). The
+  # paper's section 4: IPOPT and SNOPT "are interfaced using [47]", Winkler's IFOPT, which
+  # passes values and first derivatives only and sets the options below
+  # (ifopt_ipopt/src/ipopt_solver.cc at 135390aa, ifopt_snopt/src/snopt76_adapter.cc at
+  # ae96e426). IPOPT: a limited-memory (quasi-Newton) Hessian, tol 1e-3 and every other option
+  # at IPOPT's default (constr_viol_tol 1e-4, the monotone barrier); derivatives exact, as
+  # Pinocchio's analytical ones were. IFOPT's max_cpu_time 40 is not taken: the paper's largest
+  # times (74 s, 87.2 s) exceed it, so the shipped 120 s limit holds for every column.
+  ipopt_paper: &ipopt_paper
+    {name: ipopt, tol: 1.0e-3, max_iter: 3000, derivatives: compiled_stages,
+     options: {hessian_approximation: limited-memory, constr_viol_tol: 1.0e-4,
+               linear_solver: mumps, jacobian_approximation: exact}}
+  # the declared variant: the same with IPOPT's adaptive barrier, which today's columns use
+  ipopt_paper_adaptive: &ipopt_paper_adaptive
+    {name: ipopt, tol: 1.0e-3, max_iter: 3000, derivatives: compiled_stages,
+     options: {hessian_approximation: limited-memory, constr_viol_tol: 1.0e-4,
+               linear_solver: mumps, jacobian_approximation: exact, mu_strategy: adaptive}}
+  # SNOPT as IFOPT sets it: major feasibility and minor feasibility 1e-3, major optimality
+  # 1e-2, iterations limit 200000, all derivatives given, Verify level 3 (a finite-difference
+  # check of every derivative at the start of each solve: its time is `solver_verify_time_s`,
+  # left out of the table's times, which are the solve's; the 120 s limit covers both, as
+  # IFOPT's one call does). The major iterations limit is SNOPT's default, 1000. The row blocks
+  # as on today's SNOPT columns (how the Jacobian reaches Drake, not a SNOPT setting).
+  snopt_paper: &snopt_paper
+    {name: snopt, tol: 1.0e-3, max_iter: 1000, derivatives: compiled_stages,
+     constraint_block_columns: 64,
+     options: {Major optimality tolerance: 1.0e-2, Minor feasibility tolerance: 1.0e-3,
+               Iterations limit: 200000, Derivative option: 1, Verify level: 3}}
+  # contact activation as the paper writes it: (2e) replaced on the robot-box pairs by (5a)
+  # and (5b), both in the continuous form of (4) (-min(g, 0) c <= 0, the `literal` form),
+  # (5b) hard; d from the box's position at each knot to the goal. Where n^T d = 0 (a side
+  # face when the box moves along x, and every face at the last knot, where the box is at its
+  # goal) both triggers are off and the pair is free: no row ties its force to its distance,
+  # so a force there is judged by the plan checks alone (phantom force, cone).
+  ca_written: &ca_written {task: state, form: literal, complementarity: replaced}
   fixed_mask: &fixed_mask {task: start, form: smooth, eps: 0.01}
   centre_pairs: &centre_pairs [{face: "-x"}, {face: "+x"}, {face: "-y"}, {face: "+y"}]
 
@@ -181,6 +216,48 @@ conditions:
   - name: snopt_tip_without_ca
     formulation: {kind: arm_cito, friction: *stc, tip_variables: true}
     solver: *snopt
+
+  # Table 1 as the paper ran it (`make table1`): its settings with its activation
+  - name: paper_ipopt_with_ca
+    formulation: {kind: arm_cito, friction: *stc, activation: *ca_written}
+    solver: *ipopt_paper
+  - name: paper_ipopt_without_ca
+    formulation: {kind: arm_cito, friction: *stc}
+    solver: *ipopt_paper
+  - name: paper_snopt_with_ca
+    formulation: {kind: arm_cito, friction: *stc, activation: *ca_written}
+    solver: *snopt_paper
+  - name: paper_snopt_without_ca
+    formulation: {kind: arm_cito, friction: *stc}
+    solver: *snopt_paper
+  # the two changes apart: the paper's settings with today's activation form, and today's
+  # settings with activation as written
+  - name: paper_settings_ipopt_with_ca
+    formulation: {kind: arm_cito, friction: *stc, activation: *ca}
+    solver: *ipopt_paper
+  - name: paper_settings_snopt_with_ca
+    formulation: {kind: arm_cito, friction: *stc, activation: *ca}
+    solver: *snopt_paper
+  - name: paper_form_ipopt_with_ca
+    formulation: {kind: arm_cito, friction: *stc, activation: *ca_written}
+    solver: *ipopt
+  - name: paper_form_snopt_with_ca
+    formulation: {kind: arm_cito, friction: *stc, activation: *ca_written}
+    solver: *snopt
+  # the paper's setup with IPOPT's adaptive barrier, both sides
+  - name: paper_adaptive_ipopt_with_ca
+    formulation: {kind: arm_cito, friction: *stc, activation: *ca_written}
+    solver: *ipopt_paper_adaptive
+  - name: paper_adaptive_ipopt_without_ca
+    formulation: {kind: arm_cito, friction: *stc}
+    solver: *ipopt_paper_adaptive
+  # a study of the project's own (Table 1 does not use it): the distance trigger (6) alone,
+  # as written, d_thresh = 0.01 m, (6b) hard, beside paper_ipopt_without_ca
+  - name: paper_distance_ipopt
+    formulation: {kind: arm_cito, friction: *stc,
+                  activation: {distance_threshold_m: 0.01, form: literal,
+                               complementarity: replaced}}
+    solver: *ipopt_paper
 
 report:
   baseline: ipopt_without_ca

@@ -71,6 +71,21 @@ anchors:
   snopt_lu_rook: &snopt_lu_rook {<<: *snopt, options: {LU rook pivoting: 0}}
   stc: &stc {kind: stc, form: smooth, eps: 0.01, slack_weight: 1.0e4}
   cc: &cc {kind: cc, slack_weight: 1.0e4}
+  # The paper's setup (declared 2026-12-23, before its first full run; `make table1`), as in
+  # table1_contact_activation.yaml, where each setting's source is given: IPOPT and SNOPT as
+  # IFOPT sets them, the friction laws unchanged; one SNOPT block, as on today's SNOPT columns
+  ipopt_paper: &ipopt_paper
+    {name: ipopt, tol: 1.0e-3, max_iter: 3000, derivatives: compiled_stages,
+     options: {hessian_approximation: limited-memory, constr_viol_tol: 1.0e-4,
+               linear_solver: mumps, jacobian_approximation: exact}}
+  ipopt_paper_adaptive: &ipopt_paper_adaptive
+    {name: ipopt, tol: 1.0e-3, max_iter: 3000, derivatives: compiled_stages,
+     options: {hessian_approximation: limited-memory, constr_viol_tol: 1.0e-4,
+               linear_solver: mumps, jacobian_approximation: exact, mu_strategy: adaptive}}
+  snopt_paper: &snopt_paper
+    {name: snopt, tol: 1.0e-3, max_iter: 1000, derivatives: compiled_stages,
+     options: {Major optimality tolerance: 1.0e-2, Minor feasibility tolerance: 1.0e-3,
+               Iterations limit: 200000, Derivative option: 1, Verify level: 3}}
 
 conditions:
   - name: ipopt_stc
@@ -97,6 +112,27 @@ conditions:
   - name: snopt_cc_lu_rook
     formulation: {kind: arm_cito, friction: *cc}
     solver: *snopt_lu_rook
+
+  # Table 1 as the paper ran it (`make table1`)
+  - name: paper_ipopt_stc
+    formulation: {kind: arm_cito, friction: *stc}
+    solver: *ipopt_paper
+  - name: paper_ipopt_cc
+    formulation: {kind: arm_cito, friction: *cc}
+    solver: *ipopt_paper
+  - name: paper_snopt_stc
+    formulation: {kind: arm_cito, friction: *stc}
+    solver: *snopt_paper
+  - name: paper_snopt_cc
+    formulation: {kind: arm_cito, friction: *cc}
+    solver: *snopt_paper
+  # the paper's setup with IPOPT's adaptive barrier, both sides
+  - name: paper_adaptive_ipopt_stc
+    formulation: {kind: arm_cito, friction: *stc}
+    solver: *ipopt_paper_adaptive
+  - name: paper_adaptive_ipopt_cc
+    formulation: {kind: arm_cito, friction: *cc}
+    solver: *ipopt_paper_adaptive
 
 report:
   baseline: ipopt_cc

@@ -97,9 +97,56 @@ class Condition(Strict):
         return self
 
 
+class Claim(Strict):
+    """A claim of the paper about two of `Setups.columns`, `better` against `than`: each
+    criterion given must hold for the claim to hold. Times are means over the runs the solver
+    reports converged (the paper's statistic), success rates over all runs."""
+
+    claim: str
+    better: str
+    than: str
+    time_cut_above: float | None = Field(None, ge=0, lt=1, description=(
+        "1 - better's time / than's exceeds this"))
+    success_ratio_above: float | None = Field(None, gt=0, description=(
+        "better's success rate / than's exceeds this"))
+    faster: bool = False
+    more_successful: bool = False
+
+
+class Setups(Strict):
+    """The paper's table run several ways: its `columns`, the `report.paper` entry that holds
+    each column's published figures (`paper_figures`), and per setup (`rows`, by name) the
+    condition that fills each column; `claims` are judged under every setup."""
+
+    columns: list[str]
+    paper_figures: list[str]
+    rows: dict[str, list[str]]
+    claims: list[Claim] = []
+
+    @model_validator(mode="after")
+    def _shapes(self):
+        n = len(self.columns)
+        bad = [k for k, v in {"paper_figures": self.paper_figures, **self.rows}.items()
+               if len(v) != n]
+        if bad:
+            raise ValueError(f"setups: {', '.join(bad)} must name one condition for each of "
+                             f"the {n} columns ({', '.join(self.columns)})")
+        for c in self.claims:
+            unknown = [x for x in (c.better, c.than) if x not in self.columns]
+            if unknown:
+                raise ValueError(f"setups.claims: {c.claim!r} names {', '.join(unknown)}, not "
+                                 f"among the columns: {', '.join(self.columns)}")
+        return self
+
+    def conditions(self) -> set[str]:
+        """Every condition the setups name."""
+        return {c for row in self.rows.values() for c in row}
+
+
 class ReportConfig(Strict):
     """Report settings: shift of the shifted geometric mean (s), baseline condition of the
-    paired tests, task metrics shown as mean, min and max over all trials, the paper's figures."""
+    paired tests, task metrics shown as mean, min and max over all trials, the paper's figures,
+    and the paper's table under several setups."""
 
     time_shift_s: float = Field(0.01, gt=0, description="shift of the shifted geometric mean, s")
     metrics: list[str] = []
@@ -111,6 +158,7 @@ class ReportConfig(Strict):
                             "times over solver-converged and over successful runs")
     paper: dict[str, dict[str, float]] = {}
     paper_note: str = ""
+    setups: Setups | None = None
 
 
 class Experiment(Strict):
@@ -141,6 +189,14 @@ class Experiment(Strict):
         if unknown:
             raise ValueError(f"report.paper names {', '.join(map(repr, unknown))}, not among "
                              f"the conditions: {', '.join(names)}")
+        setups = self.report.setups
+        if setups is not None:
+            strays = sorted(setups.conditions() - set(names))
+            strays += [f"paper_figures {p!r}" for p in setups.paper_figures
+                       if p not in self.report.paper]
+            if strays:
+                raise ValueError(f"report.setups names {', '.join(map(repr, strays))}, not "
+                                 f"among the conditions (or report.paper): {', '.join(names)}")
         offered = {m for c in self.conditions for m in c.task_kind.metrics}
         missing = [m for m in self.report.metrics if m not in offered]
         if missing:

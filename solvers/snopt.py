@@ -6,6 +6,9 @@ and Jacobians (with their sparsity pattern) come from CasADi functions; Drake pa
 AutoDiffXd arrays, which are answered with InitializeAutoDiff(value, gradient). Drake's result
 has no iteration count: SNOPT writes its print file to a scratch directory, the major
 iterations are read from its summary, and the file goes to stdout (the trial's solver log).
+With `Verify level` above 0 SNOPT first checks the derivatives by finite differences; that
+check's time is reported apart (`verify_time_s`) and left out of the solve's wall and solver
+times.
 """
 from __future__ import annotations
 
@@ -82,11 +85,13 @@ def solve(problem: NlpProblem, settings: SolverSettings,
 
     seeded: list[bool] = []
     at: dict[str, np.ndarray] = {}
+    calls = VerificationClock()
 
     def cost(z):
         """f and its gradient; g and its Jacobian at the same point, for the blocks below
         (Drake evaluates the cost first at every point SNOPT asks for)."""
         v = ExtractValue(z).ravel()
+        calls.saw(v)
         fv, gf = f_fun(v, p_val)
         gv, jg = g_fun(v, p_val)
         at.update(x=v, g=np.asarray(gv).ravel(), nz=np.asarray(jg.nonzeros()).ravel())
@@ -117,7 +122,7 @@ def solve(problem: NlpProblem, settings: SolverSettings,
     with tempfile.TemporaryDirectory(prefix="stc_cip_snopt_") as tmp:
         print_path = Path(tmp) / "snopt.out"
         opts.SetOption(CommonSolverOption.kPrintFileName, str(print_path))
-        t0 = time.perf_counter()
+        t0 = calls.start = time.perf_counter()
         res = SnoptSolver().Solve(prog, problem.w0, opts)
         wall = time.perf_counter() - t0
         log = print_path.read_text(errors="replace") if print_path.exists() else ""
@@ -128,11 +133,44 @@ def solve(problem: NlpProblem, settings: SolverSettings,
     violation = max(bound_violation(wsol, problem.lbw, problem.ubw),
                     bound_violation(gv, problem.lbg, problem.ubg))
     details = res.get_solver_details()
+    verify_s = calls.verification_s() if int(native.get("Verify level", 0)) > 0 else 0.0
     return SolveResult(
         success=bool(res.is_success()), status=f"{res.get_solution_result().name} (info {details.info})",
-        iterations=major_iterations(log), wall_time_s=wall, solver_time_s=float(details.solve_time),
+        iterations=major_iterations(log), wall_time_s=wall - verify_s,
+        solver_time_s=float(details.solve_time) - verify_s,
         objective=float(res.get_optimal_cost()), constraint_violation=violation, solution=wsol,
-        extras={"build_time_s": build_s, "snopt_info": int(details.info)})
+        extras={"build_time_s": build_s, "snopt_info": int(details.info),
+                "verify_time_s": verify_s})
+
+
+class VerificationClock:
+    """When SNOPT's derivative check (Verify level > 0) ended, from the points it asks for:
+    the check moves the first point by finite-difference steps (one along a random direction,
+    then one coordinate at a time, each about 1e-6 relative), so it is the leading run of calls
+    within `RADIUS` (relative) of the first point; the major iterations' steps leave it."""
+
+    RADIUS = 1e-4
+
+    def __init__(self) -> None:
+        self.start = 0.0
+        self._first: np.ndarray | None = None
+        self._checking = True
+        self._end = 0.0
+
+    def saw(self, point: np.ndarray) -> None:
+        """Note a call at `point` (at the time of the call, perf_counter)."""
+        if self._first is None:
+            self._first = point.copy()
+        if self._checking:
+            scale = 1.0 + np.abs(self._first)
+            if np.all(np.abs(point - self._first) <= self.RADIUS * scale):
+                self._end = time.perf_counter()
+            else:
+                self._checking = False
+
+    def verification_s(self) -> float:
+        """Seconds from the solve's start to the check's last call."""
+        return max(self._end - self.start, 0.0)
 
 
 register(SolverBackend(name="snopt", problem_kind="nlp", solve=solve, availability=_availability,

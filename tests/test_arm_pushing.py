@@ -77,6 +77,58 @@ def test_distance_trigger_forbids_force_beyond_the_threshold(translation):
         assert _feasible(b, {"fn": 1.0}) is ok
 
 
+def _as_written_allows(scene, face: str, goal, fn: float, phi: float, slack: float,
+                       distance_threshold_m: float | None = None) -> bool:
+    """Whether (fn, phi, s) at the pair on `face` pass the pair's contact rows when activation
+    replaces (2e), as the paper writes (5) (literal STCs), the box at its start."""
+    from formulations.arm.cito import _add_activation_as_written
+    pair = next(p for p in scene.pairs if p.face == face)
+    b = NlpBuilder()
+    f, s = b.var("fn", 1), b.var("s", 1)
+    q_box = ca.DM(scene.box.start_xy_m)
+    _, normal, _, _ = geo.pair_frame(scene, pair, q_box)
+    act = Activation(task="state", form="literal", complementarity="replaced",
+                     distance_threshold_m=distance_threshold_m)
+    _add_activation_as_written(b, act, normal, ca.DM(goal), q_box, q_box, scene, ca.DM(phi), f,
+                               s)
+    return _feasible(b, {"fn": fn, "s": slack})
+
+
+def test_activation_as_written_replaces_the_complementarity_and_forbids_force_hard(translation):
+    scene = translation.condition("ipopt_with_ca").task.scene
+    goal = np.array(scene.box.start_xy_m) + [0.3, 0.0]        # d = +x
+    # (5a) on the -x face (n^T d > 0): phi fn <= s, the slack pays for a force at a distance
+    assert _as_written_allows(scene, "-x", goal, fn=1.0, phi=0.0, slack=0.0)
+    assert not _as_written_allows(scene, "-x", goal, fn=1.0, phi=0.05, slack=0.0)
+    assert _as_written_allows(scene, "-x", goal, fn=1.0, phi=0.05, slack=0.05)
+    # (5b) on the +x face (n^T d < 0): fn = 0, hard, whatever the slack
+    assert not _as_written_allows(scene, "+x", goal, fn=1.0, phi=0.0, slack=10.0)
+    assert _as_written_allows(scene, "+x", goal, fn=0.0, phi=0.05, slack=0.0)
+    # the side faces (n^T d = 0): both STCs off and (2e) gone, so the pair is free
+    assert _as_written_allows(scene, "+y", goal, fn=1.0, phi=0.05, slack=0.0)
+    # (6b) hard beyond the threshold, (6a) within it
+    assert not _as_written_allows(scene, "-x", goal, fn=1.0, phi=0.05, slack=10.0,
+                                  distance_threshold_m=0.02)
+    assert not _as_written_allows(scene, "-x", goal, fn=1.0, phi=0.01, slack=0.0,
+                                  distance_threshold_m=0.02)
+    assert _as_written_allows(scene, "-x", goal, fn=1.0, phi=0.01, slack=0.01,
+                              distance_threshold_m=0.02)
+
+
+def test_the_kept_form_relaxes_the_off_stc_by_the_slack(translation):
+    """Today's form, the contrast: (5b) on the +x face gives way to a large enough slack."""
+    scene = translation.condition("ipopt_with_ca").task.scene
+    goal = np.array(scene.box.start_xy_m) + [0.3, 0.0]
+    pair = next(p for p in scene.pairs if p.face == "+x")
+    b = NlpBuilder()
+    f, s = b.var("fn", 1), b.var("s", 1)
+    q_box = ca.DM(scene.box.start_xy_m)
+    _, normal, _, _ = geo.pair_frame(scene, pair, q_box)
+    _add_activation(b, Activation(task="state", form="literal"), normal, ca.DM(goal), q_box,
+                    q_box, scene, ca.DM(0.0), f, s)
+    assert _feasible(b, {"fn": 1.0, "s": 1.0})
+
+
 def test_stc_friction_on_a_tangent_basis_puts_the_force_on_the_slip_vertex():
     """Slipping along +t1: the force on the body is mu fn along +t1 and nothing else."""
     mu, fn = 0.6, 2.0

@@ -16,7 +16,9 @@ point (geometry in formulations.arm.geometry). Cost (2a): w1 sum_k |generalised 
 + w2 sum (slacks). Per pair and stage: phi_c >= 0 (2d), phi_c fn_c <= s_c (2e), applied to every
 pair at every knot: where an activation STC forces fn_c = 0 it holds trivially, so a pair
 whose trigger is exactly zero (n^T d = 0: a side face, the box at its goal) keeps (2e), i.e.
-counts as active. The tip's centre stays outside the box grown by the tip radius, the link
+counts as active. With `activation.complementarity: replaced` the pairs follow the paper's
+text instead: (2e) is replaced by the on-STCs (5a), (6a), the off-STCs (5b), (6b) are hard, and
+a pair whose triggers are all zero is free of any complementarity row. The tip's centre stays outside the box grown by the tip radius, the link
 frames above the table, the box at its goal at the last knot with its speed (the norm of
 its velocity) within a bound.
 
@@ -58,6 +60,16 @@ class Activation(Strict):
     distance_threshold_m: float | None = Field(None, gt=0)
     form: Literal["literal", "smooth", "squared", "aux"] = "smooth"
     eps: float = Field(1e-2, gt=0, description="m")
+    complementarity: Literal["kept", "replaced"] = Field("kept", description=(
+        "'kept': (2e) on every pair and the off-STCs (5b), (6b) relaxed by the pair's slack; "
+        "'replaced': as the paper writes, (2e) replaced by the on-STCs (5a) n^T d > 0 and "
+        "(6a) phi < d_thresh => phi fn <= s, the off-STCs hard (no slack), so a pair whose "
+        "triggers are all exactly zero (n^T d = 0) is free"))
+
+    @property
+    def triggered(self) -> bool:
+        """Whether any activation STC applies."""
+        return self.task != "none" or self.distance_threshold_m is not None
 
 
 class ArmCitoFormulation(Strict):
@@ -234,8 +246,13 @@ def _add_stage(b: NlpBuilder, cfg: ArmCitoFormulation, scene: ArmScene, h: float
         on_box += _box_generalised_force(scene, qb1, point, force)
         phi = geo.pair_distance(scene, pair, tip_centre(), qb1)
         b.at_least(phi)                                   # (2d)
-        b.at_most(phi * fn - slack)                       # (2e)
-        _add_activation(b, cfg.activation, normal, goal, qb1, start_box, scene, phi, fn, slack)
+        if cfg.activation.complementarity == "replaced" and cfg.activation.triggered:
+            _add_activation_as_written(b, cfg.activation, normal, goal, qb1, start_box, scene,
+                                       phi, fn, slack)
+        else:
+            b.at_most(phi * fn - slack)                   # (2e)
+            _add_activation(b, cfg.activation, normal, goal, qb1, start_box, scene, phi, fn,
+                            slack)
         slip_velocity = v_tip - geo.box_point_velocity(scene, qb1, vb1, point)
         add_friction(b, fn, [ft_plus[0], ft_plus[1]], [ft_minus[0], ft_minus[1]],
                      [ca.dot(t1, slip_velocity), ca.dot(t2, slip_velocity)], mu, cfg.friction,
@@ -260,18 +277,40 @@ def _split(x, n_arm: int, n_box: int):
             x[2 * n_arm + n_box:])
 
 
+def _towards_goal(act: Activation, normal, goal, q_box, start_box, scene: ArmScene):
+    """n^T d: d from the box's position (at the knot, or at the start for 'start') to the goal."""
+    if scene.motion != "translation":
+        raise ValueError("activation.task needs the translation task (a goal position)")
+    origin = q_box if act.task == "state" else start_box
+    return normal[0] * (goal[0] - origin[0]) + normal[1] * (goal[1] - origin[1])
+
+
 def _add_activation(b: NlpBuilder, act: Activation, normal, goal, q_box, start_box,
                     scene: ArmScene, phi, fn, slack) -> None:
-    """The activation STCs of one pair at one knot (see Activation)."""
+    """The activation STCs of one pair at one knot, beside (2e) (see Activation)."""
     if act.task != "none":
-        if scene.motion != "translation":
-            raise ValueError("activation.task needs the translation task (a goal position)")
-        origin = q_box if act.task == "state" else start_box
-        towards_goal = normal[0] * (goal[0] - origin[0]) + normal[1] * (goal[1] - origin[1])
+        towards_goal = _towards_goal(act, normal, goal, q_box, start_box, scene)
         add_stc(b, towards_goal, fn, act.form, slack, act.eps, name="sigma_task")   # (5b)
     if act.distance_threshold_m is not None:
         add_stc(b, act.distance_threshold_m - phi, fn, act.form, slack, act.eps,
                 name="sigma_distance")                                            # (6b)
+
+
+def _add_activation_as_written(b: NlpBuilder, act: Activation, normal, goal, q_box,
+                               start_box, scene: ArmScene, phi, fn, slack) -> None:
+    """(2e) replaced by the activation STCs of one pair at one knot, as the paper writes them:
+    each trigger pair (5a)/(5b), (6a)/(6b) with its on-STC phi fn <= s and its hard off-STC
+    fn = 0 (fn >= 0 is a bound, so fn <= 0 says it)."""
+    triggers = []
+    if act.task != "none":
+        towards_goal = _towards_goal(act, normal, goal, q_box, start_box, scene)
+        triggers.append(("task", -towards_goal, towards_goal))            # (5a), (5b)
+    if act.distance_threshold_m is not None:
+        d = act.distance_threshold_m
+        triggers.append(("distance", phi - d, d - phi))                   # (6a), (6b)
+    for name, g_on, g_off in triggers:
+        add_stc(b, g_on, phi * fn - slack, act.form, 0, act.eps, name=f"sigma_{name}_on")
+        add_stc(b, g_off, fn, act.form, 0, act.eps, name=f"sigma_{name}")
 
 
 def build(cfg: ArmCitoFormulation, scene: ArmScene, horizon: ArmHorizon, limits: ArmLimits,
@@ -313,6 +352,8 @@ def label(cfg: ArmCitoFormulation) -> str:
         parts.append(f"ca-{act.task}")
     if act.distance_threshold_m is not None:
         parts.append(f"dist-{act.distance_threshold_m:g}")
+    if act.triggered and act.complementarity == "replaced":
+        parts.append("as-written")
     if cfg.tip_variables:
         parts.append("tip-variables")
     if cfg.gaps == "explicit":
