@@ -35,6 +35,17 @@ anchors:
               qpsol_options: {hpipm: {mode: speed_abs, res_g_max: 1.0e-6, res_b_max: 1.0e-6,
                                       res_d_max: 1.0e-6, res_m_max: 1.0e-6}}}
   stc: &stc {kind: qs_nlp, friction: {kind: stc, form: smooth, eps: 0.01, slack_weight: 1000}}
+  # the paper's controller as the paper ran it (declared 2026-12-23, before its first run):
+  # SNOPT set as IFOPT's adapter sets it (ifopt_snopt/src/snopt76_adapter.cc at ae96e426:
+  # major feasibility and minor feasibility 1e-3, major optimality 1e-2, iterations limit
+  # 200000, all derivatives given, Verify level 3, a cold start from the given point), started
+  # from the shifted last solution (primal only, as IFOPT hands SNOPT a point); the major
+  # iterations limit is SNOPT's default, 1000. The derivative check's time is
+  # verify_time_*_s, left out of the step times
+  snopt_paper: &snopt_paper
+    {name: snopt, tol: 1.0e-3, max_iter: 1000,
+     options: {Major optimality tolerance: 1.0e-2, Minor feasibility tolerance: 1.0e-3,
+               Iterations limit: 200000, Derivative option: 1, Verify level: 3}}
   hybrid: &hybrid {kind: qs_miqp, sections: [1, 5, 5, 5, 5, 5, 5, 4],
                    mode_weights: [0, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1],
                    big_m_force: 0.6, big_m_velocity: 0.2, condensed: true}
@@ -80,6 +91,10 @@ conditions:
   - name: miqp_daqp          # the full form (states kept): DAQP fails on the condensed one at h = 0.3
     formulation: {<<: *hybrid, condensed: false}
     solver: {name: daqp}
+
+  - name: paper_nlp_stc_snopt   # the paper's controller as the paper ran it
+    formulation: *stc
+    solver: *snopt_paper
 
 report:
   baseline: nlp_cc

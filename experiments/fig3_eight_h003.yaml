@@ -16,3 +16,6 @@ condition_changes:
       max_iter: 4
       options: {qpsol_options: {hpipm: {res_g_max: 1.0e-8, res_b_max: 1.0e-8, res_d_max: 1.0e-8,
                                         res_m_max: 1.0e-8}}}
+# the paper's SNOPT controller is left to fig3_line.yaml and fig3_eight.yaml: with its
+# derivative check at every step, ten times the steps cost hours here
+drop_conditions: [paper_nlp_stc_snopt]

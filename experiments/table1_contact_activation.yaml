@@ -275,6 +275,25 @@ report:
   time_shift_s: 0.1
   metrics: [replay_success, replay_final_error, box_final_error_m, phantom_force_max_n, friction_violation_max_n, active_pairs,
             normal_force_max_n]
+  setups:                           # Table 1 three ways: the paper's figures, then these
+    columns: [IPOPT w/ CA, IPOPT w/o CA, SNOPT w/ CA, SNOPT w/o CA]
+    paper_figures: [ipopt_with_ca, ipopt_without_ca, snopt_with_ca, snopt_without_ca]
+    rows:
+      the paper's setup: [paper_ipopt_with_ca, paper_ipopt_without_ca, paper_snopt_with_ca,
+                          paper_snopt_without_ca]
+      the paper's settings, today's activation form: [paper_settings_ipopt_with_ca,
+                          paper_ipopt_without_ca, paper_settings_snopt_with_ca,
+                          paper_snopt_without_ca]
+      today's settings, activation as written: [paper_form_ipopt_with_ca, ipopt_without_ca,
+                          paper_form_snopt_with_ca, snopt_without_ca]
+      today's strict setup: [ipopt_with_ca, ipopt_without_ca, snopt_with_ca, snopt_without_ca]
+    claims:                         # the paper's section 4.1
+      - {claim: "CA cuts IPOPT's time by over 70%", better: IPOPT w/ CA, than: IPOPT w/o CA,
+         time_cut_above: 0.7}
+      - {claim: "CA more than doubles IPOPT's success", better: IPOPT w/ CA,
+         than: IPOPT w/o CA, success_ratio_above: 2.0}
+      - {claim: "CA is still better with SNOPT", better: SNOPT w/ CA, than: SNOPT w/o CA,
+         faster: true, more_successful: true}
   paper:                            # Table 1, left half (AMD Ryzen 7 2700X)
     ipopt_with_ca:    {time_avg_s: 5.19,  time_min_s: 1.39, time_max_s: 22.99, success_rate: 0.98}
     ipopt_without_ca: {time_avg_s: 18.91, time_min_s: 3.92, time_max_s: 74.00, success_rate: 0.37}

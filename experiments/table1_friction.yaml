@@ -142,6 +142,19 @@ report:
   time_shift_s: 0.1
   metrics: [replay_success, replay_final_error, box_final_error_rad, friction_violation_max_n, normal_force_max_n,
             friction_split_max_n, phantom_force_max_n]
+  setups:                           # Table 1 three ways: the paper's figures, then these
+    columns: [IPOPT STCs, IPOPT CCs, SNOPT STCs, SNOPT CCs]
+    paper_figures: [ipopt_stc, ipopt_cc, snopt_stc, snopt_cc]
+    rows:
+      the paper's setup: [paper_ipopt_stc, paper_ipopt_cc, paper_snopt_stc, paper_snopt_cc]
+      the paper's setup, IPOPT's adaptive barrier: [paper_adaptive_ipopt_stc,
+                          paper_adaptive_ipopt_cc, paper_snopt_stc, paper_snopt_cc]
+      today's strict setup: [ipopt_stc, ipopt_cc, snopt_stc, snopt_cc]
+    claims:                         # the paper's section 4.1
+      - {claim: "STC friction is faster and more robust than CC with IPOPT",
+         better: IPOPT STCs, than: IPOPT CCs, faster: true, more_successful: true}
+      - {claim: "STC friction is faster and more robust than CC with SNOPT",
+         better: SNOPT STCs, than: SNOPT CCs, faster: true, more_successful: true}
   paper:                            # Table 1, right half (AMD Ryzen 7 2700X)
     ipopt_stc: {time_avg_s: 20.09, time_min_s: 4.39, time_max_s: 50.67, success_rate: 0.99}
     ipopt_cc:  {time_avg_s: 25.85, time_min_s: 1.96, time_max_s: 94.70, success_rate: 0.90}

@@ -5,7 +5,7 @@ An experiment file has `name`, `seed`, `trials`, `time_limit_s`, a `task` (chose
 expand into more conditions. A condition may override any task key with a partial `task`
 mapping. The task and formulation schemas are those of the registered plug-ins
 (pipeline.tasks.registry, formulations.registry); this module holds the loader (extends, grids,
-condition_changes) and the experiment and condition models. Every error names the file, the
+condition_changes, drop_conditions) and the experiment and condition models. Every error names the file, the
 key path and what was expected, all at once.
 """
 from __future__ import annotations
@@ -301,8 +301,9 @@ def _format_loc(loc: tuple, conditions: list) -> str:
 def _read_raw(path: Path, seen: tuple[Path, ...] = ()) -> dict:
     """The file's mapping; with `extends: OTHER.yaml` (relative to the file) it is deep-merged
     over OTHER's (a variant names only what differs; lists are replaced, a variant that
-    names `conditions` or `grids` replaces the base's whole set of both, and one that names
-    `condition_changes` changes the named conditions only)."""
+    names `conditions` or `grids` replaces the base's whole set of both, one that names
+    `condition_changes` changes the named conditions only, and `drop_conditions` drops the
+    named ones)."""
     try:
         raw = yaml.safe_load(path.read_text())
     except FileNotFoundError:
@@ -350,6 +351,30 @@ def _apply_condition_changes(conditions: list, changes: Any, where: str,
     return out
 
 
+def _drop_conditions(conditions: list, raw: dict, names: Any, where: str,
+                     errors: list[str]) -> list:
+    """The conditions less the `names` a variant drops, and the report's pairs and paper
+    figures that name them."""
+    if names is None:
+        return conditions
+    known = [c.get("name") if isinstance(c, dict) else None for c in conditions]
+    if not isinstance(names, list) or not all(isinstance(n, str) for n in names):
+        errors.append(f"{where}: expected a list of condition names")
+        return conditions
+    for n in names:
+        if n not in known:
+            errors.append(f"{where}: no condition named {n!r}; conditions: "
+                          f"{', '.join(str(k) for k in known if k is not None)}")
+    report = raw.get("report")
+    if isinstance(report, dict):
+        if isinstance(report.get("pairs"), list):
+            report["pairs"] = [p for p in report["pairs"]
+                               if not (isinstance(p, list) and set(p) & set(names))]
+        if isinstance(report.get("paper"), dict):
+            report["paper"] = {k: v for k, v in report["paper"].items() if k not in names}
+    return [c for c, n in zip(conditions, known) if n not in names]
+
+
 def load_experiment(path: str | Path, task_override: dict | None = None) -> Experiment:
     """Read, expand and validate one experiment YAML; raise ConfigError listing every error.
     `task_override` is deep-merged into the task (before the conditions' own changes), as the
@@ -367,6 +392,8 @@ def load_experiment(path: str | Path, task_override: dict | None = None) -> Expe
         conditions += _expand_grid(grid, f"{path}: grids.{gi}", errors)
     conditions = _apply_condition_changes(conditions, raw.pop("condition_changes", None),
                                           f"{path}: condition_changes", errors)
+    conditions = _drop_conditions(conditions, raw, raw.pop("drop_conditions", None),
+                                  f"{path}: drop_conditions", errors)
     resolved = []
     for cond in conditions:
         if not isinstance(cond, dict):

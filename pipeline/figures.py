@@ -17,6 +17,8 @@ column per controller (the grid's name before `_latency`).
 """
 from __future__ import annotations
 
+import re
+
 import sys
 from pathlib import Path
 
@@ -118,7 +120,7 @@ def candidates(yaml_path: str) -> list[Path]:
             continue
         conv = d.solver_success.astype(bool)
         t = d.solver_time_s[conv].to_numpy(float)
-        key = f"{c.solver.name}, activation {c.formulation.activation.task}"
+        key = re.sub(r"(^|-)p\d+-", r"\1", c.name)   # the condition's name less its count
         lines.setdefault(key, []).append((
             len(c.task.scene.pairs), d.success.astype(bool).mean(),
             *((np.median(t), t.min(), t.max()) if t.size else (np.nan,) * 3),

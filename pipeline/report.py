@@ -17,6 +17,7 @@ import pandas as pd
 
 from pipeline.config import Experiment
 from pipeline.runner import SKIPPED_FILE
+from pipeline.setups import setups_layout
 from pipeline.stats import (mcnemar_exact, shifted_geometric_mean, wilcoxon_signed_rank,
                             wilson_interval)
 from pipeline.store import UnreadableResults, load_table
@@ -205,6 +206,8 @@ def write_report(exp: Experiment, out_dir: Path) -> tuple[Path, str]:
     failures = df[~df.success.astype(bool)].groupby("condition").failure_reason.agg(
         lambda s: s.str.split(";").str[0].value_counts().head(3).to_dict())
     lines = provenance_header(df, exp, skipped) + ["", _markdown(table), ""]
+    if exp.report.setups is not None:
+        lines += setups_layout(df, exp)
     if exp.report.layout == "table1":
         lines += table1_layout(df, exp)
     lines += paired_tests(df, exp)

@@ -11,6 +11,7 @@ import numpy as np
 from pipeline.cli import RESULTS
 from pipeline.config import load_experiment
 from pipeline.report import condition_table, table1_layout, write_report
+from pipeline.setups import setups_layout
 from pipeline.store import ResultsMissing, UnreadableResults, load_table
 
 SHOWN = ("condition", "trials", "success_rate", "time_avg_s", "time_min_s", "time_max_s",
@@ -54,6 +55,8 @@ def section(yaml_path: str) -> list[str]:
         lines.append("| " + " | ".join(_cell(r.get(c, "")) for c in cols) + " |")
     if exp.report.paper_note:
         lines += ["", f"Paper: {exp.report.paper_note.strip()}"]
+    if exp.report.setups is not None:
+        lines += [""] + setups_layout(rows, exp, heading="###")
     if exp.report.layout == "table1":
         lines += [""] + table1_layout(rows, exp, heading="###")
     return lines + [""]

@@ -233,3 +233,17 @@ def test_condition_changes_reach_the_named_condition_past_a_malformed_one(tmp_pa
     errs = errors_of(p)
     assert any("conditions.0" in e for e in errs), errs
     assert not any("real_time_iteration" in e for e in errs), errs
+
+
+def test_a_variant_drops_named_conditions_and_the_report_pairs_naming_them(tmp_path):
+    base = (DATA / "mpc_small.yaml").read_text()
+    write(tmp_path, base, "base.yaml")
+    names = [c.name for c in load_experiment(tmp_path / "base.yaml").conditions]
+    dropped = next(n for n in names if n != load_experiment(tmp_path / "base.yaml").report.baseline)
+    variant = write(tmp_path, f"extends: base.yaml\nname: v\nreport: {{pairs: [[{names[0]}, "
+                              f"{dropped}]]}}\ndrop_conditions: [{dropped}]\n", "variant.yaml")
+    exp = load_experiment(variant)
+    assert [c.name for c in exp.conditions] == [n for n in names if n != dropped]
+    assert exp.report.pairs == []
+    wrong = write(tmp_path, "extends: base.yaml\nname: w\ndrop_conditions: [nope]\n", "w.yaml")
+    assert any("drop_conditions: no condition named 'nope'" in e for e in errors_of(wrong))

@@ -9,7 +9,9 @@ plant the YAML names (the exact motion-cone plant or MuJoCo). A
 failed solve is counted and the previous plan's next input is applied (zero velocity if there
 is none). A controller with an `initial_solver` solves the first problem (no previous solution
 to shift) with it, before the first command; the control-step statistics leave that solve
-out and `init_solve_time_s` reports it. The NLP controllers see only the reference states;
+out and `init_solve_time_s` reports it. A solver's derivative check at the start of a
+solve (SNOPT's Verify level) is left out of the step times and reported apart
+(`verify_time_median_s`, `verify_time_total_s`). The NLP controllers see only the reference states;
 the MIQP controller is linearised about the reference states with nominal inputs (the
 reference's sticking inputs if `initial_control` is feasible, zeros if trivial), as Hogan &
 Rodriguez's baseline.
@@ -124,7 +126,8 @@ def run(condition, sample: dict, time_limit_s: float) -> TrialOutcome:
     plant = PLANTS.get(task.plant.kind).make(task.plant, params, x, thr)
     x = plant.measurement().state
     rec = {k: [] for k in ("x", "x_ref", "u", "mode_plan", "mode_plant", "solve_s", "iters",
-                           "viol", "ok", "build_s", "horizon", "gap", "limited", "v", "initial")}
+                           "viol", "ok", "build_s", "horizon", "gap", "limited", "v", "initial",
+                           "verify_s")}
     off_face_s, left_workspace = 0.0, False
     for k in range(steps):
         t = k * dt
@@ -143,6 +146,7 @@ def run(condition, sample: dict, time_limit_s: float) -> TrialOutcome:
         rec["viol"].append(res.constraint_violation)
         rec["ok"].append(res.success)
         rec["build_s"].append(res.extras.get("build_time_s", 0.0))
+        rec["verify_s"].append(res.extras.get("verify_time_s", 0.0))
         u0 = np.zeros(3) if u0 is None else u0
         v = np.array(pusher_velocity_world(x, u0, params, np)) if np.any(u0) else np.zeros(2)
         plant.command(v)
@@ -193,6 +197,8 @@ def run(condition, sample: dict, time_limit_s: float) -> TrialOutcome:
         "mode_agreement": float(np.mean(plan_modes == plant_modes)),
         "control_steps": len(solve_s), "off_face_s": off_face_s,
         "build_time_s": float(np.sum(rec["build_s"])),
+        "verify_time_median_s": float(np.median(rec["verify_s"])),
+        "verify_time_total_s": float(np.sum(rec["verify_s"])),
         "mip_gap_max": float(np.nanmax(rec["gap"])) if np.any(np.isfinite(rec["gap"]))
         else float("nan"),
         "time_limited_count": int(np.sum(rec["limited"])),
@@ -213,7 +219,8 @@ METRICS = ("solve_time_median_s", "solve_time_p90_s", "solve_time_max_s", "init_
            "solve_fail_count", "tracking_error_mean_m", "tracking_error_max_m",
            "cross_track_error_mean_m", "along_track_error_mean_m", "final_error_m",
            "orientation_error_mean_rad", "prediction_error_mean_m", "plan_error_mean_m",
-           "mode_agreement", "control_steps", "off_face_s", "build_time_s", "mip_gap_max",
+           "mode_agreement", "control_steps", "off_face_s", "build_time_s",
+           "verify_time_median_s", "verify_time_total_s", "mip_gap_max",
            "time_limited_count", "plant_limit_surface_c_m")
 
 
