@@ -29,6 +29,16 @@ from solvers.registry import get_backend
 from solvers.settings import SolverConfig
 
 
+class _Loader(yaml.SafeLoader):
+    """PyYAML's safe loader that also reads an exponent without a dot (1e-5) as a number, as
+    YAML 1.2 does; YAML 1.1, PyYAML's, reads it as a string."""
+
+
+_Loader.add_implicit_resolver(
+    "tag:yaml.org,2002:float", re.compile(r"^[-+]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)[eE][-+]?[0-9]+$"),
+    list("-+0123456789."))
+
+
 def _union(configs) -> Any:
     """The discriminated union (by `kind`) of plug-in config schemas."""
     configs = tuple(configs)
@@ -305,7 +315,7 @@ def _read_raw(path: Path, seen: tuple[Path, ...] = ()) -> dict:
     `condition_changes` changes the named conditions only, and `drop_conditions` drops the
     named ones)."""
     try:
-        raw = yaml.safe_load(path.read_text())
+        raw = yaml.load(path.read_text(), Loader=_Loader)
     except FileNotFoundError:
         raise ConfigError([f"{path}: file not found"]) from None
     except yaml.YAMLError as exc:

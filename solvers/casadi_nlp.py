@@ -22,7 +22,7 @@ import numpy as np
 
 from solvers.compiled_stages import derivative_functions
 from solvers.problems import NlpProblem
-from solvers.native_options import nlp_refusal
+from solvers.native_options import nlp_refusal, type_refusal
 from solvers.registry import SolverBackend, check_optional_settings, register
 from solvers.result import SolveResult
 from solvers.settings import SolverSettings
@@ -184,12 +184,16 @@ def make_solve(name: str, option_map: Callable, carries_state: Callable[[dict], 
 
 def register_casadi(name: str, plugin: str, option_map: Callable, optional: tuple[str, ...],
                     quiet: dict, carries_state: Callable[[dict], bool] = lambda opts: False,
-                    compiled_derivatives: Callable[[NlpProblem], dict] = derivative_functions
-                    ) -> None:
-    """Register the CasADi NLP backend `name` (nlpsol plugin `plugin`)."""
+                    compiled_derivatives: Callable[[NlpProblem], dict] = derivative_functions,
+                    option_types: Callable[[], dict[str, str]] = dict) -> None:
+    """Register the CasADi NLP backend `name` (nlpsol plugin `plugin`); `option_types` gives
+    the solver's options and their types (native_options.type_refusal), checked before the
+    probe solve."""
     solve = make_solve(name, option_map, carries_state, compiled_derivatives)
     register(SolverBackend(name=name, problem_kind="nlp", solve=solve,
                            availability=lambda: _plugin_reason(plugin),
                            optional_settings=frozenset(optional),
-                           check_options=lambda s: nlp_refusal(solve, s),
+                           check_options=lambda s: type_refusal(name, s.options,
+                                                                option_types())
+                           or nlp_refusal(solve, s),
                            start_trial=forget_stateful_solvers, quiet_options=quiet))

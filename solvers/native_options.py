@@ -81,6 +81,24 @@ def probe_problem() -> NlpProblem:
         param_shapes={"x_init": (1, 1)}, row_groups={})
 
 
+KINDS = {"integer": "an integer", "real": "a number", "string": "a string"}
+
+
+def type_refusal(solver: str, options: dict, types: dict[str, str]) -> str | None:
+    """The first of `options` whose value is not of the type the solver's own list (`types`:
+    name -> 'integer', 'real' or 'string') gives it; options the list lacks are left to the
+    solver."""
+    for name, value in options.items():
+        kind = types.get(name)
+        number = isinstance(value, (int, float)) and not isinstance(value, bool)
+        ok = {"integer": number and isinstance(value, int), "real": number,
+              "string": isinstance(value, str), None: True}[kind]
+        if not ok:
+            return (f"{solver} option {name!r} takes {KINDS[kind]}, got {value!r} "
+                    f"({type(value).__name__})")
+    return None
+
+
 def nlp_refusal(solve, settings: SolverSettings) -> str | None:
     """Solve the probe with `settings` (nothing compiled) through a backend's `solve`; what it
     refused."""

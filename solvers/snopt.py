@@ -24,10 +24,11 @@ import numpy as np
 from solvers.problems import NlpProblem
 from solvers.casadi_nlp import bound_violation
 from solvers.compiled_stages import derivative_functions
-from solvers.native_options import nlp_refusal
+from solvers.native_options import nlp_refusal, type_refusal
 from solvers.registry import SolverBackend, check_optional_settings, register
 from solvers.result import SolveResult
 from solvers.snopt_blocks import chain, row_blocks
+from solvers.snopt_options import TYPES as SNOPT_TYPES
 from solvers.settings import SolverSettings
 
 _CACHE: dict[str, tuple] = {}
@@ -175,4 +176,5 @@ class VerificationClock:
 
 register(SolverBackend(name="snopt", problem_kind="nlp", solve=solve, availability=_availability,
                        optional_settings=frozenset({"derivatives", "constraint_block_columns"}),
-                       check_options=lambda s: nlp_refusal(solve, s)))
+                       check_options=lambda s: type_refusal("SNOPT", s.options, SNOPT_TYPES)
+                       or nlp_refusal(solve, s)))

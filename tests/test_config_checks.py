@@ -81,6 +81,15 @@ def solver_condition(solver: dict, miqp: bool) -> dict:
     ({"name": "scip", "options": {"limits/gapp": 0.1}}, True, "no parameter 'limits/gapp'"),
     ({"name": "gurobi", "options": {"MIPGapp": 0.1}}, True, "Unknown parameter 'MIPGapp'"),
     ({"name": "daqp", "options": {"iter_limt": 5}}, True, "unknown option 'iter_limt'"),
+    # a value of the wrong type, which SNOPT would take silently (2.5 sets 2, "abc" sets 0)
+    ({"name": "snopt", "options": {"Major iterations limit": "abc"}}, False,
+     "SNOPT option 'Major iterations limit' takes an integer, got 'abc' (str)"),
+    ({"name": "snopt", "options": {"Major iterations limit": 2.5}}, False,
+     "SNOPT option 'Major iterations limit' takes an integer, got 2.5 (float)"),
+    ({"name": "ipopt", "options": {"acceptable_tol": "small"}}, False,
+     "ipopt option 'acceptable_tol' takes a number, got 'small' (str)"),
+    ({"name": "ipopt", "options": {"max_iter": 10.5}}, False,
+     "ipopt option 'max_iter' takes an integer, got 10.5 (float)"),
 ])
 def test_misspelt_native_option_is_refused_by_the_solvers_own_list(tmp_path, solver, miqp, said):
     reason = unavailable_reason(solver["name"])
@@ -123,3 +132,12 @@ def test_a_friction_homotopy_is_refused_by_task_kinds_that_solve_once(tmp_path, 
     raw["conditions"][0]["formulation"]["friction"]["homotopy"] = [0.1]
     text = errors(tmp_path, raw)
     assert "formulation.friction.homotopy" in text and "(qs_planning)" in text, text
+
+
+def test_an_exponent_without_a_dot_is_read_as_a_number(tmp_path):
+    """PyYAML reads 1e-5 as a string (YAML 1.1); the experiment loader reads it as 1.0e-5."""
+    raw = solver_condition({"name": "ipopt", "options": {"acceptable_tol": 0.5}}, False)
+    path = tmp_path / "exp.yaml"
+    path.write_text(yaml.safe_dump(raw).replace("acceptable_tol: 0.5", "acceptable_tol: 1e-5"))
+    assert "acceptable_tol: 1e-5" in path.read_text()
+    assert load_experiment(path).conditions[0].solver.options == {"acceptable_tol": 1e-5}
