@@ -65,6 +65,9 @@ task:
                                     # outside the true contact's cone (the tip's sphere against
                                     # the cube; added in session 10, applied to every column)
     slip_threshold_mps: 1.0e-3
+    penetration_tol: 1.0e-6         # the tip inside the box, a fraction of its half side
+                                    # (added 2026-12-23: the largest among the shipped
+                                    # successes is 4e-7, so none changes)
   replay:                           # MuJoCo, its own row of the table (not part of success)
     plant: {kind: mujoco_arm, timestep_s: 5.0e-4, bandwidth_rad_s: 60.0, damping_ratio: 1.0,
             box_joints: planned, cone: elliptic}

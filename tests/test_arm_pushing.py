@@ -260,6 +260,11 @@ def _edited(tmp_path, source: Path, old: str, new: str) -> Path:
      '- {face: "-x", extent: face, lateral_m: 0.02}', ("pairs", "extent: face", "lateral_m")),
     (TRANSLATION, "slack_homotopy: [1.0e-4, 1.0e-2]", "slack_homotopy: [1.0e-2, 1.0e-4]",
      ("slack_homotopy", "increasing")),                                           # decreasing
+    (TRANSLATION, "tip_xyz_m: [0.43, 0.0, 0.05]", "tip_xyz_m: [0.5, 0.0, 0.05]",   # in the box
+     ("arm.start.tip_xyz_m", "the tip starts inside the box")),
+    (TRANSLATION, "seed_q_rad: [-0.47, -0.82, 1.95, -1.14, 1.10, -3.12]",          # wrist 3
+     "seed_q_rad: [-0.47, -0.82, 1.95, -1.14, 1.10, -7.0]",                       # past -2 pi
+     ("arm.start", "leaves the joint limits", "wrist_3")),
 ])
 def test_a_bad_scene_is_refused_naming_its_keys(tmp_path, source, old, new, expected):
     with pytest.raises(ConfigError) as exc:
@@ -494,3 +499,16 @@ def test_a_slack_homotopy_solves_at_each_factor_then_at_the_declared_weights(tra
     out = arm_pushing.run(cond, {"goal_x": 0.656, "goal_y": -0.038}, 120)
     assert out.metrics["solver_homotopy_solves"] == len(cond.formulation.slack_homotopy) + 1
     assert out.metrics["success"], out.metrics["failure_reason"]
+
+
+def test_a_plan_whose_tip_enters_the_box_fails_on_penetration(translation):
+    from types import SimpleNamespace
+    task = translation.condition("ipopt_with_ca").task
+    clean = {"box_final_error": 0.0, "box_final_speed": 0.0, "slack_max": 0.0,
+             "complementarity_max": 0.0, "phantom_force_max_n": 0.0,
+             "friction_violation_max_n": 0.0, "contact_cone_violation_max_n": 0.0,
+             "penetration_max": 0.0}
+    solved = SimpleNamespace(success=True, status="Solve_Succeeded")
+    assert arm_pushing.judge(task, solved, clean) == []
+    reasons = arm_pushing.judge(task, solved, {**clean, "penetration_max": 1.0})
+    assert reasons == ["tip inside the box by 1.00e+00 of its half side > 1e-06"]

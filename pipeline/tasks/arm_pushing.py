@@ -12,11 +12,14 @@ from __future__ import annotations
 
 from typing import Literal
 
+import casadi as ca
 import numpy as np
 from pydantic import Field, model_validator
 
 from formulations.arm.cito import ArmHorizon, ArmLimits, build, plan, symbolic_nlp
-from formulations.arm.geometry import knot_function, start_configuration, unreachable_pairs
+from formulations.arm.geometry import (box_exterior, knot_function, start_configuration, tip,
+                                       unreachable_pairs)
+from formulations.arm.ur3e import JOINTS, joint_limits
 from formulations.arm.scene import ArmScene
 from formulations.schema import Range, Strict
 from plants.arm_box_mujoco import ArmReplayParams
@@ -51,6 +54,9 @@ class ArmSuccess(Strict):
                                                  "the friction law's tolerance")
     slip_threshold_mps: float = Field(1e-3, gt=0, description="tangential slip above this is "
                                                               "sliding")
+    penetration_tol: float = Field(gt=0, description=(
+        "largest depth of the tip's centre inside the box grown by the tip radius, as a "
+        "fraction of the grown half side (formulations.arm.geometry.box_exterior)"))
 
 
 class ArmReplay(Strict):
@@ -97,9 +103,13 @@ def sample(task: ArmPushingTask, rng: np.random.Generator) -> dict:
 def start_state(task: ArmPushingTask) -> np.ndarray:
     """[q (6), v (6), q_box, v_box]: the arm at rest at its start configuration, the box at
     rest at its start."""
-    scene = task.scene
-    box = list(scene.box.start_xy_m) if scene.motion == "translation" else [0.0]
-    return np.r_[start_configuration(scene), np.zeros(6), box, np.zeros(len(box))]
+    box = start_box(task.scene)
+    return np.r_[start_configuration(task.scene), np.zeros(6), box, np.zeros(len(box))]
+
+
+def start_box(scene: ArmScene) -> list[float]:
+    """The box's start coordinates: its centre (m) for translation, its angle (rad) else."""
+    return list(scene.box.start_xy_m) if scene.motion == "translation" else [0.0]
 
 
 def goal_of(task: ArmPushingTask, sample: dict) -> np.ndarray:
@@ -232,6 +242,9 @@ def judge(task: ArmPushingTask, res, m: dict) -> list[str]:
          f"friction law violated by {m['friction_violation_max_n']:.2e} N"),
         (m["contact_cone_violation_max_n"] <= s.force_tol_n,
          f"force {m['contact_cone_violation_max_n']:.2e} N outside the true contact's cone"),
+        (m["penetration_max"] <= s.penetration_tol,
+         f"tip inside the box by {m['penetration_max']:.2e} of its half side > "
+         f"{s.penetration_tol}"),
     ]
     return [msg for ok, msg in checks if not ok]
 
@@ -312,7 +325,8 @@ def run(condition, sample: dict, time_limit_s: float) -> TrialOutcome:
 
 def check(condition) -> None:
     """The start and every pair's point (with the box at its start) are within the arm's
-    reach; contact activation by the goal needs the translation task."""
+    reach, the start within the joint limits and the tip outside the box; contact activation
+    by the goal needs the translation task."""
     task, form = condition.task, condition.formulation
     if form.activation.task != "none" and task.scene.motion != "translation":
         raise ValueError(f"formulation.activation.task = {form.activation.task!r} needs "
@@ -322,10 +336,27 @@ def check(condition) -> None:
         far = unreachable_pairs(task.scene)
     except ValueError as exc:
         raise ValueError(f"task.scene.{exc}") from None
+    _check_start(task.scene)
     if far:
         raise ValueError("task.scene.pairs: the tip cannot reach " + ", ".join(
             f"pairs[{i}] (face {task.scene.pairs[i].face}, missed by {miss:.3f} m)"
             for i, miss in far) + " with the box at box.start_xy_m from arm.base_xyz_m")
+
+
+def _check_start(scene: ArmScene) -> None:
+    """The start configuration within the URDF's joint limits and its tip outside the box."""
+    q0, lim = start_configuration(scene), joint_limits()
+    out = [f"{JOINTS[i]} {q0[i]:.3f} rad outside [{lim.lower[i]:.3f}, {lim.upper[i]:.3f}]"
+           for i in range(len(JOINTS)) if not lim.lower[i] <= q0[i] <= lim.upper[i]]
+    if out:
+        raise ValueError("task.scene.arm.start: the start configuration leaves the joint "
+                         "limits: " + "; ".join(out))
+    depth = -float(box_exterior(scene, tip(scene, ca.DM(q0))[0], ca.DM(start_box(scene))))
+    if depth > 0:
+        raise ValueError(f"task.scene.arm.start.tip_xyz_m {list(scene.arm.start.tip_xyz_m)}: "
+                         f"the tip starts inside the box at box.start_xy_m "
+                         f"{list(scene.box.start_xy_m)} (by {depth:.3f} of the box's half side "
+                         f"grown by the tip radius); expected a start outside it")
 
 
 def prepare(condition) -> None:
