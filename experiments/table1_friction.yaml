@@ -81,10 +81,10 @@ anchors:
     {name: ipopt, tol: 1.0e-3, max_iter: 3000, derivatives: compiled_stages,
      options: {hessian_approximation: limited-memory, constr_viol_tol: 1.0e-4,
                linear_solver: mumps, jacobian_approximation: exact}}
-  ipopt_paper_adaptive: &ipopt_paper_adaptive
+  ipopt_paper_monotone: &ipopt_paper_monotone
     {name: ipopt, tol: 1.0e-3, max_iter: 3000, derivatives: compiled_stages,
      options: {hessian_approximation: limited-memory, constr_viol_tol: 1.0e-4,
-               linear_solver: mumps, jacobian_approximation: exact, mu_strategy: adaptive}}
+               linear_solver: mumps, jacobian_approximation: exact, mu_strategy: monotone}}
   snopt_paper: &snopt_paper
     {name: snopt, tol: 1.0e-3, max_iter: 1000, derivatives: compiled_stages,
      options: {Major optimality tolerance: 1.0e-2, Minor feasibility tolerance: 1.0e-3,
@@ -129,13 +129,13 @@ conditions:
   - name: paper_snopt_cc
     formulation: {kind: arm_cito, friction: *cc}
     solver: *snopt_paper
-  # the paper's setup with IPOPT's adaptive barrier, both sides
-  - name: paper_adaptive_ipopt_stc
+  # the paper's setup with IPOPT's monotone barrier update, both sides
+  - name: paper_monotone_ipopt_stc
     formulation: {kind: arm_cito, friction: *stc}
-    solver: *ipopt_paper_adaptive
-  - name: paper_adaptive_ipopt_cc
+    solver: *ipopt_paper_monotone
+  - name: paper_monotone_ipopt_cc
     formulation: {kind: arm_cito, friction: *cc}
-    solver: *ipopt_paper_adaptive
+    solver: *ipopt_paper_monotone
 
 report:
   baseline: ipopt_cc
@@ -150,8 +150,8 @@ report:
     paper_figures: [ipopt_stc, ipopt_cc, snopt_stc, snopt_cc]
     rows:
       the paper's setup: [paper_ipopt_stc, paper_ipopt_cc, paper_snopt_stc, paper_snopt_cc]
-      the paper's setup, IPOPT's adaptive barrier: [paper_adaptive_ipopt_stc,
-                          paper_adaptive_ipopt_cc, paper_snopt_stc, paper_snopt_cc]
+      the paper's setup, IPOPT's monotone barrier: [paper_monotone_ipopt_stc,
+                          paper_monotone_ipopt_cc, paper_snopt_stc, paper_snopt_cc]
       today's strict setup: [ipopt_stc, ipopt_cc, snopt_stc, snopt_cc]
     claims:                         # the paper's section 4.1
       - {claim: "STC friction is faster and more robust than CC with IPOPT",

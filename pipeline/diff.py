@@ -25,7 +25,8 @@ from pipeline.store import load_table
 
 EXACT = ("status", "success", "iterations")
 PROVENANCE = frozenset({"key", "date", "executor", "worker", "git_commit", "cpu_model", "python",
-                        "hostname", "code_hash", "solver_log", "trajectory_file", "recording"})
+                        "hostname", "code_hash", "solver_log", "trajectory_file", "recording",
+                        "files_sha256"})
 IRREPRODUCIBLE = "IRREPRODUCIBLE.yaml"
 # solver statuses that say a wall-clock limit stopped the solve
 TIME_LIMIT_STATUSES = ("timeout", "Maximum_WallTime_Exceeded", "timelimit", "kTimeLimit",

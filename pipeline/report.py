@@ -21,6 +21,7 @@ from pipeline.setups import setups_layout
 from pipeline.stats import (mcnemar_exact, shifted_geometric_mean, wilcoxon_signed_rank,
                             wilson_interval)
 from pipeline.store import UnreadableResults, load_table
+from pipeline.trial import MACHINE
 
 TIME = "solver_time_s"
 
@@ -47,8 +48,17 @@ def _median_reported(iterations: pd.Series) -> float:
     return float(np.median(counts)) if counts.size else float("nan")
 
 
+def results_only(df: pd.DataFrame) -> tuple[pd.DataFrame, dict[str, int]]:
+    """The rows that are results, and per condition how many rows the machine caused (status
+    'machine', pipeline.sandbox): left out of every statistic, retried by the next run."""
+    machine = df.status == MACHINE
+    return df[~machine], df[machine].groupby("condition").size().to_dict()
+
+
 def condition_table(df: pd.DataFrame, exp: Experiment) -> pd.DataFrame:
-    """One row of statistics per condition, in the YAML's order."""
+    """One row of statistics per condition, in the YAML's order (the machine's rows counted
+    apart, in `machine_failures`)."""
+    df, machine = results_only(df)
     shift = exp.report.time_shift_s
     limit = exp.time_limit_s
     base = exp.report.baseline
@@ -71,7 +81,8 @@ def condition_table(df: pd.DataFrame, exp: Experiment) -> pd.DataFrame:
                "time_sgm_all_s": shifted_geometric_mean(t_all, shift),
                "iterations_median": _median_reported(d.iterations),
                "timeouts": int((d.status == "timeout").sum()),
-               "crashes": int(d.status.isin(["crashed", "error"]).sum())}
+               "crashes": int(d.status.isin(["crashed", "error"]).sum()),
+               "machine_failures": machine.get(c.name, 0)}
         for m in exp.report.metrics:
             values = d[m].astype(float) if m in d else pd.Series(dtype=float)
             row[f"{m}_mean"] = values.mean()
@@ -164,6 +175,11 @@ def provenance_header(df: pd.DataFrame, exp: Experiment, skipped: dict) -> list[
              f"all trials of the condition",
              f"- success: 95% Wilson interval; paired tests vs baseline "
              f"`{exp.report.baseline}`: exact McNemar (success), Wilcoxon signed-rank (time)"]
+    machine = int((df.status == MACHINE).sum())
+    if machine:
+        lines.append(f"- {machine} rows the machine caused (a trial killed from outside, or "
+                     "starved of CPU) are left out of every statistic; the next run retries "
+                     "them (`machine_failures`)")
     if skipped:
         lines.append("- skipped (unavailable here): " +
                      "; ".join(f"`{k}` ({v})" for k, v in skipped.items()))
@@ -206,6 +222,7 @@ def write_report(exp: Experiment, out_dir: Path) -> tuple[Path, str]:
     failures = df[~df.success.astype(bool)].groupby("condition").failure_reason.agg(
         lambda s: s.str.split(";").str[0].value_counts().head(3).to_dict())
     lines = provenance_header(df, exp, skipped) + ["", _markdown(table), ""]
+    df, _ = results_only(df)
     if exp.report.setups is not None:
         lines += setups_layout(df, exp)
     if exp.report.layout == "table1":

@@ -61,7 +61,8 @@ def build_specs(exp: Experiment, conditions: list[Condition], indices: list[int]
                       "time_limit_s": exp.time_limit_s, "data_files": files}
             specs.append(TrialSpec(experiment=exp.name, condition_name=c.name, condition=cdict,
                                    trial=i, seed=exp.seed, time_limit_s=exp.time_limit_s,
-                                   key=trial_key(params), out_dir=str(out_dir)))
+                                   key=trial_key(params), out_dir=str(out_dir),
+                                   compute_bound=c.task_kind.compute_bound))
     return specs
 
 
@@ -107,7 +108,7 @@ def run_experiment(exp: Experiment, out_dir: Path, *, only: str | None = None,
     damaged = store.set_aside_damaged(keys)
     fresh = {c.name for c in conditions
              if c.task_kind.cacheable is not None and not c.task_kind.cacheable(c)}
-    todo = [s for s in specs if force or s.condition_name in fresh or not store.has(s.key)]
+    todo = [s for s in specs if force or s.condition_name in fresh or not store.reusable(s.key)]
     progress = Progress(exp.name, len(specs), len(specs) - len(todo),
                         stream=io.StringIO() if quiet else sys.stderr)
     failed = 0

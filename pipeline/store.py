@@ -20,6 +20,7 @@ import pyarrow as pa
 import pyarrow.feather as feather
 
 from pipeline.provenance import code_hash
+from pipeline.trial import MACHINE, file_sha256
 
 TABLE = "trials.parquet"
 DAMAGED = "damaged"
@@ -51,6 +52,22 @@ class Store:
 
     def has(self, key: str) -> bool:
         return self._path(key).exists()
+
+    def reusable(self, key: str) -> bool:
+        """Whether the stored row of `key` stands for its trial: it exists, it is not the
+        machine's doing (status 'machine', pipeline.sandbox) and every file it names is there
+        with the sha256 it recorded."""
+        if not self.has(key):
+            return False
+        try:
+            row = feather.read_table(self._path(key), columns=None).to_pylist()[0]
+        except (OSError, ValueError, pa.ArrowException, IndexError):
+            return False
+        if row.get("status") == MACHINE:
+            return False
+        files = json.loads(row.get("files_sha256") or "{}")
+        return all((self.root / name).is_file() and file_sha256(self.root / name) == digest
+                   for name, digest in files.items())
 
     def set_aside_damaged(self, keys: list[str]) -> list[Path]:
         """Move the stored rows of `keys` that cannot be read to rows/damaged/ (stamped with

@@ -10,7 +10,7 @@ import numpy as np
 
 from pipeline.cli import RESULTS
 from pipeline.config import load_experiment
-from pipeline.report import condition_table, table1_layout, write_report
+from pipeline.report import condition_table, results_only, table1_layout, write_report
 from pipeline.setups import setups_layout
 from pipeline.store import ResultsMissing, UnreadableResults, load_table
 
@@ -44,6 +44,7 @@ def section(yaml_path: str) -> list[str]:
         return lines + [f"Not reported: {exc}", ""]
     rows = load_table(out_dir)
     table = condition_table(rows, exp)
+    rows, _ = results_only(rows)
     paper_cols = [c for c in table.columns if c.startswith("paper_")]
     cols = list(SHOWN) + [f"{m}_mean" for m in exp.report.metrics] + paper_cols
     figures = [f for f in FIGURES_FROM.get(exp.name, ()) if (RESULTS / f).exists()]

@@ -4,10 +4,13 @@ This runs inside a sandbox process (pipeline.sandbox); the row it returns is sto
 parent. Columns every row has: experiment, condition, trial, seed, key, formulation, solver,
 every condition parameter (dotted names), the sample, status, success, failure_reason,
 wall_time_s, solver_time_s, iterations, objective, constraint_violation, the task's own
-metrics, and provenance (git commit, versions, CPU, date, executor, worker).
+metrics, provenance (git commit, versions, CPU, date, executor, worker) and the sha256 of
+each file the row names (`files_sha256`: its trajectories, recording and attachments).
 """
 from __future__ import annotations
 
+import hashlib
+import json
 import os
 import platform
 import shutil
@@ -22,6 +25,7 @@ from pipeline.provenance import run_provenance, utc_now
 from pipeline.sampling import trial_rng
 from solvers.registry import start_trial
 
+MACHINE = "machine"  # the status of a row the machine caused, not the trial: retried
 STANDARD_COLUMNS = ("status", "success", "failure_reason", "wall_time_s", "solver_time_s",
                     "iterations", "objective", "constraint_violation")
 
@@ -38,6 +42,7 @@ class TrialSpec:
     time_limit_s: float
     key: str
     out_dir: str
+    compute_bound: bool = False   # its task kind's: a starved failure is the machine's
 
 
 def flatten(d: dict, prefix: str = "") -> dict:
@@ -58,6 +63,23 @@ def recording_path(spec: TrialSpec) -> Path:
 
 def trajectory_path(spec: TrialSpec) -> Path:
     return Path(spec.out_dir) / "trajectories" / f"{spec.condition_name}__trial{spec.trial:04d}.npz"
+
+
+FILE_COLUMNS = ("trajectory_file", "recording")  # and every attachment_* column
+
+
+def trial_files(row: dict) -> list[str]:
+    """The files a row names, relative to its experiment's folder."""
+    return [row[c] for c in row if (c in FILE_COLUMNS or c.startswith("attachment_"))
+            and isinstance(row[c], str) and row[c]]
+
+
+def file_sha256(path: Path) -> str:
+    digest = hashlib.sha256()
+    with open(path, "rb") as f:
+        for block in iter(lambda: f.read(1 << 20), b""):
+            digest.update(block)
+    return digest.hexdigest()
 
 
 def base_row(spec: TrialSpec, cond: Condition, executor: str, worker: str) -> tuple[dict, dict]:
@@ -111,6 +133,8 @@ def run_trial(spec: TrialSpec, executor: str) -> dict:
         path = recording_path(spec)
         record(path, f"{spec.experiment}/{spec.condition_name}/{spec.trial}", outcome.trajectories)
         row["recording"] = path.name
+    row["files_sha256"] = json.dumps({name: file_sha256(Path(spec.out_dir) / name)
+                                      for name in trial_files(row)})
     row["store_time_s"] = time.perf_counter() - t1
     missing = [c for c in STANDARD_COLUMNS if c not in row]
     if missing:

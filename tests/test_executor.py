@@ -17,6 +17,7 @@ from pipeline.tasks import qs_planning
 
 TIME_OR_PROVENANCE = ("wall_time_s", "solver_time_s", "solve_wall_time_s", "build_time_s",
                       "store_time_s", "executor", "worker", "date", "solver_final_inf_du",
+                      "files_sha256",
                       "solver_final_inf_pr")
 
 
@@ -119,9 +120,62 @@ def test_a_slow_starting_trial_process_does_not_eat_the_trials_time_limit(tmp_pa
     0.2 s trial within its 2 s limit: the clock starts when the child is ready."""
     from pipeline.sandbox import Sandbox
     slow = [sys.executable, "-c", "import runpy, time; time.sleep(3); "
-                                  "runpy.run_module('pipeline.sandbox', run_name='__main__')"]
+                                  "runpy.run_module('pipeline.sandbox_child', run_name='__main__')"]
     monkeypatch.setattr(Sandbox, "_command", lambda self: slow)
     exp = load_experiment(DATA / "probe.yaml")
     run_experiment(exp, tmp_path / "probe", trials=1, workers=1, only="ok", quiet=True)
     row = load_table(tmp_path / "probe").iloc[0]
     assert row.status == "ok" and row.success, row.failure_reason
+
+
+def _probe_with(tmp_path: Path, behaviour: str, sleep_s: float = 0.0) -> Path:
+    path = tmp_path / "machine.yaml"
+    path.write_text((DATA / "probe.yaml").read_text().split("conditions:")[0] +
+                    f"conditions:\n  - name: it\n    formulation: {{kind: probe, behaviour: "
+                    f"{behaviour}, sleep_s: {sleep_s}}}\n")
+    return path
+
+
+def test_a_trial_killed_from_outside_is_stored_for_a_retry_and_counted_apart(tmp_path):
+    exp = load_experiment(_probe_with(tmp_path, "killed"))
+    out = tmp_path / "machine"
+    run_experiment(exp, out, trials=1, quiet=True)
+    row = load_table(out).iloc[0]
+    assert row.status == "machine" and "killed by SIGKILL from outside the trial" in \
+        row.failure_reason
+    assert run_experiment(exp, out, trials=1, quiet=True).computed == 1   # retried, not cached
+    from pipeline.report import condition_table
+    table = condition_table(load_table(out), exp)
+    assert table.machine_failures.iloc[0] == 1 and table.trials.iloc[0] == 0 if len(table) \
+        else True
+
+
+def test_a_starved_compute_bound_failure_is_the_machines_and_a_segfault_is_not(tmp_path):
+    from dataclasses import replace
+    from pipeline.runner import build_specs
+    from pipeline.sandbox import Sandbox
+    exp = load_experiment(_probe_with(tmp_path, "fail", sleep_s=0.5))
+    spec = build_specs(exp, exp.conditions, [0], tmp_path)[0]
+    box = Sandbox("local", "test")
+    try:
+        assert box.run(spec)["status"] == "failed"            # not compute-bound: a result
+        row = box.run(replace(spec, compute_bound=True))       # asleep: on a CPU ~0% of it
+        assert row["status"] == "machine" and "starved" in row["failure_reason"]
+        crash = load_experiment(DATA / "probe.yaml")
+        spec = build_specs(crash, [crash.condition("crashes")], [0], tmp_path)[0]
+        assert box.run(replace(spec, compute_bound=True))["status"] == "crashed"
+    finally:
+        box.close()
+
+
+def test_a_row_whose_files_changed_or_vanished_is_recomputed(tmp_path):
+    exp = load_experiment(DATA / "probe.yaml")
+    out = tmp_path / "probe"
+    run_experiment(exp, out, only="ok", trials=2, quiet=True)
+    files = sorted((out / "trajectories").glob("*.npz"))
+    assert len(files) == 2
+    assert run_experiment(exp, out, only="ok", trials=2, quiet=True).computed == 0
+    files[0].unlink()
+    files[1].write_bytes(files[1].read_bytes() + b"\0")
+    assert run_experiment(exp, out, only="ok", trials=2, quiet=True).computed == 2
+    assert run_experiment(exp, out, only="ok", trials=2, quiet=True).computed == 0

@@ -380,4 +380,4 @@ METRICS = ("solver_success", "solve_wall_time_s", "build_time_s", "box_final_err
 TASKS.register(TaskKind(name="arm_pushing", config=ArmPushingTask,
                         formulations=frozenset({"arm_cito"}), sample=sample, run=run,
                         metrics=METRICS, record=record_arm, check=check,
-                        prepare=prepare))
+                        prepare=prepare, compute_bound=True))

@@ -8,9 +8,11 @@ from __future__ import annotations
 
 import os
 import signal
+import subprocess
 import time
 from typing import Literal
 
+import numpy as np
 from pydantic import Field
 
 from formulations.registry import FORMULATIONS, FormulationKind
@@ -20,7 +22,8 @@ from pipeline.tasks.registry import TASKS, TaskKind
 
 
 class ProbeTask(Strict):
-    """Exercises the executor (raise, crash, hang) without solving anything."""
+    """Exercises the executor (raise, crash, hang, killed from outside, fail) without solving
+    anything."""
 
     kind: Literal["probe"]
     record: bool = False
@@ -30,7 +33,7 @@ class ProbeFormulation(Strict):
     """No optimisation: how the probe trial behaves, after sleeping `sleep_s` seconds."""
 
     kind: Literal["probe"]
-    behaviour: Literal["ok", "raise", "crash", "hang"] = "ok"
+    behaviour: Literal["ok", "raise", "crash", "hang", "killed", "fail"] = "ok"
     sleep_s: float = Field(0.0, ge=0)
 
 
@@ -48,9 +51,18 @@ def run(condition, sample: dict, time_limit_s: float) -> TrialOutcome:
     if f.behaviour == "hang":
         while True:
             time.sleep(1.0)
+    if f.behaviour == "killed":  # as the OOM killer or a user would, from outside the trial
+        subprocess.run(["kill", "-KILL", str(os.getpid())], check=False)
+        time.sleep(5.0)
+    if f.behaviour == "fail":  # a failed result, after `sleep_s` off the CPU
+        return TrialOutcome(metrics={"success": False, "failure_reason": "probe failed",
+                                     "status": "failed", "solver_time_s": 0.0, "iterations": 0,
+                                     "objective": 0.0, "constraint_violation": 0.0,
+                                     "value": sample["value"]})
     return TrialOutcome(metrics={"success": True, "failure_reason": "", "status": "ok",
                                  "solver_time_s": 0.0, "iterations": 0, "objective": 0.0,
-                                 "constraint_violation": 0.0, "value": sample["value"]})
+                                 "constraint_violation": 0.0, "value": sample["value"]},
+                        trajectories={"value": np.array([sample["value"]])})
 
 
 FORMULATIONS.register(FormulationKind(name="probe", config=ProbeFormulation, problem_kind="none"))

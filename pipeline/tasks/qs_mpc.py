@@ -230,4 +230,5 @@ def check(condition) -> None:
 
 TASKS.register(TaskKind(name="qs_mpc", config=QsMpcTask,
                         formulations=frozenset({"qs_nlp", "qs_miqp"}), sample=sample, run=run,
-                        metrics=METRICS, record=record_pushing, episodes=True, check=check))
+                        metrics=METRICS, record=record_pushing, episodes=True, check=check,
+                        compute_bound=True))

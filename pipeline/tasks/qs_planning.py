@@ -174,4 +174,5 @@ METRICS = ("solver_success", "solve_wall_time_s", "build_time_s", "final_positio
 
 TASKS.register(TaskKind(name="qs_planning", config=QsPlanningTask,
                         formulations=frozenset({"qs_nlp"}), sample=sample, run=run,
-                        metrics=METRICS, record=record_pushing, friction_homotopy=True))
+                        metrics=METRICS, record=record_pushing, friction_homotopy=True,
+                        compute_bound=True))

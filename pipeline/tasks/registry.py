@@ -11,6 +11,8 @@ run once per condition before its trials, in the runner's process: what every tr
 otherwise repeat and count in its time (compiling the problem's derivatives). A kind whose trials
 drive a rig (`one_at_a_time`) never runs two trials at once, whatever `--workers` says;
 `cacheable(condition)` False means its rows are always recomputed (a real rig's).
+`compute_bound`: its trials use a CPU throughout, so a failed one that had less than half its
+wall time on a CPU was starved by the machine and is retried (pipeline.sandbox).
 `friction_homotopy`: whether its trials solve through `formulation.friction.homotopy` (the
 other kinds solve once at eps, and a condition naming one is refused).
 """
@@ -37,6 +39,7 @@ class TaskKind:
     one_at_a_time: bool = False
     cacheable: Callable | None = None
     friction_homotopy: bool = False
+    compute_bound: bool = False
     availability: Callable[[], str | None] = always_available
 
 
