@@ -40,6 +40,8 @@ from hardware.messages import planar, status, velocity_command
 from hardware.route import away, next_waypoint, standoff_point
 from hardware.safety import Safety, SafetyLimits, clip_norm
 
+OPERATOR_STOP = "operator: interrupted"  # the stop reason of a Ctrl-C (`Stage.interrupted`)
+
 
 class StageParams(Strict):
     """Control period (s, rig clock), approach and retract (m, m/s), contact gaps (m), the
@@ -249,7 +251,7 @@ class Stage:
     def _step(self, now: float, boundary: float) -> str:
         p, link = self.p, self.link
         if self.interrupted.is_set():
-            self.safety.stop("operator: interrupted")
+            self.safety.stop(OPERATOR_STOP)
         if link.rig_state == "stopped":
             self.safety.stop(f"rig stopped: {link.rig_reason}")
         have = link.block is not None and link.pusher is not None

@@ -107,7 +107,7 @@ def _varying_keys(flats: list[dict]) -> list[str]:
 
 def cmd_run(exp: Experiment, args) -> int:
     from pipeline.report import write_report
-    from pipeline.runner import UnavailableSolvers, run_experiment
+    from pipeline.runner import Interrupted, UnavailableSolvers, run_experiment
     t0 = time.monotonic()
     try:
         summary = run_experiment(exp, out_dir_of(exp, args.out), only=args.only,
@@ -117,6 +117,11 @@ def cmd_run(exp: Experiment, args) -> int:
     except UnavailableSolvers as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
+    except Interrupted as exc:
+        print(f"\ninterrupted: {exc.summary.computed} trials of this run stored (those cut "
+              f"short marked interrupted); the same command resumes where it stopped",
+              file=sys.stderr)
+        return 130
     md, text = write_report(exp, summary.out_dir)
     print(text)
     for path in summary.damaged:

@@ -1,7 +1,8 @@
 """Executors: run TrialSpecs and hand back rows as they finish.
 
 - `local`: one thread per worker in this process, each owning a Sandbox child process
-  (one thread per solve: OMP/OPENBLAS/MKL threads set to 1 in the children).
+  (one thread per solve: OMP/OPENBLAS/MKL threads set to 1 in the children). On Ctrl-C it
+  starts no more trials and hands back the rows of those under way before it re-raises.
 - `dask`: Dask distributed; a LocalCluster by default or an existing cluster at `address`.
   Each Dask worker process keeps its own Sandbox, so time limits and crash isolation are the
   same as locally, and rows name the Dask worker that ran them.
@@ -11,10 +12,13 @@ from __future__ import annotations
 import os
 import queue
 import threading
+import time
 from typing import Iterator
 
 from pipeline.sandbox import Sandbox
 from pipeline.trial import TrialSpec
+
+INTERRUPT_GRACE_S = 10.0  # how long a Ctrl-C'd run waits for the rows of its running trials
 
 
 def default_workers() -> int:
@@ -54,6 +58,21 @@ def run_local(specs: list[TrialSpec], workers: int) -> Iterator[dict]:
                 finished += 1
             else:
                 yield row
+    except KeyboardInterrupt:
+        # Ctrl-C reached the trials' processes too: each replies at once with its row (a
+        # hardware trial once its stage has stopped the rig); those rows are kept
+        stop.set()
+        deadline = time.monotonic() + INTERRUPT_GRACE_S
+        while finished < len(threads) and (left := deadline - time.monotonic()) > 0:
+            try:
+                row = done.get(timeout=left)
+            except queue.Empty:
+                break
+            if row is None:
+                finished += 1
+            else:
+                yield row
+        raise
     finally:
         stop.set()
         for t in threads:

@@ -10,6 +10,7 @@ number of trials. Times are the solver-reported solve times (`solver_time_s`).
 from __future__ import annotations
 
 import json
+import os
 from pathlib import Path
 
 import numpy as np
@@ -21,7 +22,7 @@ from pipeline.setups import setups_layout
 from pipeline.stats import (mcnemar_exact, shifted_geometric_mean, wilcoxon_signed_rank,
                             wilson_interval)
 from pipeline.store import UnreadableResults, load_table
-from pipeline.trial import MACHINE
+from pipeline.trial import RETRIED
 
 TIME = "solver_time_s"
 
@@ -49,15 +50,15 @@ def _median_reported(iterations: pd.Series) -> float:
 
 
 def results_only(df: pd.DataFrame) -> tuple[pd.DataFrame, dict[str, int]]:
-    """The rows that are results, and per condition how many rows the machine caused (status
-    'machine', pipeline.sandbox): left out of every statistic, retried by the next run."""
-    machine = df.status == MACHINE
-    return df[~machine], df[machine].groupby("condition").size().to_dict()
+    """The rows that are results, and per condition how many are not (the machine's doing or
+    a Ctrl-C, pipeline.trial.RETRIED): left out of every statistic, retried by the next run."""
+    retried = df.status.isin(RETRIED)
+    return df[~retried], df[retried].groupby("condition").size().to_dict()
 
 
 def condition_table(df: pd.DataFrame, exp: Experiment) -> pd.DataFrame:
-    """One row of statistics per condition, in the YAML's order (the machine's rows counted
-    apart, in `machine_failures`)."""
+    """One row of statistics per condition, in the YAML's order (rows that are no result
+    counted apart, in `retried`)."""
     df, machine = results_only(df)
     shift = exp.report.time_shift_s
     limit = exp.time_limit_s
@@ -66,6 +67,8 @@ def condition_table(df: pd.DataFrame, exp: Experiment) -> pd.DataFrame:
     for c in exp.conditions:
         d = df[df.condition == c.name]
         if d.empty:
+            if machine.get(c.name):
+                out.append({"condition": c.name, "trials": 0, "retried": machine[c.name]})
             continue
         ok = d.success.astype(bool).to_numpy()
         t_ok = d.loc[ok, TIME].to_numpy(dtype=float)
@@ -82,7 +85,7 @@ def condition_table(df: pd.DataFrame, exp: Experiment) -> pd.DataFrame:
                "iterations_median": _median_reported(d.iterations),
                "timeouts": int((d.status == "timeout").sum()),
                "crashes": int(d.status.isin(["crashed", "error"]).sum()),
-               "machine_failures": machine.get(c.name, 0)}
+               "retried": machine.get(c.name, 0)}
         for m in exp.report.metrics:
             values = d[m].astype(float) if m in d else pd.Series(dtype=float)
             row[f"{m}_mean"] = values.mean()
@@ -175,11 +178,11 @@ def provenance_header(df: pd.DataFrame, exp: Experiment, skipped: dict) -> list[
              f"all trials of the condition",
              f"- success: 95% Wilson interval; paired tests vs baseline "
              f"`{exp.report.baseline}`: exact McNemar (success), Wilcoxon signed-rank (time)"]
-    machine = int((df.status == MACHINE).sum())
-    if machine:
-        lines.append(f"- {machine} rows the machine caused (a trial killed from outside, or "
-                     "starved of CPU) are left out of every statistic; the next run retries "
-                     "them (`machine_failures`)")
+    retried = int(df.status.isin(RETRIED).sum())
+    if retried:
+        lines.append(f"- {retried} rows are no result (a trial killed from outside it, starved "
+                     "of CPU, or stopped by Ctrl-C) and are left out of every statistic; the "
+                     "next run retries them (`retried`)")
     if skipped:
         lines.append("- skipped (unavailable here): " +
                      "; ".join(f"`{k}` ({v})" for k, v in skipped.items()))
@@ -217,8 +220,6 @@ def write_report(exp: Experiment, out_dir: Path) -> tuple[Path, str]:
         raise UnreadableResults(f"{skipped_path} cannot be read ({exc}); python -m pipeline "
                                 "run EXPERIMENT.yaml rewrites it") from None
     table = condition_table(df, exp)
-    table.to_csv(out_dir / "table.csv", index=False)
-    table.to_latex(out_dir / "table.tex", index=False, float_format="%.4g", na_rep="")
     failures = df[~df.success.astype(bool)].groupby("condition").failure_reason.agg(
         lambda s: s.str.split(";").str[0].value_counts().head(3).to_dict())
     lines = provenance_header(df, exp, skipped) + ["", _markdown(table), ""]
@@ -234,5 +235,12 @@ def write_report(exp: Experiment, out_dir: Path) -> tuple[Path, str]:
                   for c, r in failures.items()]
     text = "\n".join(lines) + "\n"
     md = out_dir / "table.md"
-    md.write_text(text)
+    written = {out_dir / "table.csv": lambda p: table.to_csv(p, index=False),
+               out_dir / "table.tex": lambda p: table.to_latex(p, index=False,
+                                                               float_format="%.4g", na_rep=""),
+               md: lambda p: p.write_text(text)}
+    for path, write in written.items():     # every table in full before any replaces its
+        write(path.with_name(f".{path.name}.tmp"))  # predecessor: none is left half-written
+    for path in written:
+        os.replace(path.with_name(f".{path.name}.tmp"), path)
     return md, text

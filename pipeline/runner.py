@@ -22,6 +22,14 @@ class UnavailableSolvers(RuntimeError):
     """Some conditions need solvers that cannot run here; nothing was run."""
 
 
+class Interrupted(RuntimeError):
+    """Ctrl-C stopped the run; every finished row is stored (`summary`), the table rebuilt."""
+
+    def __init__(self, summary: "RunSummary"):
+        self.summary = summary
+        super().__init__(f"interrupted: {summary.computed} trials stored")
+
+
 @dataclass
 class RunSummary:
     out_dir: Path
@@ -111,16 +119,22 @@ def run_experiment(exp: Experiment, out_dir: Path, *, only: str | None = None,
     todo = [s for s in specs if force or s.condition_name in fresh or not store.reusable(s.key)]
     progress = Progress(exp.name, len(specs), len(specs) - len(todo),
                         stream=io.StringIO() if quiet else sys.stderr)
-    failed = 0
-    if todo:
-        prepare(conditions, todo)
-        workers = effective_workers(conditions, workers)
-        rows = run_local(todo, workers) if executor == "local" else \
-            run_dask(todo, workers, address)
-        for row in rows:
-            store.put(row["key"], row)
-            failed += 0 if row["success"] else 1
-            progress.update(bool(row["success"]))
+    failed = stored = 0
+    try:
+        if todo:
+            prepare(conditions, todo)
+            workers = effective_workers(conditions, workers)
+            rows = run_local(todo, workers) if executor == "local" else \
+                run_dask(todo, workers, address)
+            for row in rows:
+                store.put(row["key"], row)
+                stored += 1
+                failed += 0 if row["success"] else 1
+                progress.update(bool(row["success"]))
+    except KeyboardInterrupt:
+        store.consolidate(keys)
+        raise Interrupted(RunSummary(out_dir, len(specs), len(specs) - len(todo), stored,
+                                     failed, skipped, damaged)) from None
     progress.close()
     # the table holds every stored trial of the YAML's full matrix, plus this run's extras
     store.consolidate(keys)

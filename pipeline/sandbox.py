@@ -25,7 +25,7 @@ from pathlib import Path
 
 from pipeline.framing import recv, send
 from pipeline.sandbox_child import PARENT_VAR
-from pipeline.trial import MACHINE, TrialSpec, failed_row
+from pipeline.trial import INTERRUPTED, MACHINE, TrialSpec, failed_row
 
 MIN_CPU_SHARE = 0.5  # a compute-bound trial with less CPU than this share of its wall was starved
 EXTERNAL_SIGNALS = (signal.SIGKILL, signal.SIGTERM, signal.SIGINT, signal.SIGHUP)
@@ -146,6 +146,11 @@ class Sandbox:
             return _as_machine(row, machine_cause(spec, "crashed", code, None, False))
         kind, payload = reply
         share = cpu_share()
+        if kind == "interrupted":
+            return failed_row(spec, self.executor, worker, INTERRUPTED,
+                              f"interrupted (Ctrl-C) after {time.monotonic() - t0:.1f} s; the "
+                              "next run recomputes it", time.monotonic() - t0,
+                              log_tail(log) + "\n" + payload)
         if kind == "ok":
             cause = machine_cause(spec, str(payload.get("status")), None, share,
                                   bool(payload.get("success")))

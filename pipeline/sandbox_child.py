@@ -39,7 +39,10 @@ def _serve() -> None:
     saved_out, saved_err = os.dup(1), os.dup(2)
     send(reply_fd, ("ready", None))
     while True:
-        msg = recv(request_fd)
+        try:
+            msg = recv(request_fd)
+        except KeyboardInterrupt:  # Ctrl-C between trials: the parent handles it
+            return
         if msg is None:
             return
         spec, log_path, executor, worker = msg
@@ -54,6 +57,8 @@ def _serve() -> None:
                 reply = ("ok", row)
             except Exception:  # the trial's own failure: reported as a row, the loop goes on
                 reply = ("error", traceback.format_exc())
+            except KeyboardInterrupt:  # Ctrl-C: the trial's row says so, the run resumes it
+                reply = ("interrupted", traceback.format_exc())
             finally:
                 sys.stdout.flush()
                 sys.stderr.flush()

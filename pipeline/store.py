@@ -20,7 +20,7 @@ import pyarrow as pa
 import pyarrow.feather as feather
 
 from pipeline.provenance import code_hash
-from pipeline.trial import MACHINE, file_sha256
+from pipeline.trial import RETRIED, file_sha256
 
 TABLE = "trials.parquet"
 DAMAGED = "damaged"
@@ -54,16 +54,16 @@ class Store:
         return self._path(key).exists()
 
     def reusable(self, key: str) -> bool:
-        """Whether the stored row of `key` stands for its trial: it exists, it is not the
-        machine's doing (status 'machine', pipeline.sandbox) and every file it names is there
-        with the sha256 it recorded."""
+        """Whether the stored row of `key` stands for its trial: it exists, it is no retried
+        status (the machine's doing or a Ctrl-C, pipeline.trial.RETRIED) and every file it
+        names is there with the sha256 it recorded."""
         if not self.has(key):
             return False
         try:
             row = feather.read_table(self._path(key), columns=None).to_pylist()[0]
         except (OSError, ValueError, pa.ArrowException, IndexError):
             return False
-        if row.get("status") == MACHINE:
+        if row.get("status") in RETRIED:
             return False
         files = json.loads(row.get("files_sha256") or "{}")
         return all((self.root / name).is_file() and file_sha256(self.root / name) == digest

@@ -3,6 +3,7 @@ exit 2, nothing written, no traceback."""
 import subprocess
 import sys
 
+import pandas as pd
 import pytest
 
 from conftest import DATA, ROOT
@@ -70,3 +71,31 @@ def test_damaged_table_report_names_the_file_and_run_rebuilds_it(tmp_path):
 def test_report_before_any_run_says_so(tmp_path, capsys):
     assert main(["report", PROBE, "--out", str(tmp_path)]) == 2
     assert "does not exist: run the experiment first" in capsys.readouterr().err
+
+
+def test_ctrl_c_keeps_every_finished_row_marks_the_cut_trial_and_exits_130(tmp_path):
+    import os
+    import signal
+    import time
+    variant = tmp_path / "probe_slow.yaml"
+    variant.write_text(f"extends: {DATA / 'probe.yaml'}\nname: probe_slow\ntrials: 4\n"
+                       "time_limit_s: 60\ncondition_changes:\n  ok: {formulation: "
+                       "{sleep_s: 2.0}}\n")
+    command = [sys.executable, "-m", "pipeline", "run", str(variant), "--only", "ok",
+               "--workers", "1", "--out", str(tmp_path)]
+    run = subprocess.Popen(command, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                           text=True, start_new_session=True)
+    rows = tmp_path / "probe_slow" / "rows"
+    deadline = time.monotonic() + 120
+    while not (rows.exists() and list(rows.glob("*.arrow"))) and time.monotonic() < deadline:
+        time.sleep(0.1)
+    time.sleep(0.5)                                   # the second trial under way
+    os.killpg(run.pid, signal.SIGINT)                 # as a terminal's Ctrl-C does
+    out, err = run.communicate(timeout=60)
+    assert run.returncode == 130, err
+    assert "Traceback" not in err and err.strip().splitlines()[-1].startswith("interrupted: ")
+    table = pd.read_parquet(tmp_path / "probe_slow" / TABLE)
+    assert set(table.status) == {"ok", "interrupted"}, table.status
+    assert (table.status == "interrupted").sum() == 1
+    again = subprocess.run(command, cwd=ROOT, capture_output=True, text=True, timeout=120)
+    assert again.returncode == 0 and "3 computed, 1 cached" in again.stdout, again.stdout

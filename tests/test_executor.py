@@ -146,8 +146,7 @@ def test_a_trial_killed_from_outside_is_stored_for_a_retry_and_counted_apart(tmp
     assert run_experiment(exp, out, trials=1, quiet=True).computed == 1   # retried, not cached
     from pipeline.report import condition_table
     table = condition_table(load_table(out), exp)
-    assert table.machine_failures.iloc[0] == 1 and table.trials.iloc[0] == 0 if len(table) \
-        else True
+    assert table.retried.iloc[0] == 1 and table.trials.iloc[0] == 0
 
 
 def test_a_starved_compute_bound_failure_is_the_machines_and_a_segfault_is_not(tmp_path):

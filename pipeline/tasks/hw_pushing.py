@@ -35,13 +35,14 @@ from hardware.live_view import LIVE_ENV, LiveView
 from hardware.mcap_log import McapLog, read
 from hardware.messages import planar
 from hardware.rig_profile import RigProfile
-from hardware.stage import RigLink, Stage, StageParams
+from hardware.stage import OPERATOR_STOP, RigLink, Stage, StageParams
 from pipeline.controller import RecedingHorizonController
 from pipeline.tasks.hw_recording import record_hardware
 from pipeline.tasks.outcome import TrialOutcome
 from pipeline.tasks.pushing.references import Reference, check_sticking, duration, reference
 from pipeline.tasks.pushing.tracking import tracking_errors
 from pipeline.tasks.registry import TASKS, TaskKind
+from pipeline.trial import INTERRUPTED
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -287,7 +288,8 @@ def _outcome(task: HwPushingTask, log, truth: dict, link: RigLink, known: bool) 
     steps = int(solved.sum())
     metrics = {
         "success": not reasons, "failure_reason": "; ".join(reasons),
-        "status": "stopped" if log.stop_reason else "completed",
+        "status": (INTERRUPTED if log.stop_reason.startswith(OPERATOR_STOP) else "stopped")
+        if log.stop_reason else "completed",
         "tracking_error_mean_m": mean_err,
         "tracking_error_max_m": float(err.max()) if err.size else float("nan"),
         "path_error_mean_m": _mean(nearest),
