@@ -4,7 +4,10 @@ from __future__ import annotations
 
 import argparse
 import os
+import re
+import socket
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -29,6 +32,36 @@ def out_dir_of(exp: Experiment, out: str | None) -> Path:
                          "reference results (make reference EXP=... regenerates them); choose "
                          "another --out")
     return path
+
+
+def writable(path: Path) -> None:
+    """`path` (a results folder) exists or can be made, and takes a file."""
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+        with tempfile.NamedTemporaryFile(dir=path, prefix=".write-test-"):
+            pass
+    except OSError as exc:
+        raise UsageError(f"argument --out: the results folder {path} cannot be written "
+                         f"({exc.strerror or exc}); choose another --out") from None
+
+
+ADDRESS = re.compile(r"^(tcp|tls)://(\[[0-9a-fA-F:]+\]|[^:/\s]+):(\d{1,5})$")
+
+
+def reachable(address: str) -> None:
+    """`address` is a Dask scheduler's URL and something listens there (checked before a run
+    writes anything)."""
+    m = ADDRESS.match(address)
+    if m is None:
+        raise UsageError(f"argument --address: expected tcp://HOST:PORT or tls://HOST:PORT of a "
+                         f"Dask scheduler, got {address!r}")
+    host, port = m.group(2).strip("[]"), int(m.group(3))
+    try:
+        socket.create_connection((host, port), timeout=5.0).close()
+    except OSError as exc:
+        raise UsageError(f"argument --address: no Dask scheduler answers at {address} "
+                         f"({exc.strerror or exc}); start one (dask scheduler) or drop "
+                         f"--address") from None
 
 
 def positive_int(text: str) -> int:
@@ -216,6 +249,10 @@ def main(argv: list[str] | None = None) -> int:
         check_selection(exp, args)
         if args.command != "check":
             out_dir_of(exp, args.out)
+        if args.command == "run":
+            if args.address:
+                reachable(args.address)
+            writable(out_dir_of(exp, args.out))
         return {"check": cmd_check, "run": cmd_run, "report": cmd_report, "diff": cmd_diff}[
             args.command](exp, args)
     except (UsageError, UnreadableResults) as exc:

@@ -22,7 +22,7 @@ from pipeline.setups import setups_layout
 from pipeline.stats import (mcnemar_exact, shifted_geometric_mean, wilcoxon_signed_rank,
                             wilson_interval)
 from pipeline.store import UnreadableResults, load_table
-from pipeline.trial import RETRIED
+from pipeline.statuses import RETRIED
 
 TIME = "solver_time_s"
 

@@ -25,7 +25,8 @@ from pathlib import Path
 
 from pipeline.framing import recv, send
 from pipeline.sandbox_child import PARENT_VAR
-from pipeline.trial import INTERRUPTED, MACHINE, TrialSpec, failed_row
+from pipeline.statuses import INTERRUPTED, MACHINE
+from pipeline.trial import TrialSpec, failed_row
 
 MIN_CPU_SHARE = 0.5  # a compute-bound trial with less CPU than this share of its wall was starved
 EXTERNAL_SIGNALS = (signal.SIGKILL, signal.SIGTERM, signal.SIGINT, signal.SIGHUP)

@@ -20,7 +20,8 @@ import pyarrow as pa
 import pyarrow.feather as feather
 
 from pipeline.provenance import code_hash
-from pipeline.trial import RETRIED, file_sha256
+from pipeline.statuses import RETRIED
+from pipeline.trial import file_sha256
 
 TABLE = "trials.parquet"
 DAMAGED = "damaged"

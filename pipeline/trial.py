@@ -25,9 +25,6 @@ from pipeline.provenance import run_provenance, utc_now
 from pipeline.sampling import trial_rng
 from solvers.registry import start_trial
 
-MACHINE = "machine"  # the status of a row the machine caused, not the trial: retried
-INTERRUPTED = "interrupted"  # the status of a trial stopped by Ctrl-C: retried
-RETRIED = (MACHINE, INTERRUPTED)  # statuses that are no result: the next run recomputes them
 STANDARD_COLUMNS = ("status", "success", "failure_reason", "wall_time_s", "solver_time_s",
                     "iterations", "objective", "constraint_violation")
 

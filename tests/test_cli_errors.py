@@ -99,3 +99,33 @@ def test_ctrl_c_keeps_every_finished_row_marks_the_cut_trial_and_exits_130(tmp_p
     assert (table.status == "interrupted").sum() == 1
     again = subprocess.run(command, cwd=ROOT, capture_output=True, text=True, timeout=120)
     assert again.returncode == 0 and "3 computed, 1 cached" in again.stdout, again.stdout
+
+
+def test_a_directory_or_a_binary_file_given_as_the_yaml_is_named(tmp_path, capsys):
+    binary = tmp_path / "exp.yaml"
+    binary.write_bytes(b"\xff\xfe name: x\n")
+    for path, said in ((tmp_path, "a directory; expected an experiment YAML file"),
+                       (binary, "not UTF-8 text")):
+        assert main(["check", str(path)]) == 2
+        err = capsys.readouterr().err
+        assert f"{path}: {said}" in err and "Traceback" not in err, err
+
+
+@pytest.mark.parametrize("flags, named", [
+    (["--address", "notaurl"], "argument --address: expected tcp://HOST:PORT"),
+    (["--address", "tcp://127.0.0.1:9"], "argument --address: no Dask scheduler answers at "
+                                         "tcp://127.0.0.1:9"),
+])
+def test_a_dask_address_is_checked_before_anything_is_written(tmp_path, capsys, flags, named):
+    assert main(["run", PROBE, "--only", "ok", "--out", str(tmp_path), *flags]) == 2
+    err = capsys.readouterr().err
+    assert named in err and len(err.strip().splitlines()) == 1, err
+    assert not any(tmp_path.iterdir())
+
+
+def test_a_results_folder_that_cannot_be_written_is_named(tmp_path, capsys):
+    blocker = tmp_path / "a_file"
+    blocker.write_text("")
+    assert main(["run", PROBE, "--only", "ok", "--out", str(blocker / "sub")]) == 2
+    err = capsys.readouterr().err
+    assert "argument --out: the results folder" in err and "cannot be written" in err, err

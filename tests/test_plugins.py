@@ -90,3 +90,18 @@ def test_list_names_every_registered_plug_in():
     for name in ("qs_planning", "qs_mpc", "probe", "qs_nlp", "qs_miqp", "ipopt", "fatrop", "sqp",
                  "snopt", "scip", "gurobi", "daqp", "motion_cone", "mujoco"):
         assert re.search(rf"^  {name}\s", out, re.MULTILINE), name
+
+
+def test_every_shipped_plug_in_module_imports_in_a_fresh_process():
+    """A plug-in module that fails to import (an import cycle, say) drops its kind from every
+    experiment; each registry, discovered the way `pipeline check` does it, has none."""
+    script = ("from pipeline.config import load_experiment\n"
+              "from pipeline.tasks.registry import TASKS\n"
+              "from formulations.registry import FORMULATIONS\n"
+              "from plants.registry import PLANTS\n"
+              "for r in (TASKS, FORMULATIONS, PLANTS):\n"
+              "    assert not r.broken(), r.broken()\n"
+              "print(sorted(TASKS.all()))\n")
+    done = subprocess.run([PY, "-c", script], cwd=ROOT, capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    assert "hw_pushing" in done.stdout and "arm_pushing" in done.stdout

@@ -32,11 +32,29 @@ def test_path_reference_duration_and_nominal_inputs():
     assert u[0, 0] > 0 and np.allclose(u[:, 1], 0.0)  # pushing while moving, at rest after
 
 
-def test_bad_waypoint_file_is_named(tmp_path):
+@pytest.mark.parametrize("text, said", [
+    ("x,y\n0,0\n1,0\n", "bad.csv: row 1: expected a header naming columns x_m and y_m"),
+    ("x_m,y_m\n", "bad.csv: 0 waypoint(s); expected at least two"),
+    ("", "bad.csv: empty; expected a header"),
+    ("x_m;y_m\n0;0\n1;0\n", "bad.csv: row 1: columns separated by ';'; expected ','"),
+    ("x_m,y_m\n0,0\n\n0.1,abc\n", "bad.csv: row 4: expected numbers under x_m and y_m"),
+    ("x_m,y_m\n0,0\n0.1,0\n0.1,0\n", "bad.csv: rows 3 and 4: the same point twice"),
+    ("x_m,y_m\n0,0\n0.1,0\n0,0\n", "bad.csv: row 3: the path turns by 180 deg"),
+    ("x_m,y_m\n0,0\n0.1,nan\n", "bad.csv: row 3: a waypoint that is not finite"),
+])
+def test_bad_waypoint_file_is_named_with_its_row(tmp_path, text, said):
     bad = tmp_path / "bad.csv"
-    bad.write_text("x,y\n0,0\n1,0\n")
-    with pytest.raises(ValueError, match="bad.csv: expected a CSV header naming"):
+    bad.write_text(text)
+    with pytest.raises(ValueError) as err:
         path_pose(np.array([0.0]), bad, 0.1)
+    assert said in str(err.value), str(err.value)
+
+
+def test_a_waypoint_file_with_a_bom_and_crlf_line_ends_reads_as_written(tmp_path):
+    path = tmp_path / "bom.csv"
+    path.write_bytes(b"\xef\xbb\xbfx_m,y_m\r\n0,0\r\n0.1,0\r\n0.2,0.01\r\n")
+    poses, _ = path_pose(np.array([0.0, 2.0]), path, 0.05)
+    assert np.allclose(poses[:2, 1], [0.1, 0.0])
 
 
 def test_missing_data_file_is_a_config_error_naming_the_key(tmp_path):

@@ -37,12 +37,12 @@ from hardware.messages import planar
 from hardware.rig_profile import RigProfile
 from hardware.stage import OPERATOR_STOP, RigLink, Stage, StageParams
 from pipeline.controller import RecedingHorizonController
+from pipeline.statuses import INTERRUPTED
 from pipeline.tasks.hw_recording import record_hardware
 from pipeline.tasks.outcome import TrialOutcome
 from pipeline.tasks.pushing.references import Reference, check_sticking, duration, reference
 from pipeline.tasks.pushing.tracking import tracking_errors
 from pipeline.tasks.registry import TASKS, TaskKind
-from pipeline.trial import INTERRUPTED
 
 ROOT = Path(__file__).resolve().parents[2]
 

@@ -110,20 +110,58 @@ def eight_pose(t: np.ndarray, radius: float, omega: float) -> np.ndarray:
                       np.zeros_like(a)])
 
 
+MAX_TURN_DEG = 120.0  # sharper turns at one waypoint are refused: the heading there is the
+                     # mean of its two segments', at right angles to both for a reversal
+
+
 @lru_cache(maxsize=16)
 def _waypoints(path: Path, mtime_ns: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Arc length (K,), positions (2, K) and unwrapped heading (K,) of a waypoint file; the
-    heading at a waypoint is the mean direction of its two segments."""
-    data = np.genfromtxt(path, delimiter=",", names=True)
-    if data.dtype.names is None or not {"x_m", "y_m"} <= set(data.dtype.names):
-        raise ValueError(f"{path}: expected a CSV header naming columns x_m and y_m")
-    xy = np.vstack([np.atleast_1d(data["x_m"]), np.atleast_1d(data["y_m"])])
+    """Arc length (K,), positions (2, K) and unwrapped heading (K,) of a waypoint file (a
+    header naming x_m and y_m, comma-separated, UTF-8 with or without a BOM, any line ends);
+    the heading at a waypoint is the mean direction of its two segments. Errors name the
+    file and the row (1 is the header)."""
+    try:
+        lines = path.read_bytes().decode("utf-8-sig").splitlines()
+    except UnicodeDecodeError as exc:
+        raise ValueError(f"{path}: not UTF-8 text ({exc.reason} at byte {exc.start})") from None
+    rows = [(n, line) for n, line in enumerate(lines, start=1) if line.strip()]
+    if not rows:
+        raise ValueError(f"{path}: empty; expected a header naming x_m,y_m and waypoints")
+    n0, header = rows[0]
+    if ";" in header and "," not in header:
+        raise ValueError(f"{path}: row {n0}: columns separated by ';'; expected ',' "
+                         f"(a header such as x_m,y_m)")
+    names = [h.strip() for h in header.split(",")]
+    if not {"x_m", "y_m"} <= set(names):
+        raise ValueError(f"{path}: row {n0}: expected a header naming columns x_m and y_m, "
+                         f"got {header.strip()!r}")
+    ix, iy = names.index("x_m"), names.index("y_m")
+    points, numbers = [], []
+    for n, line in rows[1:]:
+        cells = [c.strip() for c in line.split(",")]
+        try:
+            x, y = float(cells[ix]), float(cells[iy])
+        except (IndexError, ValueError):
+            raise ValueError(f"{path}: row {n}: expected numbers under x_m and y_m, got "
+                             f"{line.strip()!r}") from None
+        if not (math.isfinite(x) and math.isfinite(y)):
+            raise ValueError(f"{path}: row {n}: a waypoint that is not finite ({line.strip()!r})")
+        points.append((x, y))
+        numbers.append(n)
+    if len(points) < 2:
+        raise ValueError(f"{path}: {len(points)} waypoint(s); expected at least two")
+    xy = np.array(points).T
     seg = np.diff(xy, axis=1)
     length = np.hypot(*seg)
-    if xy.shape[1] < 2 or np.any(length <= 0) or not np.all(np.isfinite(xy)):
-        raise ValueError(f"{path}: expected at least two finite waypoints, no two consecutive "
-                         "ones equal")
+    for k in np.flatnonzero(length <= 0):
+        raise ValueError(f"{path}: rows {numbers[k]} and {numbers[k + 1]}: the same point twice "
+                         f"in a row")
     seg_heading = np.unwrap(np.arctan2(seg[1], seg[0]))
+    turn = np.degrees(np.abs(np.diff(seg_heading)))
+    for k in np.flatnonzero(turn > MAX_TURN_DEG):
+        raise ValueError(f"{path}: row {numbers[k + 1]}: the path turns by {turn[k]:.0f} deg "
+                         f"there; at most {MAX_TURN_DEG:.0f} deg a waypoint (a reversal leaves "
+                         f"no heading to push along)")
     heading = np.r_[seg_heading[0], 0.5 * (seg_heading[:-1] + seg_heading[1:]), seg_heading[-1]]
     return np.r_[0.0, np.cumsum(length)], xy, heading
 
