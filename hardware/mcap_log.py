@@ -11,7 +11,10 @@ import json
 from pathlib import Path
 from typing import Iterator
 
+from mcap.exceptions import EndOfFile, McapError
 from mcap.reader import make_reader
+from mcap.records import Channel, Message
+from mcap.stream_reader import StreamReader
 from mcap.writer import Writer
 
 from hardware.bus import TOPICS
@@ -51,11 +54,13 @@ def ros2msg(cls) -> str:
 
 
 class McapLog:
-    """An MCAP file of the protocol's topics under `namespace`."""
+    """An MCAP file of the protocol's topics under `namespace`, written unchunked and flushed
+    to the file at every message, so a stage killed mid-trial (kill -9) leaves every message
+    it logged on disk; `read` takes such an unfinished file too."""
 
     def __init__(self, path: Path, namespace: str):
         self._file = open(path, "wb")
-        self._writer = Writer(self._file)
+        self._writer = Writer(self._file, use_chunking=False)
         self._writer.start(profile="ros2", library="stc-cip")
         schemas = {cls: self._writer.register_schema(name, "ros2msg", ros2msg(cls).encode())
                    for cls, name in SCHEMA_NAMES.items()}
@@ -73,12 +78,14 @@ class McapLog:
                                  data=msg.serialize(),
                                  publish_time=int(seconds(msg.header.stamp) * 1e9),
                                  sequence=self._seq)
+        self._file.flush()
 
     def write_step(self, record: dict, log_time_s: float) -> None:
         self._seq += 1
         stamp = int(log_time_s * 1e9)
         self._writer.add_message(self._channels[STEP], log_time=stamp, publish_time=stamp,
                                  data=json.dumps(record).encode(), sequence=self._seq)
+        self._file.flush()
 
     def close(self) -> None:
         self._writer.finish()
@@ -86,9 +93,29 @@ class McapLog:
 
 
 def read(path: Path) -> Iterator[tuple[str, float, object]]:
-    """(topic name without the namespace, log time s, message) of every message, in log order."""
+    """(topic name without the namespace, log time s, message) of every message, in log order;
+    of a file its writer did not finish (killed), every whole message it holds."""
     with open(path, "rb") as f:
-        for _, channel, message in make_reader(f).iter_messages(log_time_order=True):
-            topic = channel.topic.rsplit("/", 1)[-1]
-            yield topic, message.log_time * 1e-9, json.loads(message.data) if topic == STEP \
-                else TOPICS[topic].deserialize(message.data)
+        try:
+            messages = list(make_reader(f).iter_messages(log_time_order=True))
+        except Exception:  # no footer or summary: read the records in file order
+            f.seek(0)
+            messages = sorted(_whole_messages(f), key=lambda m: m[2].log_time)
+    for _, channel, message in messages:
+        topic = channel.topic.rsplit("/", 1)[-1]
+        yield topic, message.log_time * 1e-9, json.loads(message.data) if topic == STEP \
+            else TOPICS[topic].deserialize(message.data)
+
+
+def _whole_messages(f) -> list:
+    """The (None, channel, message) records of an unfinished MCAP file up to where it ends."""
+    channels, out = {}, []
+    try:
+        for record in StreamReader(f, skip_magic=False, record_size_limit=None).records:
+            if isinstance(record, Channel):
+                channels[record.id] = record
+            elif isinstance(record, Message) and record.channel_id in channels:
+                out.append((None, channels[record.channel_id], record))
+    except (EndOfFile, McapError):  # the record the kill cut short ends the file
+        pass
+    return out

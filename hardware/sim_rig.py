@@ -15,8 +15,9 @@ knows the true pose: it writes it, with every push applied, to `truth` (a .npz) 
 the recorder, never to the bus.
 
 States: 'idle' (no command received yet, the pusher held still), 'active', 'stopped' (latched:
-the watchdog saw no command for `watchdog_s`, or SIGTERM/SIGINT arrived; the pusher brought to
-rest at the drive's acceleration limit and held there whatever arrives after).
+the watchdog saw no command for `watchdog_s`, SIGTERM/SIGINT arrived, or the process that
+started the rig is gone; the pusher brought to rest at the drive's acceleration limit and held
+there whatever arrives after; the process then exits).
 """
 from __future__ import annotations
 
@@ -25,8 +26,11 @@ import heapq
 import itertools
 import json
 import math
+import os
 import signal
 import sys
+import threading
+import time
 from pathlib import Path
 
 import numpy as np
@@ -202,13 +206,27 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
     rig = SimulatedRig(json.loads(args.setup.read_text()))
 
-    def on_signal(signum, frame):
-        rig.stop(f"signal {signal.Signals(signum).name}")
+    def end(reason: str) -> None:
+        rig.stop(reason)
         rig.duration_s = 0.0  # the loop publishes the stop and exits
-    signal.signal(signal.SIGTERM, on_signal)
-    signal.signal(signal.SIGINT, on_signal)
+    signal.signal(signal.SIGTERM, lambda signum, frame: end(f"signal {signal.Signals(signum).name}"))
+    signal.signal(signal.SIGINT, lambda signum, frame: end(f"signal {signal.Signals(signum).name}"))
+    orphaned = threading.Event()
+    threading.Thread(target=_end_with_parent, args=(os.getppid(), end, orphaned),
+                     daemon=True).start()
     rig.run()
+    if orphaned.is_set():  # nobody listens: skip DDS's teardown, which takes seconds
+        os._exit(0)
     return 0
+
+
+def _end_with_parent(parent: int, end, orphaned: threading.Event, poll_s: float = 0.2) -> None:
+    """Stop the rig (and so end its process) once the trial that started it is gone: a stage
+    killed mid-trial (kill -9) leaves no rig running on."""
+    while os.getppid() == parent:
+        time.sleep(poll_s)
+    orphaned.set()
+    end("the stage's process is gone")
 
 
 if __name__ == "__main__":

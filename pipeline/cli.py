@@ -159,6 +159,8 @@ def cmd_run(exp: Experiment, args) -> int:
     print(text)
     for path in summary.damaged:
         print(f"damaged row file moved aside and its trial recomputed: {path}")
+    for path in summary.unfinished_logs:
+        print(f"the MCAP log of a trial killed earlier, kept: {path}")
     print(f"{summary.computed} computed, {summary.cached} cached, {summary.failed} failed; "
           f"{len(summary.damaged)} damaged rows recomputed; "
           f"skipped conditions: {len(summary.skipped)}; table: {md}; "

@@ -12,7 +12,7 @@ from pipeline.data_files import data_file_hashes
 from pipeline.executor import run_dask, run_local
 from pipeline.progress import Progress
 from pipeline.store import Store, trial_key
-from pipeline.trial import TrialSpec
+from pipeline.trial import TrialSpec, clear_stale_scratch
 from solvers.registry import unavailable_reason
 
 SKIPPED_FILE = "skipped.json"
@@ -39,6 +39,7 @@ class RunSummary:
     failed: int
     skipped: dict[str, str] = field(default_factory=dict)
     damaged: list[Path] = field(default_factory=list)  # unreadable rows moved aside, recomputed
+    unfinished_logs: list[Path] = field(default_factory=list)  # MCAP logs of killed trials
 
 
 def unavailable_conditions(conditions: list[Condition]) -> dict[str, str]:
@@ -107,6 +108,7 @@ def run_experiment(exp: Experiment, out_dir: Path, *, only: str | None = None,
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     (out_dir / SKIPPED_FILE).write_text(json.dumps(skipped, indent=2))
+    unfinished = clear_stale_scratch(out_dir)
     store = Store(out_dir)
     specs = build_specs(exp, conditions, indices, out_dir)
     # the full matrix's rows are consolidated below: set aside every unreadable one first
@@ -139,4 +141,4 @@ def run_experiment(exp: Experiment, out_dir: Path, *, only: str | None = None,
     # the table holds every stored trial of the YAML's full matrix, plus this run's extras
     store.consolidate(keys)
     return RunSummary(out_dir, len(specs), len(specs) - len(todo), len(todo), failed, skipped,
-                      damaged)
+                      damaged, unfinished)

@@ -9,11 +9,13 @@ each file the row names (`files_sha256`: its trajectories, recording and attachm
 """
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import json
 import os
 import platform
 import shutil
+import tempfile
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -112,8 +114,63 @@ def run_trial(spec: TrialSpec, executor: str) -> dict:
     row, sample = base_row(spec, cond, executor, worker)
     start_trial()  # the result must not depend on the trials this process ran before
     t0 = time.perf_counter()
-    outcome = cond.task_kind.run(cond, sample, 0.9 * spec.time_limit_s)
-    row["wall_time_s"] = time.perf_counter() - t0
+    with scratch_folder(spec):
+        outcome = cond.task_kind.run(cond, sample, 0.9 * spec.time_limit_s)
+        row["wall_time_s"] = time.perf_counter() - t0
+        _keep_files(spec, cond, outcome, row)
+    missing = [c for c in STANDARD_COLUMNS if c not in row]
+    if missing:
+        raise KeyError(f"task {cond.task.kind!r} returned no {', '.join(missing)}")
+    return row
+
+
+SCRATCH = ".scratch"  # under the experiment's folder: each trial's temporary files
+
+
+SCRATCH = ".scratch"  # under the experiment's folder: each trial's temporary files
+
+
+@contextlib.contextmanager
+def scratch_folder(spec: TrialSpec):
+    """The trial's temporary files (the simulated rig's, the MCAP log as it is written, a
+    compiler's) in `<experiment>/.scratch/<pid>-<trial>`, removed when the trial ends; one a
+    killed trial leaves is cleared by the next run (`clear_stale_scratch`)."""
+    folder = Path(spec.out_dir) / SCRATCH / f"{os.getpid()}-{spec.condition_name}-{spec.trial}"
+    folder.mkdir(parents=True, exist_ok=True)
+    saved = tempfile.tempdir, os.environ.get("TMPDIR")
+    tempfile.tempdir, os.environ["TMPDIR"] = str(folder), str(folder)
+    try:
+        yield folder
+    finally:
+        tempfile.tempdir = saved[0]
+        if saved[1] is None:
+            os.environ.pop("TMPDIR", None)
+        else:
+            os.environ["TMPDIR"] = saved[1]
+        shutil.rmtree(folder, ignore_errors=True)
+
+
+def clear_stale_scratch(out_dir: Path) -> list[Path]:
+    """Remove the scratch folders of trials whose process is gone (killed), keeping any MCAP
+    log they hold (a killed hardware trial's, what is wanted after an incident) in
+    `logs/unfinished/`; return where those logs went."""
+    kept = []
+    for folder in sorted((Path(out_dir) / SCRATCH).glob("*-*")):
+        pid = folder.name.split("-", 1)[0]
+        if pid.isdigit() and Path(f"/proc/{pid}").exists():
+            continue
+        for log in folder.rglob("*.mcap"):
+            dest = Path(out_dir) / "logs" / "unfinished" / f"{folder.name}-{log.name}"
+            dest.parent.mkdir(parents=True, exist_ok=True)
+            shutil.move(log, dest)
+            kept.append(dest)
+        shutil.rmtree(folder, ignore_errors=True)
+    return kept
+
+
+def _keep_files(spec: TrialSpec, cond: Condition, outcome, row: dict) -> None:
+    """The trial's trajectories, attachments and recording into the experiment's folder, their
+    names and sha256 into the row."""
     row.update(outcome.metrics)
     row["solver_log"] = ""
     t1 = time.perf_counter()
@@ -135,7 +192,3 @@ def run_trial(spec: TrialSpec, executor: str) -> dict:
     row["files_sha256"] = json.dumps({name: file_sha256(Path(spec.out_dir) / name)
                                       for name in trial_files(row)})
     row["store_time_s"] = time.perf_counter() - t1
-    missing = [c for c in STANDARD_COLUMNS if c not in row]
-    if missing:
-        raise KeyError(f"task {cond.task.kind!r} returned no {', '.join(missing)}")
-    return row

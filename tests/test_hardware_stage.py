@@ -2,6 +2,7 @@
 against the simulated rig in separate processes over loopback DDS, the rig's clock slowed
 (no timing is asserted: a loaded machine misses deadlines, and what the stage does then is
 what is checked)."""
+import os
 from pathlib import Path
 
 import numpy as np
@@ -472,3 +473,66 @@ def test_an_error_in_the_control_loop_sends_a_zero_command_and_the_stop_then_rai
     np.testing.assert_array_equal(link.sent, [np.zeros(2)])
     assert link.states[-1] == ("stopped", "stage error: RuntimeError: boom")
     assert stage.log.stop_reason == "stage error: RuntimeError: boom"
+
+
+def _descendants(pid: int) -> list[int]:
+    out, todo = [], [pid]
+    while todo:
+        parent = todo.pop()
+        for stat in Path("/proc").glob("[0-9]*/stat"):
+            try:
+                fields = stat.read_text().rsplit(")", 1)[1].split()
+            except OSError:
+                continue
+            if int(fields[1]) == parent:
+                out.append(int(stat.parent.name))
+                todo.append(int(stat.parent.name))
+    return out
+
+
+def _cmdline(pid: int) -> str:
+    try:
+        return Path(f"/proc/{pid}/cmdline").read_bytes().replace(b"\0", b" ").decode()
+    except OSError:
+        return ""
+
+
+def test_a_controller_killed_mid_trial_leaves_its_log_readable_and_no_rig_running(tmp_path):
+    """kill -9 of the trial's process (the controller) mid-trial: the rig it started exits
+    within a second, the MCAP log it was writing holds every message but the last control
+    periods', and the next run keeps that log in logs/unfinished/ and clears the scratch."""
+    import signal
+    import subprocess
+    import sys
+    import time
+    from hardware.mcap_log import read
+    command = [sys.executable, "-m", "pipeline", "run", str(ROOT / "experiments" / "hw_line.yaml"),
+               "--only", "nlp_stc_rti", "--trial", "0", "--out", str(tmp_path)]
+    run = subprocess.Popen(command, cwd=ROOT, stdout=subprocess.DEVNULL,
+                           stderr=subprocess.DEVNULL, start_new_session=True)
+    try:
+        deadline, rig, scratch = time.monotonic() + 240, None, tmp_path / "hw_line" / ".scratch"
+        while time.monotonic() < deadline and rig is None:
+            rig = next((p for p in _descendants(run.pid) if "hardware.sim_rig" in _cmdline(p)),
+                       None)
+            time.sleep(0.2)
+        assert rig is not None, "no rig started"
+        time.sleep(6.0)                                     # the trial under way
+        logs = list(scratch.rglob("*.mcap"))
+        controller = next(p for p in _descendants(run.pid) if "sandbox_child" in _cmdline(p))
+        os.kill(controller, signal.SIGKILL)
+        killed = time.monotonic()
+        while Path(f"/proc/{rig}").exists() and "Z" not in Path(f"/proc/{rig}/stat").read_text() \
+                .rsplit(")", 1)[1].split()[0] and time.monotonic() - killed < 5:
+            time.sleep(0.05)
+        assert time.monotonic() - killed < 1.5, "the rig outlived its stage by more than 1 s"
+    finally:
+        os.killpg(run.pid, signal.SIGKILL)
+        run.wait()
+    assert len(logs) == 1
+    topics = [topic for topic, _, _ in read(logs[0])]
+    assert topics.count("pusher_command") > 30 and "rig_status" in topics
+    from pipeline.trial import clear_stale_scratch
+    kept = clear_stale_scratch(tmp_path / "hw_line")
+    assert len(kept) == 1 and kept[0].parent.name == "unfinished"
+    assert len(list(read(kept[0]))) == len(topics) and not list(scratch.glob("*"))
