@@ -114,10 +114,27 @@ def planar(msg: PoseStamped) -> tuple[float, np.ndarray]:
     return seconds(msg.header.stamp), np.array([p.x, p.y, yaw])
 
 
-def velocity_command(time_s: float, vx: float, vy: float) -> TwistStamped:
-    """The pusher's velocity (m/s) in the world frame, in the table's plane."""
-    return TwistStamped(Header(stamp(time_s), WORLD), Twist(
+TOKEN_MARK = "#"  # a command's frame id is `world#<token>`: the stage that armed the rig
+
+
+def velocity_command(time_s: float, vx: float, vy: float, token: str = "") -> TwistStamped:
+    """The pusher's velocity (m/s) in the world frame, in the table's plane; `token` (the
+    arming stage's) travels in the frame id, `world#<token>`, which a rig checks."""
+    frame = f"{WORLD}{TOKEN_MARK}{token}" if token else WORLD
+    return TwistStamped(Header(stamp(time_s), frame), Twist(
         Vector3(float(vx), float(vy), 0.0), Vector3(0.0, 0.0, 0.0)))
+
+
+def command_token(msg: TwistStamped) -> str:
+    """The token a command carries ('' if none)."""
+    return msg.header.frame_id.partition(TOKEN_MARK)[2]
+
+
+def without_token(msg: TwistStamped) -> TwistStamped:
+    """The command as logged: its frame id plain `world`, so a replay of the log (ros2 bag
+    play) carries no token and moves no rig."""
+    return TwistStamped(Header(msg.header.stamp, msg.header.frame_id.partition(TOKEN_MARK)[0]),
+                        msg.twist)
 
 
 def velocity(msg: TwistStamped) -> tuple[float, np.ndarray]:

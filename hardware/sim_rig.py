@@ -3,8 +3,11 @@
     python -m hardware.sim_rig --setup SETUP.json
 
 SETUP.json holds `profile` (a RigProfile), `block_start` [x, y, theta] (m, m, rad),
-`pusher_start` [x, y] (m), `domain`, `namespace`, `origin` (the clock's origin, host seconds)
-and `duration_s` (rig seconds after which it exits). Every `tick_s` of its clock it takes the
+`pusher_start` [x, y] (m), `domain`, `namespace`, `origin` (the clock's origin, host seconds),
+`duration_s` (rig seconds after which it exits) and `token`, the arming token of the stage
+that started it: a command without it (a stray publisher, a replayed log, a second run)
+neither moves the rig nor feeds its watchdog, and is counted (`foreign_commands` in the
+truth file). Every `tick_s` of its clock it takes the
 commands that arrived (each at the tick of its stamp), applies the watchdog, moves the pusher's
 drive (PusherDrive) towards the command and steps MuJoCo (plants.mujoco_pusher, the block on its
 support grid) over the tick; it applies the scripted pushes when due (their times count from
@@ -37,7 +40,7 @@ import numpy as np
 
 from hardware.bus import STATUS_RATE_HZ, Bus, take
 from hardware.clock import RigClock
-from hardware.messages import planar_pose, status, velocity
+from hardware.messages import command_token, planar_pose, status, velocity
 from hardware.rig_profile import PusherDrive, RigProfile
 from hardware.safety import clip_norm
 from plants.mujoco_pusher import MujocoPushingPlant
@@ -83,6 +86,8 @@ class SimulatedRig:
         self.track_start: float | None = None  # when the stage said it began tracking
         self.state, self.stop_reason = "idle", ""
         self.command, self.last_command_t = np.zeros(2), -math.inf
+        self.token = str(setup.get("token", ""))  # the arming stage's: other commands dropped
+        self.foreign = 0  # commands dropped for lacking the token
         self.heartbeat = 0
         self.pushes = sorted(p.pushes, key=lambda e: e.time_s)
         self.outbox: list[tuple[float, int, str, object]] = []  # (due, seq, topic, message)
@@ -143,6 +148,9 @@ class SimulatedRig:
         loaded machine) and catches up tick by tick sees them when they were sent, not all at
         its first late tick followed by a silence its own watchdog would stop on."""
         for msg in take(self.commands):
+            if self.token and command_token(msg) != self.token:
+                self.foreign += 1  # not the arming stage's: it neither moves nor feeds the rig
+                continue
             stamp, v = velocity(msg)
             due = stamp - self.t0 if math.isfinite(stamp) else t
             heapq.heappush(self.arrived, (due, next(self._seq), v))
@@ -197,7 +205,8 @@ class SimulatedRig:
         if self.truth_path:
             np.savez(self.truth_path, **{k: np.array(v) for k, v in self.truth.items()},
                      pushes=np.array(self.applied).reshape(-1, 5),
-                     stop_reason=np.array(self.stop_reason))
+                     stop_reason=np.array(self.stop_reason),
+                     foreign_commands=np.array(self.foreign))
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -36,7 +36,7 @@ from hardware.bus import STATUS_RATE_HZ, Bus, take
 from hardware.clock import RigClock
 from hardware.estimator import Estimator
 from hardware.mcap_log import McapLog
-from hardware.messages import planar, status, velocity_command
+from hardware.messages import planar, status, velocity_command, without_token
 from hardware.route import away, next_waypoint, standoff_point
 from hardware.safety import Safety, SafetyLimits, clip_norm
 
@@ -64,10 +64,12 @@ class StageParams(Strict):
 class RigLink:
     """The stage's end of the protocol: the newest block and pusher poses with their stamps,
     the rig's status, and the command and status writers; every message received and sent
-    goes to `log` (an MCAP file) at the rig clock's time."""
+    goes to `log` (an MCAP file) at the rig clock's time. Commands carry `token`, the arming
+    token the rig obeys (hardware.messages.velocity_command), and are logged without it."""
 
-    def __init__(self, bus: Bus, clock: RigClock, log: McapLog | None = None):
-        self.clock, self.log = clock, log
+    def __init__(self, bus: Bus, clock: RigClock, log: McapLog | None = None,
+                 token: str = ""):
+        self.clock, self.log, self.token = clock, log, token
         self._block, self._pusher = bus.reader("block_pose"), bus.reader("pusher_pose")
         self._rig = bus.reader("rig_status")
         self._command, self._status = bus.writer("pusher_command"), bus.writer("stage_status")
@@ -101,13 +103,15 @@ class RigLink:
             self.log.write_step({"now": now, "boundary": boundary, "start": start,
                                  "phase": phase, "status": status}, now)
 
-    def _write(self, writer, topic: str, msg) -> None:
+    def _write(self, writer, topic: str, msg, logged=None) -> None:
         writer.write(msg)
         if self.log is not None:
-            self.log.write(topic, msg, self.clock.now())
+            self.log.write(topic, msg if logged is None else logged, self.clock.now())
 
     def send(self, t: float, v: np.ndarray) -> None:
-        self._write(self._command, "pusher_command", velocity_command(t, *v))
+        """A command with the stage's arming token (logged without it)."""
+        msg = velocity_command(t, *v, token=self.token)
+        self._write(self._command, "pusher_command", msg, without_token(msg))
 
     def publish_status(self, t: float, state: str, reason: str, scale: float) -> None:
         self.heartbeat += 1

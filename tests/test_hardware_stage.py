@@ -536,3 +536,42 @@ def test_a_controller_killed_mid_trial_leaves_its_log_readable_and_no_rig_runnin
     kept = clear_stale_scratch(tmp_path / "hw_line")
     assert len(kept) == 1 and kept[0].parent.name == "unfinished"
     assert len(list(read(kept[0]))) == len(topics) and not list(scratch.glob("*"))
+
+
+def test_the_rig_obeys_only_the_stage_that_armed_it(tmp_path):
+    """A second publisher on the rig's topic (a stray `ros2 topic pub`, a replayed log, a
+    second run) neither moves the rig nor wakes it: its commands, without the arming token
+    or with another, are dropped and counted, and feed no watchdog; the stage's own, with it,
+    drive the pusher."""
+    import time
+    from hardware.bus import Bus, take
+    from hardware.messages import planar, velocity_command
+    cond = _condition(**{"rig.sim.profile.time_scale": 1.0})
+    proc, namespace = _external_rig(cond, tmp_path, 8.0)
+    setup = __import__("json").loads((tmp_path / "setup.json").read_text())
+    bus = Bus(cond.task.rig.domain, namespace)
+    command, poses, rig = bus.writer("pusher_command"), bus.reader("pusher_pose"), \
+        bus.reader("rig_status")
+    try:
+        last = [None]
+
+        def pusher_after(seconds, token):
+            deadline = time.monotonic() + seconds
+            while time.monotonic() < deadline or last[0] is None:
+                command.write(velocity_command(time.time(), 0.05, 0.0, token=token))
+                for msg in take(poses):
+                    last[0] = planar(msg)[1][:2]
+                time.sleep(0.02)
+            return last[0], [m.state for m in take(rig)]
+        start, _ = pusher_after(1.0, "")                         # no token
+        moved_stray, states = pusher_after(1.0, "not-the-token")  # another stage's
+        assert np.hypot(*(moved_stray - start)) < 1e-4 and "active" not in states, states
+        armed, states = pusher_after(1.0, setup["token"])
+        assert np.hypot(*(armed - start)) > 0.01 and "active" in states
+        watchdog = cond.task.rig.sim.profile.watchdog_s
+        _, states = pusher_after(watchdog + 1.0, "")            # strays alone: it stops
+        assert "stopped" in states, states
+    finally:
+        proc.wait(timeout=60)
+    truth = np.load(tmp_path / "truth.npz")
+    assert int(truth["foreign_commands"]) > 50

@@ -15,6 +15,7 @@ from __future__ import annotations
 import contextlib
 import json
 import os
+import secrets
 import signal
 import subprocess
 import sys
@@ -57,10 +58,13 @@ class SimRig(Strict):
 
 class DdsRig(Strict):
     """A rig on the DDS network (a lab's ROS 2 system): discovery on loopback only, or as
-    CYCLONEDDS_URI configures it; the real pusher's radius (m)."""
+    CYCLONEDDS_URI configures it; the real pusher's radius (m); the arming token."""
 
     loopback: bool = False
     pusher_radius_m: float = Field(0.005, gt=0)
+    token: str = Field("", description=(
+        "the arming token the stage's commands carry (frame id world#<token>), the one the "
+        "rig's driver is given to obey; its own watchdog and that check are the driver's"))
 
 
 class RigConfig(Strict):
@@ -163,7 +167,8 @@ def _start_rig(task: HwPushingTask, clock: RigClock, folder: Path, rig_s: float)
              "block_start": start.tolist(),
              "pusher_start": [start[0] - c * behind, start[1] - s * behind],
              "domain": task.rig.domain, "namespace": f"{task.rig.namespace}_{os.getpid()}",
-             "origin": clock.origin, "duration_s": rig_s, "truth": str(folder / "truth.npz")}
+             "origin": clock.origin, "duration_s": rig_s, "truth": str(folder / "truth.npz"),
+             "token": secrets.token_hex(8)}
     (folder / "setup.json").write_text(json.dumps(setup))
     proc = subprocess.Popen([sys.executable, "-m", "hardware.sim_rig", "--setup",
                              str(folder / "setup.json")], cwd=ROOT)
@@ -205,7 +210,7 @@ def _run(condition, interrupted: threading.Event, on_step) -> TrialOutcome:
     if task.rig.kind == "dds":
         log = McapLog(log_path, task.rig.namespace)
         link = RigLink(Bus(task.rig.domain, task.rig.namespace, task.rig.dds.loopback),
-                       clock, log)
+                       clock, log, token=task.rig.dds.token)
         try:
             steps = make_stage(condition, link, clock, interrupted=interrupted,
                                on_step=on_step).run()
@@ -219,7 +224,8 @@ def _run(condition, interrupted: threading.Event, on_step) -> TrialOutcome:
             proc, setup = _start_rig(task, clock, folder, rig_s)
             log = McapLog(log_path, setup["namespace"])
             try:
-                link = RigLink(Bus(setup["domain"], setup["namespace"]), clock, log)
+                link = RigLink(Bus(setup["domain"], setup["namespace"]), clock, log,
+                               token=setup["token"])
                 steps = make_stage(condition, link, clock, interrupted=interrupted,
                                on_step=on_step).run()
             finally:
@@ -309,6 +315,8 @@ def _outcome(task: HwPushingTask, log, truth: dict, link: RigLink, known: bool) 
         "recovery_times_s": _per_push(per_push),
         "contact_losses": len(log.losses),
         "stops": log.stop_reason,
+        "rig_foreign_commands": int(truth["foreign_commands"]) if "foreign_commands" in truth
+        else -1,
         "messages_block_pose": link.received["block_pose"],
         "solver_time_s": float(np.nansum(st["compute_s"])), "iterations":
             int(np.sum(st["iterations"])), "objective": float("nan"),
@@ -380,7 +388,8 @@ def check(condition) -> None:
 METRICS = ("first_plan_time_s", "solver_builds", "tracking_error_mean_m", "tracking_error_max_m", "path_error_mean_m",
            "compute_time_mean_s", "compute_time_p99_s", "control_rate_hz", "control_steps",
            "deadline_misses", "missed_boundaries", "solve_failures", "measurement_age_mean_s",
-           "estimation_error_mean_m", "recovery_time_max_s", "contact_losses")
+           "estimation_error_mean_m", "recovery_time_max_s", "contact_losses",
+           "rig_foreign_commands")
 
 TASKS.register(TaskKind(name="hw_pushing", config=HwPushingTask,
                         formulations=frozenset({"qs_nlp", "qs_miqp"}), sample=sample, run=run,
