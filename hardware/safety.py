@@ -11,7 +11,7 @@ periods in a row missed their deadline; the rig reports it stopped; the operator
 from __future__ import annotations
 
 import numpy as np
-from pydantic import Field
+from pydantic import Field, model_validator
 
 from formulations.schema import Strict
 
@@ -28,6 +28,15 @@ class SafetyLimits(Strict):
     pose_age_max_s: float = Field(0.25, gt=0)
     solve_failures_max: int = Field(5, gt=0)
     deadline_misses_max: int = Field(5, gt=0)
+
+    @model_validator(mode="after")
+    def _ordered(self):
+        for key in ("workspace_x_m", "workspace_y_m"):
+            low, high = getattr(self, key)
+            if not low < high:
+                raise ValueError(f"{key}: [{low}, {high}] is inverted or empty; expected "
+                                 f"[min, max] with min < max (m)")
+        return self
 
 
 class Safety:

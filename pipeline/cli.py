@@ -161,7 +161,8 @@ def cmd_run(exp: Experiment, args) -> int:
         print(f"damaged row file moved aside and its trial recomputed: {path}")
     for path in summary.unfinished_logs:
         print(f"the MCAP log of a trial killed earlier, kept: {path}")
-    print(f"{summary.computed} computed, {summary.cached} cached, {summary.failed} failed; "
+    print(f"{summary.computed} computed, {summary.cached} cached; {summary.failed} of the "
+          f"{summary.computed} computed failed (the table counts every trial's); "
           f"{len(summary.damaged)} damaged rows recomputed; "
           f"skipped conditions: {len(summary.skipped)}; table: {md}; "
           f"{time.monotonic() - t0:.1f} s")
@@ -249,6 +250,10 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     try:
         check_selection(exp, args)
+        if args.trial is not None and args.trial >= exp.trials:
+            raise UsageError(f"argument --trial: {args.trial} is beyond {exp.name}'s trials "
+                             f"0..{exp.trials - 1}; --trials K runs trials 0..K-1 past the "
+                             f"YAML's count")
         if args.command != "check":
             out_dir_of(exp, args.out)
         if args.command == "run":

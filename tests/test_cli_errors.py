@@ -20,6 +20,7 @@ PROBE = str(DATA / "probe.yaml")
     ("run", ["--trials", "0"], "argument --trials: expected an integer >= 1, got 0"),
     ("run", ["--trials", "many"], "argument --trials: expected an integer >= 1, got 'many'"),
     ("run", ["--trial", "-2"], "argument --trial: expected an integer >= 0, got -2"),
+    ("run", ["--trial", "1000000"], "argument --trial: 1000000 is beyond probe's trials 0..2"),
     ("run", ["--workers", "0"], "argument --workers: expected an integer >= 1, got 0"),
     ("run", ["--workers", "-3"], "argument --workers: expected an integer >= 1, got -3"),
     ("run", ["--trials", "2", "--trial", "1"], "arguments --trials and --trial"),

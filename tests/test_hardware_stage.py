@@ -575,3 +575,10 @@ def test_the_rig_obeys_only_the_stage_that_armed_it(tmp_path):
         proc.wait(timeout=60)
     truth = np.load(tmp_path / "truth.npz")
     assert int(truth["foreign_commands"]) > 50
+
+
+def test_an_inverted_workspace_is_called_inverted():
+    from pydantic import ValidationError
+    with pytest.raises(ValidationError, match=r"workspace_x_m: \[0.5, -0.5\] is inverted or "
+                                              r"empty; expected \[min, max\]"):
+        SafetyLimits(workspace_x_m=(0.5, -0.5), workspace_y_m=(-0.5, 0.5))
