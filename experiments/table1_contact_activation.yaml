@@ -298,8 +298,10 @@ report:
          time_cut_above: 0.7}
       - {claim: "CA more than doubles IPOPT's success", better: IPOPT w/ CA,
          than: IPOPT w/o CA, success_ratio_above: 2.0}
-      - {claim: "CA is still better with SNOPT", better: SNOPT w/ CA, than: SNOPT w/o CA,
-         faster: true, more_successful: true}
+      - {claim: "CA is still better with SNOPT: faster", better: SNOPT w/ CA,
+         than: SNOPT w/o CA, faster: true}
+      - {claim: "CA is still better with SNOPT: more successful", better: SNOPT w/ CA,
+         than: SNOPT w/o CA, more_successful: true}
   paper:                            # Table 1, left half (AMD Ryzen 7 2700X)
     ipopt_with_ca:    {time_avg_s: 5.19,  time_min_s: 1.39, time_max_s: 22.99, success_rate: 0.98}
     ipopt_without_ca: {time_avg_s: 18.91, time_min_s: 3.92, time_max_s: 74.00, success_rate: 0.37}

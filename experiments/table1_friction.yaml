@@ -153,11 +153,15 @@ report:
       the paper's setup, IPOPT's monotone barrier: [paper_monotone_ipopt_stc,
                           paper_monotone_ipopt_cc, paper_snopt_stc, paper_snopt_cc]
       today's strict setup: [ipopt_stc, ipopt_cc, snopt_stc, snopt_cc]
-    claims:                         # the paper's section 4.1
-      - {claim: "STC friction is faster and more robust than CC with IPOPT",
-         better: IPOPT STCs, than: IPOPT CCs, faster: true, more_successful: true}
-      - {claim: "STC friction is faster and more robust than CC with SNOPT",
-         better: SNOPT STCs, than: SNOPT CCs, faster: true, more_successful: true}
+    claims:                         # the paper's section 4.1, each half on its own
+      - {claim: "STC friction is faster than CC with IPOPT", better: IPOPT STCs,
+         than: IPOPT CCs, faster: true}
+      - {claim: "STC friction is more robust than CC with IPOPT", better: IPOPT STCs,
+         than: IPOPT CCs, more_successful: true}
+      - {claim: "STC friction is faster than CC with SNOPT", better: SNOPT STCs,
+         than: SNOPT CCs, faster: true}
+      - {claim: "STC friction is more robust than CC with SNOPT", better: SNOPT STCs,
+         than: SNOPT CCs, more_successful: true}
   paper:                            # Table 1, right half (AMD Ryzen 7 2700X)
     ipopt_stc: {time_avg_s: 20.09, time_min_s: 4.39, time_max_s: 50.67, success_rate: 0.99}
     ipopt_cc:  {time_avg_s: 25.85, time_min_s: 1.96, time_max_s: 94.70, success_rate: 0.90}

@@ -12,7 +12,6 @@ from pathlib import Path
 from typing import Iterator
 
 from mcap.exceptions import EndOfFile, McapError
-from mcap.reader import make_reader
 from mcap.records import Channel, Message
 from mcap.stream_reader import StreamReader
 from mcap.writer import Writer
@@ -95,12 +94,8 @@ class McapLog:
 def read(path: Path) -> Iterator[tuple[str, float, object]]:
     """(topic name without the namespace, log time s, message) of every message, in log order;
     of a file its writer did not finish (killed), every whole message it holds."""
-    with open(path, "rb") as f:
-        try:
-            messages = list(make_reader(f).iter_messages(log_time_order=True))
-        except Exception:  # no footer or summary: read the records in file order
-            f.seek(0)
-            messages = sorted(_whole_messages(f), key=lambda m: m[2].log_time)
+    with open(path, "rb") as f:  # streamed: an unchunked file has no index to seek by
+        messages = sorted(_whole_messages(f), key=lambda m: m[2].log_time)
     for _, channel, message in messages:
         topic = channel.topic.rsplit("/", 1)[-1]
         yield topic, message.log_time * 1e-9, json.loads(message.data) if topic == STEP \

@@ -87,6 +87,18 @@ def judge(claim: Claim, fa: dict, fb: dict, rate_a: float, rate_b: float) -> tup
     return not misses, "; ".join(misses)
 
 
+def significance(claim: Claim, p_success: float, p_time: float) -> str:
+    """', by the figures only (...)' when a paired test behind a criterion that holds has
+    p >= 0.05, else ''."""
+    weak = []
+    if (claim.more_successful or claim.success_ratio_above is not None) and \
+            not p_success < 0.05:
+        weak.append(f"success p = {_cell(p_success)}")
+    if (claim.faster or claim.time_cut_above is not None) and not p_time < 0.05:
+        weak.append(f"time p = {_cell(p_time)}")
+    return f", by the figures only ({', '.join(weak)})" if weak else ""
+
+
 def setups_layout(df: pd.DataFrame, exp: Experiment, heading: str = "##") -> list[str]:
     """The paper's table with each setup's figures under the paper's, then the claims."""
     s = exp.report.setups
@@ -122,9 +134,10 @@ def claims_table(df: pd.DataFrame, exp: Experiment, figures: dict) -> list[str]:
     if not s.claims:
         return []
     out = ["Each claim of the paper, judged on the paper's figures and on each setup's: "
-           "*holds* when every criterion holds on the figures; p-values are the paired "
-           "tests on the shared trials (McNemar for success, Wilcoxon for time with failures "
-           "at the time limit).", "",
+           "*holds* when every criterion holds on the figures, *by the figures only* when a "
+           "paired test behind it is not significant (p >= 0.05); the tests run on the shared "
+           "trials (McNemar for success, Wilcoxon for time with failures at the time limit).",
+           "",
            "| claim | setup | success counted by | better | than | time (s) | p success | "
            "p time | verdict |", "|---|---|---|---|---|---|---|---|---|"]
     for claim in s.claims:
@@ -149,8 +162,10 @@ def claims_table(df: pd.DataFrame, exp: Experiment, figures: dict) -> list[str]:
             for flag, by in FLAGS:
                 ra, rb, p_s, p_t, n = _paired(df, row[ia], row[ib], flag, exp.time_limit_s)
                 ok, why = judge(claim, fa, fb, ra, rb)
+                verdict = f"holds{significance(claim, p_s, p_t)}" if ok else \
+                    f"does not hold: {why}"
                 out.append(f"| {claim.claim} | {name} | {by} | {_cell(ra, True)} | "
                            f"{_cell(rb, True)} | {_cell(fa['time_avg_s'])} vs "
                            f"{_cell(fb['time_avg_s'])} | {_cell(p_s)} | {_cell(p_t)} | "
-                           f"{'holds' if ok else 'does not hold: ' + why} ({n} trials) |")
+                           f"{verdict} ({n} trials) |")
     return out

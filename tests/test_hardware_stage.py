@@ -276,7 +276,7 @@ def test_rig_trials_run_one_at_a_time_whatever_the_workers():
 
 
 @pytest.mark.parametrize("content, expected", [
-    ("x_m,y_m\n0.0,0.0\n", "at least two finite waypoints"),
+    ("x_m,y_m\n0.0,0.0\n", "expected at least two"),
     ("x,y\n0.0,0.0\n0.1,0.0\n", "header naming columns x_m and y_m"),
     ("x_m,y_m\n0.0,0.0\n0.9,0.0\n", "leaves task.stage.safety's workspace"),
 ])
@@ -297,7 +297,8 @@ def test_a_bad_path_file_is_refused_before_anything_moves(tmp_path, content, exp
 
 
 def _external_rig(cond, folder: Path, seconds: float):
-    """The simulated rig started on its own, as a ROS 2 rig would be: (process, namespace)."""
+    """The simulated rig started on its own, as a ROS 2 rig would be: (process, namespace);
+    its arming token is in folder/setup.json."""
     from hardware.clock import RigClock
     proc, setup = hw_pushing._start_rig(cond.task, RigClock(cond.task.rig.time_scale), folder,
                                         seconds)
@@ -309,10 +310,12 @@ def test_a_trial_against_a_rig_on_dds_runs_judged_on_the_trackers_poses(tmp_path
     stage and rows, judged on the tracker's poses (no truth, so no estimation error); its
     rows are never taken from the cache."""
     sim = _condition(**{"rig.sim.profile.time_scale": 1.0})
-    proc, namespace = _external_rig(sim, tmp_path, 40.0)
+    proc, namespace = _external_rig(sim, tmp_path, 120.0)  # room for a slow solver build
     try:
+        token = __import__("json").loads((tmp_path / "setup.json").read_text())["token"]
         dds = _condition(**{"rig.kind": "dds", "rig.namespace": namespace,
-                            "rig.dds.loopback": True, "rig.sim.profile.time_scale": 1.0,
+                            "rig.dds.loopback": True, "rig.dds.token": token,
+                            "rig.sim.profile.time_scale": 1.0,
                             "success.tracking_error_mean_m": 1.0})
         out = hw_pushing.run(dds, {}, 300)
     finally:

@@ -5,7 +5,7 @@ import pandas as pd
 import pytest
 
 from pipeline.config import Claim, ConfigError, load_experiment
-from pipeline.setups import column_figures, judge, setups_layout
+from pipeline.setups import column_figures, judge, setups_layout, significance
 from conftest import DATA
 
 SETUPS = """
@@ -67,7 +67,14 @@ def test_the_layout_shows_the_paper_beside_each_setup_and_judges_each_claim(tmp_
     assert "| time avg (s) | mine | 1 | 2 |" in text
     rows = [line for line in text.splitlines() if line.startswith("| A is faster")]
     assert len(rows) == 3                       # the paper, then mine counted two ways
-    assert all(r.rstrip(" |").endswith(("holds", "holds (4 trials)")) for r in rows)
+    assert all("| holds" in r and "does not hold" not in r for r in rows), rows
+    assert "by the figures only (success p = " in rows[1]     # 4 trials: not significant
+
+
+def test_a_claim_that_holds_on_the_figures_alone_says_so():
+    claim = Claim(claim="x", better="A", than="B", faster=True, more_successful=True)
+    assert significance(claim, 0.01, 0.001) == ""
+    assert significance(claim, 0.3, 0.001) == ", by the figures only (success p = 0.3)"
 
 
 def test_setups_naming_no_condition_or_the_wrong_count_are_refused(tmp_path):

@@ -324,9 +324,11 @@ def _outcome(task: HwPushingTask, log, truth: dict, link: RigLink, known: bool) 
     }
     ref_all = reference(task.reference, np.clip(tt - t0, 0, None) if np.isfinite(t0)
                         else np.zeros_like(tt), task.slider)[0]
-    trajectories = {"time_s": tt - tt[0], "x_ref": ref_all, "block_true": truth["block"].T,
+    # the time origin: the first pose, or the first step when no pose came (a silent rig)
+    origin = tt[0] if len(tt) else (st["t"][0] if len(st["t"]) else 0.0)
+    trajectories = {"time_s": tt - origin, "x_ref": ref_all, "block_true": truth["block"].T,
                     "pusher_true": truth["pusher"].T, "pushes": truth["pushes"],
-                    "step_time_s": st["t"] - tt[0] if len(st["t"]) else np.zeros(0),
+                    "step_time_s": st["t"] - origin if len(st["t"]) else np.zeros(0),
                     "compute_time_s": st["compute_s"], "measurement_age_s": st["age_s"],
                     "block_side_m": np.array(task.slider.side)}
     return TrialOutcome(metrics=metrics, trajectories=trajectories)
