@@ -21,6 +21,7 @@ import numpy as np
 import pandas as pd
 import yaml
 
+from pipeline.statuses import RETRIED, cut_by_wall_clock
 from pipeline.store import load_table
 
 EXACT = ("status", "success", "iterations")
@@ -28,11 +29,6 @@ PROVENANCE = frozenset({"key", "date", "executor", "worker", "git_commit", "cpu_
                         "hostname", "code_hash", "solver_log", "trajectory_file", "recording",
                         "files_sha256"})
 IRREPRODUCIBLE = "IRREPRODUCIBLE.yaml"
-# solver statuses that say a wall-clock limit stopped the solve
-TIME_LIMIT_STATUSES = ("timeout", "Maximum_WallTime_Exceeded", "timelimit", "kTimeLimit",
-                       "time limit")
-
-
 def is_time_column(name: str) -> bool:
     """Columns that hold a measured duration (s), which no two runs share."""
     return "time" in name and name.endswith("_s") and name != "time_limit_s"
@@ -40,19 +36,6 @@ def is_time_column(name: str) -> bool:
 
 def not_compared(name: str) -> bool:
     return name in PROVENANCE or name.startswith("version_") or is_time_column(name)
-
-
-def cut_by_wall_clock(row: pd.Series) -> bool:
-    """Whether a wall-clock limit decided this trial: the sandbox's timeout, a solver stopped
-    by its time limit, or an episode with solves cut by one."""
-    status = str(row.get("status", ""))
-    if any(s in status for s in TIME_LIMIT_STATUSES):
-        return True
-    for col in ("time_limited_count", "solver_time_limited"):
-        value = row.get(col)
-        if value is not None and not _is_null(value) and float(value) > 0:
-            return True
-    return False
 
 
 def _is_null(v) -> bool:
@@ -141,8 +124,8 @@ def diff_trials(experiment: str, fresh: pd.DataFrame, reference: pd.DataFrame, *
                              and not not_compared(c))
     out.not_in_reference = sorted(i for i in fresh.index if i not in reference.index)
     for idx, ref in reference.iterrows():
-        if idx not in fresh.index:
-            out.missing_fresh.append(idx)
+        if idx not in fresh.index or fresh.loc[idx].get("status") in RETRIED:
+            out.missing_fresh.append(idx)  # a retried row is no result yet
             continue
         new = fresh.loc[idx]
         if idx in irreproducible:

@@ -5,8 +5,9 @@ redirects its stdout/stderr (where solvers print) to the trial's log file, runs 
 sends the row back. A trial that raises becomes a failed row with the traceback; one whose
 child dies (segfault, kill) or runs past its limit becomes a failed row with the reason and
 the log so far, and the child is replaced for the next trial. A failure the machine caused
-(the child killed by a signal from outside, or a compute-bound trial that had less than half
-its wall time on a CPU) is stored with status `machine`, which the next run retries. A new child says when it has
+(the child killed by a signal from outside, or a compute-bound trial cut by a wall-clock limit
+with less than half its wall time on a CPU) is stored with status `machine`, which the next
+run retries. A new child says when it has
 imported the project; the trial's clock starts after that, so start-up on a loaded machine
 does not eat a trial's time limit. A child whose parent dies
 (the run killed with SIGKILL or SIGTERM) ends within half a second, mid-trial.
@@ -25,7 +26,7 @@ from pathlib import Path
 
 from pipeline.framing import recv, send
 from pipeline.sandbox_child import PARENT_VAR
-from pipeline.statuses import INTERRUPTED, MACHINE
+from pipeline.statuses import INTERRUPTED, MACHINE, cut_by_wall_clock
 from pipeline.trial import TrialSpec, failed_row
 
 MIN_CPU_SHARE = 0.5  # a compute-bound trial with less CPU than this share of its wall was starved
@@ -53,17 +54,19 @@ def cpu_seconds(pid: int) -> float | None:
     return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
 
 
-def machine_cause(spec: TrialSpec, status: str, code: int | None, cpu_share: float | None,
-                  success: bool) -> str | None:
+def machine_cause(spec: TrialSpec, row: dict, code: int | None,
+                  cpu_share: float | None) -> str | None:
     """Why a failed trial's row is the machine's doing rather than a result: its process
-    killed by a signal from outside it (an OOM kill, a user), or a compute-bound trial
-    starved of CPU; None when the row is the trial's own."""
-    if success:
+    killed by a signal from outside it (an OOM kill, a user), or a compute-bound trial cut by
+    a wall-clock limit while starved of CPU; None when the row is the trial's own (a failure
+    no clock decided stands, however slow the machine was)."""
+    if row.get("success"):
         return None
-    if status == "crashed" and code is not None and code < 0 and \
+    if row.get("status") == "crashed" and code is not None and code < 0 and \
             -code in [int(s) for s in EXTERNAL_SIGNALS]:
         return f"killed by {signal.Signals(-code).name} from outside the trial"
-    if spec.compute_bound and cpu_share is not None and cpu_share < MIN_CPU_SHARE:
+    if spec.compute_bound and cpu_share is not None and cpu_share < MIN_CPU_SHARE and \
+            cut_by_wall_clock(row):
         return (f"starved: its process was on a CPU for {cpu_share:.0%} of its wall time "
                 f"(a compute-bound trial below {MIN_CPU_SHARE:.0%})")
     return None
@@ -136,7 +139,7 @@ class Sandbox:
             row = failed_row(spec, self.executor, worker, "timeout",
                              f"ran past its time limit of {spec.time_limit_s} s and was killed",
                              time.monotonic() - t0, log_tail(log))
-            return _as_machine(row, machine_cause(spec, "timeout", None, share, False))
+            return _as_machine(row, machine_cause(spec, row, None, share))
         if reply is None:
             code = self.proc.wait()
             self.proc = None
@@ -144,7 +147,7 @@ class Sandbox:
             row = failed_row(spec, self.executor, worker, "crashed",
                              f"the trial's process died ({why})", time.monotonic() - t0,
                              log_tail(log))
-            return _as_machine(row, machine_cause(spec, "crashed", code, None, False))
+            return _as_machine(row, machine_cause(spec, row, code, None))
         kind, payload = reply
         share = cpu_share()
         if kind == "interrupted":
@@ -153,9 +156,7 @@ class Sandbox:
                               "next run recomputes it", time.monotonic() - t0,
                               log_tail(log) + "\n" + payload)
         if kind == "ok":
-            cause = machine_cause(spec, str(payload.get("status")), None, share,
-                                  bool(payload.get("success")))
-            return _as_machine(payload, cause)
+            return _as_machine(payload, machine_cause(spec, payload, None, share))
         row = failed_row(spec, self.executor, worker, "error", payload.strip().splitlines()[-1],
                          time.monotonic() - t0, log_tail(log) + "\n" + payload)
-        return _as_machine(row, machine_cause(spec, "error", None, share, False))
+        return _as_machine(row, machine_cause(spec, row, None, share))

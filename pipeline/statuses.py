@@ -1,7 +1,32 @@
 """Row statuses that are no result of their trial, so the next run recomputes them and the
-report leaves them out of every statistic (a module of its own: the task kinds, the sandbox,
-the store and the report all read it)."""
+report leaves them out of every statistic, and the statuses that say a wall-clock limit
+decided a trial (a module of its own: the task kinds, the sandbox, the store, the report and
+the diff all read it)."""
+from __future__ import annotations
+
+import math
+from typing import Mapping
 
 MACHINE = "machine"  # the machine's doing: killed from outside the trial, or starved of CPU
 INTERRUPTED = "interrupted"  # stopped by Ctrl-C
 RETRIED = (MACHINE, INTERRUPTED)
+
+# solver statuses that say a wall-clock limit stopped the solve
+TIME_LIMIT_STATUSES = ("timeout", "Maximum_WallTime_Exceeded", "timelimit", "kTimeLimit",
+                       "time limit")
+
+
+def cut_by_wall_clock(row: Mapping) -> bool:
+    """Whether a wall-clock limit decided this trial: the sandbox's timeout, a solver stopped
+    by its time limit, or an episode with solves cut by one."""
+    status = str(row.get("status", ""))
+    if any(s in status for s in TIME_LIMIT_STATUSES):
+        return True
+    for col in ("time_limited_count", "solver_time_limited"):
+        value = row.get(col)
+        try:
+            if value is not None and not math.isnan(float(value)) and float(value) > 0:
+                return True
+        except (TypeError, ValueError):
+            continue
+    return False

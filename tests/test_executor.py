@@ -149,17 +149,25 @@ def test_a_trial_killed_from_outside_is_stored_for_a_retry_and_counted_apart(tmp
     assert table.retried.iloc[0] == 1 and table.trials.iloc[0] == 0
 
 
-def test_a_starved_compute_bound_failure_is_the_machines_and_a_segfault_is_not(tmp_path):
+def test_a_starved_trial_cut_by_its_time_limit_is_the_machines_and_other_failures_stand(
+        tmp_path):
+    """Asleep, a trial is on a CPU for ~0% of its wall time: compute-bound and cut by its time
+    limit, it is the machine's doing; a failure no clock decided (a check that fails however
+    slow the machine) and a segfault stay results (regression: on a loaded machine, failed
+    checks were once retried as starved)."""
     from dataclasses import replace
     from pipeline.runner import build_specs
     from pipeline.sandbox import Sandbox
-    exp = load_experiment(_probe_with(tmp_path, "fail", sleep_s=0.5))
-    spec = build_specs(exp, exp.conditions, [0], tmp_path)[0]
     box = Sandbox("local", "test")
     try:
-        assert box.run(spec)["status"] == "failed"            # not compute-bound: a result
-        row = box.run(replace(spec, compute_bound=True))       # asleep: on a CPU ~0% of it
+        hangs = load_experiment(_probe_with(tmp_path, "hang"))
+        spec = replace(build_specs(hangs, hangs.conditions, [0], tmp_path)[0], time_limit_s=1.0)
+        assert box.run(spec)["status"] == "timeout"              # not compute-bound
+        row = box.run(replace(spec, compute_bound=True))
         assert row["status"] == "machine" and "starved" in row["failure_reason"]
+        fails = load_experiment(_probe_with(tmp_path, "fail", sleep_s=0.5))
+        spec = build_specs(fails, fails.conditions, [0], tmp_path)[0]
+        assert box.run(replace(spec, compute_bound=True))["status"] == "failed"
         crash = load_experiment(DATA / "probe.yaml")
         spec = build_specs(crash, [crash.condition("crashes")], [0], tmp_path)[0]
         assert box.run(replace(spec, compute_bound=True))["status"] == "crashed"
