@@ -51,7 +51,9 @@ class ExternalPush(Strict):
 class RigProfile(Strict):
     """Everything the simulated rig is: `time_scale` is its clock's rate (hardware.clock),
     `tick_s` its physics-and-I/O period (rig time), `watchdog_s` the longest it holds a command
-    without a fresh one before it stops the pusher (latched until the rig restarts)."""
+    without a fresh one before it stops the pusher (latched until the rig restarts),
+    `starved_lag_s` how far (rig s) it may fall behind its clock before it reports itself
+    starved by the machine (a failed trial with a starved rig is retried, not a result)."""
 
     block: SliderParams = HARDWARE_BLOCK
     physics: MujocoPlantParams = MujocoPlantParams()
@@ -61,4 +63,5 @@ class RigProfile(Strict):
     watchdog_s: float = Field(0.2, gt=0)
     time_scale: float = Field(1.0, gt=0, le=1)
     tick_s: float = Field(0.002, gt=0)
+    starved_lag_s: float = Field(0.1, gt=0)
     seed: int = 0

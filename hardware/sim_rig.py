@@ -88,6 +88,7 @@ class SimulatedRig:
         self.command, self.last_command_t = np.zeros(2), -math.inf
         self.token = str(setup.get("token", ""))  # the arming stage's: other commands dropped
         self.foreign = 0  # commands dropped for lacking the token
+        self.lag_max = 0.0  # how far (rig s) the loop fell behind its clock at worst
         self.heartbeat = 0
         self.pushes = sorted(p.pushes, key=lambda e: e.time_s)
         self.outbox: list[tuple[float, int, str, object]] = []  # (due, seq, topic, message)
@@ -139,6 +140,7 @@ class SimulatedRig:
                 self._publish_status(t_after)
             self._send_due(t_after)
             k += 1
+            self.lag_max = max(self.lag_max, self.clock.now() - (self.t0 + t_after))
             self.clock.sleep_until(self.t0 + t_after)
         self._save_truth()
 
@@ -206,7 +208,8 @@ class SimulatedRig:
             np.savez(self.truth_path, **{k: np.array(v) for k, v in self.truth.items()},
                      pushes=np.array(self.applied).reshape(-1, 5),
                      stop_reason=np.array(self.stop_reason),
-                     foreign_commands=np.array(self.foreign))
+                     foreign_commands=np.array(self.foreign),
+                     lag_max_s=np.array(self.lag_max))
 
 
 def main(argv: list[str] | None = None) -> int:

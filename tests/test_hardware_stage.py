@@ -585,3 +585,36 @@ def test_an_inverted_workspace_is_called_inverted():
     with pytest.raises(ValidationError, match=r"workspace_x_m: \[0.5, -0.5\] is inverted or "
                                               r"empty; expected \[min, max\]"):
         SafetyLimits(workspace_x_m=(0.5, -0.5), workspace_y_m=(-0.5, 0.5))
+
+
+def test_a_failed_trial_whose_rig_the_machine_starved_is_retried_not_a_result(tmp_path):
+    """The rig process paused for 1.5 s of host time (as a starved machine pauses it) falls
+    behind its clock; a trial that then fails is the machine's doing: status 'machine', which
+    the next run recomputes (regression: such a row was cached as a result)."""
+    import signal
+    import threading
+    import time
+    cond = _condition(**{"success.tracking_error_mean_m": 1e-9,   # fails whatever happens
+                         "rig.sim.profile.starved_lag_s": 0.1})
+
+    def stall_the_rig():
+        deadline = time.monotonic() + 120
+        while time.monotonic() < deadline:
+            rig = next((p for p in _descendants(os.getpid())
+                        if "hardware.sim_rig" in _cmdline(p)), None)
+            if rig is not None:
+                time.sleep(4.0)
+                os.kill(rig, signal.SIGSTOP)
+                time.sleep(1.5)
+                os.kill(rig, signal.SIGCONT)
+                return
+            time.sleep(0.1)
+    staller = threading.Thread(target=stall_the_rig, daemon=True)
+    staller.start()
+    out = hw_pushing.run(cond, {}, 300)
+    staller.join(timeout=10)
+    m = out.metrics
+    assert m["rig_lag_max_s"] > 0.2, m["rig_lag_max_s"]
+    assert m["status"] == "machine" and m["failure_reason"].startswith("starved: the simulated "
+                                                                       "rig fell")
+    out.attachments[".mcap"].unlink()

@@ -38,7 +38,7 @@ from hardware.messages import planar
 from hardware.rig_profile import RigProfile
 from hardware.stage import OPERATOR_STOP, RigLink, Stage, StageParams
 from pipeline.controller import RecedingHorizonController
-from pipeline.statuses import INTERRUPTED
+from pipeline.statuses import INTERRUPTED, MACHINE
 from pipeline.tasks.hw_recording import record_hardware
 from pipeline.tasks.outcome import TrialOutcome
 from pipeline.tasks.pushing.references import Reference, check_sticking, duration, reference
@@ -291,11 +291,19 @@ def _outcome(task: HwPushingTask, log, truth: dict, link: RigLink, known: bool) 
               (all(r <= s.recovery_max_s for r in recoveries),
                f"recovery {max(recoveries, default=0):.2f} s > {s.recovery_max_s} s")]
     reasons = [msg for ok, msg in checks if not ok]
+    lag = float(truth["lag_max_s"]) if "lag_max_s" in truth else float("nan")
+    starved = bool(reasons) and lag > task.rig.sim.profile.starved_lag_s
+    if starved:  # the machine's doing, not the controller's: retried by the next run
+        reasons.insert(0, f"starved: the simulated rig fell {lag:.2f} s behind its clock "
+                          f"(more than {task.rig.sim.profile.starved_lag_s} s); retried by the "
+                          f"next run")
     steps = int(solved.sum())
     metrics = {
         "success": not reasons, "failure_reason": "; ".join(reasons),
-        "status": (INTERRUPTED if log.stop_reason.startswith(OPERATOR_STOP) else "stopped")
+        "status": MACHINE if starved else
+        (INTERRUPTED if log.stop_reason.startswith(OPERATOR_STOP) else "stopped")
         if log.stop_reason else "completed",
+        "rig_lag_max_s": lag,
         "tracking_error_mean_m": mean_err,
         "tracking_error_max_m": float(err.max()) if err.size else float("nan"),
         "path_error_mean_m": _mean(nearest),
@@ -391,7 +399,7 @@ METRICS = ("first_plan_time_s", "solver_builds", "tracking_error_mean_m", "track
            "compute_time_mean_s", "compute_time_p99_s", "control_rate_hz", "control_steps",
            "deadline_misses", "missed_boundaries", "solve_failures", "measurement_age_mean_s",
            "estimation_error_mean_m", "recovery_time_max_s", "contact_losses",
-           "rig_foreign_commands")
+           "rig_foreign_commands", "rig_lag_max_s")
 
 TASKS.register(TaskKind(name="hw_pushing", config=HwPushingTask,
                         formulations=frozenset({"qs_nlp", "qs_miqp"}), sample=sample, run=run,
