@@ -13,6 +13,7 @@ from __future__ import annotations
 import copy
 import fnmatch
 import itertools
+import os
 import re
 from pathlib import Path
 from typing import Annotated, Any, Literal, Union
@@ -310,7 +311,8 @@ def _format_loc(loc: tuple, conditions: list) -> str:
 
 def _read_raw(path: Path, seen: tuple[Path, ...] = ()) -> dict:
     """The file's mapping; with `extends: OTHER.yaml` (relative to the file) it is deep-merged
-    over OTHER's (a variant names only what differs; lists are replaced, a variant that
+    over OTHER's, OTHER's data files named from the variant's folder (a variant names only
+    what differs; lists are replaced, a variant that
     names `conditions` or `grids` replaces the base's whole set of both, one that names
     `condition_changes` changes the named conditions only, and `drop_conditions` drops the
     named ones)."""
@@ -337,11 +339,25 @@ def _read_raw(path: Path, seen: tuple[Path, ...] = ()) -> dict:
     base_path = (path.parent / str(parent)).resolve()
     if base_path in seen:
         raise ConfigError([f"{path}: extends: {parent} makes a cycle"])
-    base = _read_raw(base_path, seen + (path.resolve(),))
+    base = _rebase_data_files(_read_raw(base_path, seen + (path.resolve(),)),
+                              base_path.parent, path.resolve().parent)
     if "conditions" in raw or "grids" in raw:
         base.pop("conditions", None)
         base.pop("grids", None)
     return _deep_merge(base, raw)
+
+
+def _rebase_data_files(node: Any, named_in: Path, read_from: Path) -> Any:
+    """`node` with every relative `file:` it holds (a data file, named in the file in folder
+    `named_in`) rewritten relative to `read_from`, the variant's folder, so it names the
+    same file from there."""
+    if isinstance(node, dict):
+        return {k: (os.path.relpath(named_in / v, read_from)
+                    if k == "file" and isinstance(v, str) and not Path(v).is_absolute()
+                    else _rebase_data_files(v, named_in, read_from)) for k, v in node.items()}
+    if isinstance(node, list):
+        return [_rebase_data_files(v, named_in, read_from) for v in node]
+    return node
 
 
 def _apply_condition_changes(conditions: list, changes: Any, where: str,

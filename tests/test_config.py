@@ -1,5 +1,6 @@
 """Config errors name the file, the key path and what was expected; grids expand."""
 import sys
+from pathlib import Path
 import textwrap
 
 import pytest
@@ -247,3 +248,13 @@ def test_a_variant_drops_named_conditions_and_the_report_pairs_naming_them(tmp_p
     assert exp.report.pairs == []
     wrong = write(tmp_path, "extends: base.yaml\nname: w\ndrop_conditions: [nope]\n", "w.yaml")
     assert any("drop_conditions: no condition named 'nope'" in e for e in errors_of(wrong))
+
+
+def test_a_variant_in_another_folder_finds_its_bases_data_files(tmp_path):
+    """A data file the base names (`file: paths/letter_n.csv`) is the base's, wherever the
+    variant is (regression: it was looked for beside the variant, "data file not found")."""
+    letters = DATA.parent.parent / "experiments" / "hw_letters.yaml"
+    variant = write(tmp_path, f"extends: {letters}\nname: my_letters\n", "mine.yaml")
+    exp = load_experiment(variant)
+    files = {Path(c.task.reference.file).resolve() for c in exp.conditions}
+    assert files == {(letters.parent / "paths" / f"letter_{x}.csv").resolve() for x in "neu"}
