@@ -182,4 +182,3 @@ report:
   time_shift_s: 0.1
   metrics: [active_pairs, phantom_force_max_n, box_final_error_m]
   paper: null                       # the paper gives no figures for this
-  setups: null                      # nor is its Table 1 layout this study's

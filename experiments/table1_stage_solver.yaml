@@ -48,4 +48,3 @@ report:
   time_shift_s: 0.1
   metrics: [box_final_error_rad, normal_force_max_n]
   paper: null
-  setups: null

@@ -36,4 +36,3 @@ report:
   time_shift_s: 0.1
   metrics: [box_final_error_m, phantom_force_max_n, active_pairs]
   paper: null                       # the paper has no such study
-  setups: null

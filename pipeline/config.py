@@ -341,10 +341,15 @@ def _read_raw(path: Path, seen: tuple[Path, ...] = ()) -> dict:
         raise ConfigError([f"{path}: extends: {parent} makes a cycle"])
     base = _rebase_data_files(_read_raw(base_path, seen + (path.resolve(),)),
                               base_path.parent, path.resolve().parent)
+    inherited = None
     if "conditions" in raw or "grids" in raw:
         base.pop("conditions", None)
         base.pop("grids", None)
-    return _deep_merge(base, raw)
+        inherited = copy.deepcopy(base.get("report"))
+    merged = _deep_merge(base, raw)
+    if isinstance(inherited, dict):
+        merged[INHERITED_REPORT] = inherited
+    return merged
 
 
 def _rebase_data_files(node: Any, named_in: Path, read_from: Path) -> Any:
@@ -382,6 +387,32 @@ def _apply_condition_changes(conditions: list, changes: Any, where: str,
             i = names.index(name)
             out[i] = _deep_merge(out[i], patch)
     return out
+
+
+INHERITED_REPORT = "__inherited_report__"  # the base's report, where a variant replaced its
+                                           # conditions (loader bookkeeping, never a key)
+
+
+def _prune_inherited_report(raw: dict, names: set[str]) -> None:
+    """Drop from the report what the base declared about conditions the variant no longer
+    has (its conditions replaced): pairs, paper figures, setups and a baseline naming them.
+    What the variant itself declares stays, and is checked as usual."""
+    inherited, report = raw.pop(INHERITED_REPORT, None), raw.get("report")
+    if not isinstance(inherited, dict) or not isinstance(report, dict):
+        return
+    if isinstance(report.get("pairs"), list):
+        report["pairs"] = [p for p in report["pairs"] if not (
+            p in (inherited.get("pairs") or []) and isinstance(p, list) and set(p) - names)]
+    if isinstance(report.get("paper"), dict):
+        report["paper"] = {k: v for k, v in report["paper"].items()
+                           if k in names or (inherited.get("paper") or {}).get(k) != v}
+    if report.get("baseline") not in names and \
+            report.get("baseline") == inherited.get("baseline"):
+        report.pop("baseline", None)
+    setups = report.get("setups")
+    if isinstance(setups, dict) and setups == inherited.get("setups") and \
+            {c for row in (setups.get("rows") or {}).values() for c in row} - names:
+        report.pop("setups")
 
 
 def _drop_conditions(conditions: list, raw: dict, names: Any, where: str,
@@ -427,6 +458,7 @@ def load_experiment(path: str | Path, task_override: dict | None = None) -> Expe
                                           f"{path}: condition_changes", errors)
     conditions = _drop_conditions(conditions, raw, raw.pop("drop_conditions", None),
                                   f"{path}: drop_conditions", errors)
+    _prune_inherited_report(raw, {c.get("name") for c in conditions if isinstance(c, dict)})
     resolved = []
     for cond in conditions:
         if not isinstance(cond, dict):

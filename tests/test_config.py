@@ -258,3 +258,22 @@ def test_a_variant_in_another_folder_finds_its_bases_data_files(tmp_path):
     exp = load_experiment(variant)
     files = {Path(c.task.reference.file).resolve() for c in exp.conditions}
     assert files == {(letters.parent / "paths" / f"letter_{x}.csv").resolve() for x in "neu"}
+
+
+def test_a_variant_that_replaces_the_conditions_drops_what_its_base_reported_of_them(tmp_path):
+    """The base's paper figures and pairs about conditions the variant no longer has go with
+    them (regression: the variant was refused for the base's report.paper); what the variant
+    itself says is checked as ever."""
+    base = (DATA / "qs_small.yaml").read_text().replace(
+        "report: {baseline: cc-ipopt}",
+        "report: {baseline: cc-ipopt, pairs: [[stc_smooth-ipopt, cc-ipopt]],\n"
+        "         paper: {cc-ipopt: {time_avg_s: 1.0}}}")
+    write(tmp_path, base, "base.yaml")
+    only_stc = ("conditions:\n  - name: stc\n    formulation: {kind: qs_nlp, friction: "
+                "{kind: stc, form: smooth, eps: 0.01, slack_weight: 1000}}\n"
+                "    solver: {name: ipopt}\n")
+    exp = load_experiment(write(tmp_path, "extends: base.yaml\nname: v\n" + only_stc, "v.yaml"))
+    assert exp.report.pairs == [] and exp.report.paper == {} and exp.report.baseline is None
+    own = "report: {pairs: [[stc, gone]]}\n"
+    assert any("report.pairs names 'gone'" in e for e in errors_of(
+        write(tmp_path, "extends: base.yaml\nname: w\n" + only_stc + own, "w.yaml")))
