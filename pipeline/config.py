@@ -341,6 +341,10 @@ def _read_raw(path: Path, seen: tuple[Path, ...] = ()) -> dict:
         raise ConfigError([f"{path}: extends: {parent} makes a cycle"])
     base = _rebase_data_files(_read_raw(base_path, seen + (path.resolve(),)),
                               base_path.parent, path.resolve().parent)
+    if "name" not in raw:
+        raise ConfigError([f"{path}: name: required in a variant (extends: {parent}); without "
+                           f"a name of its own its results would go to its base's folder, "
+                           f"results/{base.get('name', '<base>')}/, among the base's rows"])
     inherited = None
     if "conditions" in raw or "grids" in raw:
         base.pop("conditions", None)

@@ -137,6 +137,7 @@ def test_variant_naming_conditions_replaces_the_base_grids_too(tmp_path):
     write(tmp_path, BASE + HORIZON_GRID, "base.yaml")
     variant = write(tmp_path, """\
         extends: base.yaml
+        name: only_variant
         conditions:
           - name: only
             formulation: {kind: qs_nlp, friction: {kind: cc, slack_weight: 100}}
@@ -155,12 +156,13 @@ def test_variant_switching_a_tagged_section_replaces_it_whole(tmp_path):
     write(tmp_path, text, "base.yaml")
     variant = write(tmp_path, """\
         extends: base.yaml
+        name: mujoco_variant
         task:
           plant: {kind: mujoco, support_grid: 3}
         """, "variant.yaml")
     plant = load_experiment(variant).conditions[0].task.plant
     assert plant.kind == "mujoco" and plant.support_grid == 3
-    same_kind = write(tmp_path, "extends: base.yaml\ntask:\n  plant: {substep_s: 0.002}\n", "v2.yaml")
+    same_kind = write(tmp_path, "extends: base.yaml\nname: v2\ntask:\n  plant: {substep_s: 0.002}\n", "v2.yaml")
     plant = load_experiment(same_kind).conditions[0].task.plant
     assert plant.kind == "motion_cone" and plant.substep_s == 0.002
 
@@ -218,7 +220,7 @@ def test_variant_changes_one_condition_of_its_base(tmp_path):
     assert changed.solver.hessian == "gauss_newton" and changed.task.horizon.n == 8
     assert changed.task.horizon.h == base["nlp_stc_rti"].task.horizon.h
     assert all(got[n] == base[n] for n in base if n != "nlp_stc_rti")
-    wrong = write(tmp_path, "extends: base.yaml\ncondition_changes:\n  nlp_stc_rtx: {solver: {max_iter: 4}}\n",
+    wrong = write(tmp_path, "extends: base.yaml\nname: w\ncondition_changes:\n  nlp_stc_rtx: {solver: {max_iter: 4}}\n",
                   "wrong.yaml")
     assert any("condition_changes.nlp_stc_rtx" in e and "no condition named" in e and
                "nlp_stc_rti" in e for e in errors_of(wrong)), errors_of(wrong)
@@ -277,3 +279,10 @@ def test_a_variant_that_replaces_the_conditions_drops_what_its_base_reported_of_
     own = "report: {pairs: [[stc, gone]]}\n"
     assert any("report.pairs names 'gone'" in e for e in errors_of(
         write(tmp_path, "extends: base.yaml\nname: w\n" + only_stc + own, "w.yaml")))
+
+
+def test_a_variant_without_a_name_is_refused_saying_why(tmp_path):
+    write(tmp_path, BASE, "base.yaml")
+    nameless = write(tmp_path, "extends: base.yaml\ntrials: 1\n", "nameless.yaml")
+    assert any("name: required in a variant (extends: base.yaml)" in e and
+               "results/qs_small/" in e for e in errors_of(nameless))

@@ -53,6 +53,7 @@ def test_null_in_a_variant_removes_the_base_key(tmp_path):
         "baseline": "cc-ipopt", "paper": {"cc-ipopt": {"t": 1.0}, "gone": {"t": 2.0}}}}))
     (tmp_path / "variant.yaml").write_text(textwrap.dedent("""\
         extends: base.yaml
+        name: variant
         report: {paper: {gone: null}}
         """))
     with pytest.raises(ConfigError, match="report.paper names 'gone'"):

@@ -53,7 +53,7 @@ def _children(pid: int) -> list[int]:
 def test_killed_run_leaves_no_trial_running(tmp_path):
     # regression: a run killed by a signal left its sandbox children computing their trials
     variant = tmp_path / "probe_long.yaml"
-    variant.write_text(f"extends: {DATA / 'probe.yaml'}\ntime_limit_s: 120\n")
+    variant.write_text(f"extends: {DATA / 'probe.yaml'}\nname: probe_long\ntime_limit_s: 120\n")
     script = (f"from pipeline.config import load_experiment\n"
               f"from pipeline.runner import run_experiment\n"
               f"exp = load_experiment({str(variant)!r})\n"
