@@ -8,7 +8,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from conftest import DATA, ROOT
+from conftest import DATA, ROOT, child_pids
 from pipeline.config import load_experiment
 from pipeline.runner import run_experiment
 from pipeline.sampling import trial_rng
@@ -38,18 +38,6 @@ def test_raise_crash_and_timeout_become_failed_rows(tmp_path):
     assert not df.loc[df.condition != "ok", "success"].any()
 
 
-def _children(pid: int) -> list[int]:
-    out = []
-    for stat in Path("/proc").glob("[0-9]*/stat"):
-        try:
-            fields = stat.read_text().rsplit(")", 1)[1].split()
-        except OSError:
-            continue
-        if int(fields[1]) == pid:
-            out.append(int(stat.parent.name))
-    return out
-
-
 def test_killed_run_leaves_no_trial_running(tmp_path):
     # regression: a run killed by a signal left its sandbox children computing their trials
     variant = tmp_path / "probe_long.yaml"
@@ -60,7 +48,7 @@ def test_killed_run_leaves_no_trial_running(tmp_path):
               f"run_experiment(exp, {str(tmp_path)!r}, only='hangs', trials=1, quiet=True)\n")
     parent = subprocess.Popen([sys.executable, "-c", script], cwd=ROOT)
     deadline = time.monotonic() + 30
-    while not (kids := _children(parent.pid)) and time.monotonic() < deadline:
+    while not (kids := child_pids(parent.pid)) and time.monotonic() < deadline:
         time.sleep(0.1)
     assert kids, "the run started no sandbox"
     parent.kill()

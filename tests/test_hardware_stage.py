@@ -22,6 +22,7 @@ from pipeline.tasks import hw_pushing
 from pipeline.recording import read_series
 from pipeline.tasks.hw_pushing import make_stage
 from pipeline.tasks.hw_recording import record_hardware
+from conftest import descendant_pids
 
 ROOT = Path(__file__).resolve().parents[1]
 LIMITS = SafetyLimits(workspace_x_m=(-0.3, 0.8), workspace_y_m=(-0.3, 0.3), speed_max_mps=0.2,
@@ -478,21 +479,6 @@ def test_an_error_in_the_control_loop_sends_a_zero_command_and_the_stop_then_rai
     assert stage.log.stop_reason == "stage error: RuntimeError: boom"
 
 
-def _descendants(pid: int) -> list[int]:
-    out, todo = [], [pid]
-    while todo:
-        parent = todo.pop()
-        for stat in Path("/proc").glob("[0-9]*/stat"):
-            try:
-                fields = stat.read_text().rsplit(")", 1)[1].split()
-            except OSError:
-                continue
-            if int(fields[1]) == parent:
-                out.append(int(stat.parent.name))
-                todo.append(int(stat.parent.name))
-    return out
-
-
 def _cmdline(pid: int) -> str:
     try:
         return Path(f"/proc/{pid}/cmdline").read_bytes().replace(b"\0", b" ").decode()
@@ -516,13 +502,13 @@ def test_a_controller_killed_mid_trial_leaves_its_log_readable_and_no_rig_runnin
     try:
         deadline, rig, scratch = time.monotonic() + 240, None, tmp_path / "hw_line" / ".scratch"
         while time.monotonic() < deadline and rig is None:
-            rig = next((p for p in _descendants(run.pid) if "hardware.sim_rig" in _cmdline(p)),
+            rig = next((p for p in descendant_pids(run.pid) if "hardware.sim_rig" in _cmdline(p)),
                        None)
             time.sleep(0.2)
         assert rig is not None, "no rig started"
         time.sleep(6.0)                                     # the trial under way
         logs = list(scratch.rglob("*.mcap"))
-        controller = next(p for p in _descendants(run.pid) if "sandbox_child" in _cmdline(p))
+        controller = next(p for p in descendant_pids(run.pid) if "sandbox_child" in _cmdline(p))
         os.kill(controller, signal.SIGKILL)
         killed = time.monotonic()
         while Path(f"/proc/{rig}").exists() and "Z" not in Path(f"/proc/{rig}/stat").read_text() \
@@ -600,7 +586,7 @@ def test_a_failed_trial_whose_rig_the_machine_starved_is_retried_not_a_result(tm
     def stall_the_rig():
         deadline = time.monotonic() + 120
         while time.monotonic() < deadline:
-            rig = next((p for p in _descendants(os.getpid())
+            rig = next((p for p in descendant_pids(os.getpid())
                         if "hardware.sim_rig" in _cmdline(p)), None)
             if rig is not None:
                 time.sleep(4.0)
