@@ -6,7 +6,7 @@ import pytest
 
 from conftest import DATA, ROOT
 from formulations.pusher_slider.model import SliderParams, dynamics
-from pipeline.tasks.pushing.references import central_push, eight_pose, reference
+from pipeline.tasks.pushing.targets import central_push, eight_pose, reference
 from pipeline.config import load_experiment
 from pipeline.recording import read_series, read_strips
 from pipeline.runner import run_experiment

@@ -9,7 +9,7 @@ from formulations.pusher_slider.model import SliderParams
 from formulations.pusher_slider.nlp import build_pushing_nlp, inputs_of
 from formulations.pusher_slider.scene import PushingLimits, TrackingWeights
 from pipeline.config import ConfigError, load_experiment
-from pipeline.tasks.pushing.references import CircleReference, check_sticking, reference
+from pipeline.tasks.pushing.targets import CircleReference, check_sticking, reference
 from solvers.registry import get_solver
 from solvers.settings import SolverSettings
 

@@ -9,7 +9,7 @@ from formulations.nlp_builder import NlpBuilder
 from pipeline.config import load_experiment
 from pipeline.sampling import trial_rng
 from pipeline.tasks import qs_mpc
-from pipeline.tasks.pushing.references import reference
+from pipeline.tasks.pushing.targets import reference
 from solvers import casadi_nlp
 
 

@@ -41,7 +41,7 @@ from pipeline.controller import RecedingHorizonController
 from pipeline.statuses import INTERRUPTED, MACHINE
 from pipeline.tasks.hw_recording import record_hardware
 from pipeline.tasks.outcome import TrialOutcome
-from pipeline.tasks.pushing.references import Reference, check_sticking, duration, reference
+from pipeline.tasks.pushing.targets import Reference, check_sticking, duration, reference
 from pipeline.tasks.pushing.tracking import tracking_errors
 from pipeline.tasks.registry import TASKS, TaskKind
 

@@ -30,7 +30,7 @@ from formulations.schema import Strict
 from pipeline.controller import RecedingHorizonController
 from pipeline.tasks.outcome import TrialOutcome
 from pipeline.tasks.pushing.recording import record_pushing
-from pipeline.tasks.pushing.references import Reference, check_sticking, duration, reference
+from pipeline.tasks.pushing.targets import Reference, check_sticking, duration, reference
 from pipeline.tasks.pushing.tracking import predicted_positions, tracking_metrics
 from pipeline.tasks.registry import TASKS, TaskKind
 from plants.exact_plant import MotionConePlantConfig

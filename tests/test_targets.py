@@ -1,4 +1,5 @@
-"""Waypoint-path references: poses along the file's waypoints, turn rate, duration, errors."""
+"""Waypoint-path targets (`task.reference: {kind: path}`): poses along the file's waypoints, turn
+rate, duration, errors."""
 import math
 
 import numpy as np
@@ -6,7 +7,7 @@ import pytest
 
 from conftest import DATA
 from formulations.pusher_slider.model import SliderParams
-from pipeline.tasks.pushing.references import duration, path_pose, reference
+from pipeline.tasks.pushing.targets import duration, path_pose, reference
 from pipeline.config import ConfigError, load_experiment
 
 HOOK = DATA / "paths" / "hook.csv"

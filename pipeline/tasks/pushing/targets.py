@@ -1,4 +1,5 @@
-"""Reference trajectories for pusher-slider tracking: poses over time and nominal inputs.
+"""Target trajectories for pusher-slider tracking (the YAML's `task.reference`): poses over time
+and nominal inputs.
 
 Four kinds: a straight line, an eight of two circles, a circle, and a path through waypoints
 read from a CSV file (columns x_m, y_m, world frame), followed at a constant speed.
