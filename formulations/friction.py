@@ -14,7 +14,7 @@ from pydantic import Field, model_validator
 
 from formulations.complementarity import add_complementarity
 from formulations.nlp_builder import NlpBuilder
-from formulations.schema import Strict
+from common.schema import Strict
 from formulations.stc import add_stc
 
 

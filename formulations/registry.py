@@ -14,7 +14,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Callable
 
-from pipeline.plugins import Registry, always_available
+from common.plugins import Registry, always_available
 
 
 @dataclass(frozen=True)

@@ -7,7 +7,7 @@ from __future__ import annotations
 from pydantic import Field
 
 from formulations.pusher_slider.model import SliderParams
-from formulations.schema import Strict
+from common.schema import Strict
 from plants.mujoco_pusher import MujocoPlantParams
 
 HARDWARE_BLOCK = SliderParams(side=0.1, mass=1.0, mu_ground=0.4)

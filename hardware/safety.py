@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 from pydantic import Field, model_validator
 
-from formulations.schema import Strict
+from common.schema import Strict
 
 
 class SafetyLimits(Strict):

@@ -31,7 +31,7 @@ import numpy as np
 from pydantic import Field
 
 from formulations.pusher_slider.model import pusher_velocity_world
-from formulations.schema import Strict
+from common.schema import Strict
 from hardware.bus import STATUS_RATE_HZ, Bus, take
 from hardware.clock import RigClock
 from hardware.estimator import Estimator

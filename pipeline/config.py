@@ -22,7 +22,7 @@ import yaml
 from pydantic import Field, ValidationError, model_validator
 
 from formulations.registry import FORMULATIONS, FormulationKind
-from formulations.schema import Strict
+from common.schema import Strict
 from pipeline.data_files import BASE_DIR
 from pipeline.tasks.registry import TASKS, TaskKind
 from solvers.native_options import refusal

@@ -24,7 +24,7 @@ from pydantic import Field
 from formulations.arm.geometry import base_pose, box_dofs
 from formulations.arm.scene import ArmScene
 from formulations.arm.ur3e import JOINTS, URDF, joint_limits
-from formulations.schema import Strict
+from common.schema import Strict
 from plants.registry import PLANTS, PlantKind
 
 

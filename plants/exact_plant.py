@@ -20,7 +20,7 @@ from pydantic import Field
 
 from formulations.pusher_slider.model import (SEPARATE, SLIDE_LEFT, SLIDE_RIGHT, STICK,
                                               SliderParams, slip_modes)
-from formulations.schema import Strict
+from common.schema import Strict
 from plants.base import SimulatedPlant
 from plants.registry import PLANTS, PlantKind
 

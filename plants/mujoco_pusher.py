@@ -25,7 +25,7 @@ from pydantic import Field
 
 from formulations.pusher_slider.model import (GRAVITY, SEPARATE, SLIDE_LEFT, SLIDE_RIGHT, STICK,
                                               SliderParams)
-from formulations.schema import Strict
+from common.schema import Strict
 from plants.base import SimulatedPlant
 from plants.registry import PLANTS, PlantKind
 

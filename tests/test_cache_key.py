@@ -20,7 +20,8 @@ def run(tree, exp: str) -> tuple[int, int]:
 
 
 def test_code_folders_are_the_packages_pyproject_ships():
-    assert code_folders() == ["formulations", "hardware", "pipeline", "plants", "solvers"]
+    assert code_folders() == ["common", "formulations", "hardware", "pipeline", "plants",
+                              "solvers"]
     files = {f.relative_to(ROOT).as_posix() for f in code_files()}
     assert "pipeline/provenance.py" in files
     assert not any("__pycache__" in f for f in files)
@@ -50,8 +51,9 @@ def test_new_code_folder_in_pyproject_is_covered(tree):
     (tree / "rig" / "__init__.py").write_text("")
     pyproject = tree / "pyproject.toml"
     pyproject.write_text(pyproject.read_text().replace(
-        'packages = ["pipeline", "formulations", "solvers", "plants", "hardware"]',
-        'packages = ["pipeline", "formulations", "solvers", "plants", "hardware", "rig"]'))
+        'packages = ["common", "pipeline", "formulations", "solvers", "plants", "hardware"]',
+        'packages = ["common", "pipeline", "formulations", "solvers", "plants", "hardware", '
+        '"rig"]'))
     first = code_hash_in(tree)
     (tree / "rig" / "rig.yaml").write_text("rate_hz: 30\n")
     assert code_hash_in(tree) != first

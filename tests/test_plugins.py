@@ -14,7 +14,7 @@ TOY_TASK = textwrap.dedent('''\
     from typing import Literal
 
     from formulations.registry import FORMULATIONS, FormulationKind
-    from formulations.schema import Strict
+    from common.schema import Strict
     from pipeline.tasks.outcome import TrialOutcome
     from pipeline.tasks.registry import TASKS, TaskKind
 

@@ -41,7 +41,7 @@ from formulations.arm.ur3e import JOINTS, dynamics, joint_limits
 from formulations.friction import Friction, add_friction, friction_label
 from formulations.nlp_builder import NlpBuilder
 from formulations.registry import FORMULATIONS, FormulationKind
-from formulations.schema import Strict
+from common.schema import Strict
 from formulations.stc import add_stc
 from solvers.problems import NlpProblem
 

@@ -11,7 +11,7 @@ from typing import Literal
 
 from pydantic import Field, model_validator
 
-from formulations.schema import Strict
+from common.schema import Strict
 
 
 class Tip(Strict):

@@ -28,7 +28,7 @@ from pydantic import Field, model_validator
 from formulations.pusher_slider.model import SliderParams, dynamics
 from formulations.pusher_slider.scene import PushingLimits, PushingProblem, TrackingWeights
 from formulations.registry import FORMULATIONS, FormulationKind
-from formulations.schema import Strict
+from common.schema import Strict
 from solvers.problems import MiqpProblem
 
 

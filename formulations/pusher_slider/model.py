@@ -21,7 +21,7 @@ from functools import lru_cache
 import numpy as np
 from pydantic import Field
 
-from formulations.schema import Strict
+from common.schema import Strict
 
 GRAVITY = 9.81  # m/s^2
 STICK, SLIDE_LEFT, SLIDE_RIGHT, SEPARATE = 0, 1, 2, 3  # contact modes of the pusher on the face

@@ -21,7 +21,7 @@ from formulations.nlp_builder import NlpBuilder
 from formulations.pusher_slider.model import SliderParams, dynamics
 from formulations.pusher_slider.scene import PushingLimits, PushingProblem, TrackingWeights
 from formulations.registry import FORMULATIONS, FormulationKind
-from formulations.schema import Strict
+from common.schema import Strict
 from solvers.problems import NlpProblem
 
 

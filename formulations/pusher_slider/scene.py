@@ -8,7 +8,7 @@ from typing import Protocol
 from pydantic import Field
 
 from formulations.pusher_slider.model import SliderParams
-from formulations.schema import Strict
+from common.schema import Strict
 
 
 class PushingLimits(Strict):

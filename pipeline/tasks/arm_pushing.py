@@ -21,7 +21,7 @@ from formulations.arm.geometry import (box_exterior, knot_function, start_config
                                        unreachable_pairs)
 from formulations.arm.ur3e import JOINTS, joint_limits
 from formulations.arm.scene import ArmScene
-from formulations.schema import Range, Strict
+from common.schema import Range, Strict
 from plants.arm_box_mujoco import ArmReplayParams
 from plants.registry import PLANTS
 from pipeline.tasks.arm_recording import record_arm

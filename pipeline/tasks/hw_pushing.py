@@ -29,7 +29,7 @@ from pydantic import Field
 
 from formulations.pusher_slider.model import SliderParams
 from formulations.pusher_slider.scene import Horizon, PushingLimits, TrackingWeights
-from formulations.schema import Strict
+from common.schema import Strict
 from hardware.bus import Bus
 from hardware.clock import RigClock
 from hardware.live_view import LIVE_ENV, LiveView

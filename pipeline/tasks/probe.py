@@ -16,7 +16,7 @@ import numpy as np
 from pydantic import Field
 
 from formulations.registry import FORMULATIONS, FormulationKind
-from formulations.schema import Strict
+from common.schema import Strict
 from pipeline.tasks.outcome import TrialOutcome
 from pipeline.tasks.registry import TASKS, TaskKind
 

@@ -26,7 +26,7 @@ from pydantic import Field, model_validator
 from formulations.pusher_slider.model import SEPARATE, SliderParams, pusher_velocity_world, slip_modes
 from formulations.pusher_slider.scene import (Horizon, PushingLimits, TrackingWeights,
                                               check_contact_limit)
-from formulations.schema import Strict
+from common.schema import Strict
 from pipeline.controller import RecedingHorizonController
 from pipeline.tasks.outcome import TrialOutcome
 from pipeline.tasks.pushing.recording import record_pushing

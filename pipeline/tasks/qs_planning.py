@@ -18,7 +18,7 @@ from formulations.pusher_slider.nlp import build as build_nlp
 from formulations.pusher_slider.nlp import plan as nlp_plan
 from formulations.pusher_slider.scene import (Horizon, PushingLimits, TrackingWeights,
                                               check_contact_limit)
-from formulations.schema import Range, Strict
+from common.schema import Range, Strict
 from pipeline.tasks.outcome import TrialOutcome, solve_columns
 from pipeline.tasks.pushing.recording import record_pushing
 from pipeline.tasks.registry import TASKS, TaskKind

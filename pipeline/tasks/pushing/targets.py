@@ -28,7 +28,7 @@ import numpy as np
 from pydantic import Field
 
 from formulations.pusher_slider.model import SliderParams
-from formulations.schema import Strict
+from common.schema import Strict
 from pipeline.data_files import DataFile, data_path
 
 
