@@ -25,7 +25,8 @@ import numpy as np
 import rerun as rr
 import rerun.blueprint as rrb
 
-from pipeline.tasks.pushing.recording import COLORS, footprint
+from common.colors import COLORS
+from formulations.pusher_slider.model import footprint
 
 LIVE_ENV = "STC_CIP_LIVE"
 FLUSH_S = 2.0  # how long a trial's end waits for the viewer to take the rest, s (plus the

@@ -125,3 +125,12 @@ def slip_modes(dpy: np.ndarray, slip_threshold: float) -> np.ndarray:
     """Contact mode per step from a face velocity dpy (m/s): sliding only above the threshold."""
     return np.where(dpy > slip_threshold, SLIDE_LEFT, np.where(dpy < -slip_threshold,
                                                                SLIDE_RIGHT, STICK))
+
+
+def footprint(pose: np.ndarray, side: float) -> np.ndarray:
+    """Closed outline (5, 2), world frame (m), of a square slider of `side` (m) at pose
+    (x m, y m, theta rad)."""
+    h = side / 2
+    corners = np.array([[-h, -h], [h, -h], [h, h], [-h, h], [-h, -h]])
+    c, s = np.cos(pose[2]), np.sin(pose[2])
+    return corners @ np.array([[c, s], [-s, c]]) + pose[:2]

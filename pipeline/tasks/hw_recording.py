@@ -14,8 +14,9 @@ import numpy as np
 import rerun as rr
 import rerun.blueprint as rrb
 
+from common.colors import COLORS
+from formulations.pusher_slider.model import footprint
 from pipeline.recording import log_series
-from pipeline.tasks.pushing.recording import COLORS, footprint
 
 SAMPLE_HZ = 50.0
 ARROW_M_PER_NS = 0.2

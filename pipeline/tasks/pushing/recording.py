@@ -27,22 +27,14 @@ import numpy as np
 import rerun as rr
 import rerun.blueprint as rrb
 
-from formulations.pusher_slider.model import MODE_NAMES
+from common.colors import COLORS
+from formulations.pusher_slider.model import MODE_NAMES, footprint
 from pipeline.recording import log_series
 
 PUSHER_RADIUS_M = 0.004  # drawn size of the pusher
 FORCE_SCALE_M_PER_N = 0.05
 SCALE_BAR_M = 0.1
-COLORS = {"reference": [150, 150, 150], "plan": [230, 140, 30], "plant": [40, 110, 220]}
 STATES = {"x_ref": "reference", "x_plan": "plan", "x_rollout": "plant"}
-
-
-def footprint(pose: np.ndarray, side: float) -> np.ndarray:
-    """Closed outline (5, 2) of a square slider at pose (x, y, theta)."""
-    h = side / 2
-    corners = np.array([[-h, -h], [h, -h], [h, h], [-h, h], [-h, -h]])
-    c, s = np.cos(pose[2]), np.sin(pose[2])
-    return corners @ np.array([[c, s], [-s, c]]) + pose[:2]
 
 
 def bounds(traj: dict, margin: float) -> tuple[list[float], list[float]]:
