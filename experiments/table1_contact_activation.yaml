@@ -97,18 +97,21 @@ anchors:
   # passes values and first derivatives only and sets the options below
   # (ifopt_ipopt/src/ipopt_solver.cc at 135390aa, ifopt_snopt/src/snopt76_adapter.cc at
   # ae96e426). IPOPT: a limited-memory (quasi-Newton) Hessian, tol 1e-3 and every other option
-  # at IPOPT's default (constr_viol_tol 1e-4, the monotone barrier); derivatives exact, as
-  # Pinocchio's analytical ones were. IFOPT's max_cpu_time 40 is not taken: the paper's largest
+  # at IPOPT's default (constr_viol_tol 1e-4); derivatives exact, as Pinocchio's analytical
+  # ones were. The barrier update is left unset, as IFOPT leaves it: with a limited-memory
+  # Hessian IPOPT then takes the adaptive update, not its usual monotone default
+  # (IpAlgBuilder.cpp: "Change default for quasi-Newton option (then we use adaptive)"; the
+  # logs show mu rising and falling). IFOPT's max_cpu_time 40 is not taken: the paper's largest
   # times (74 s, 87.2 s) exceed it, so the shipped 120 s limit holds for every column.
   ipopt_paper: &ipopt_paper
     {name: ipopt, tol: 1.0e-3, max_iter: 3000, derivatives: compiled_stages,
      options: {hessian_approximation: limited-memory, constr_viol_tol: 1.0e-4,
                linear_solver: mumps, jacobian_approximation: exact}}
-  # the declared variant: the same with IPOPT's adaptive barrier, which today's columns use
-  ipopt_paper_adaptive: &ipopt_paper_adaptive
+  # the declared variant: the same with the monotone barrier update set explicitly
+  ipopt_paper_monotone: &ipopt_paper_monotone
     {name: ipopt, tol: 1.0e-3, max_iter: 3000, derivatives: compiled_stages,
      options: {hessian_approximation: limited-memory, constr_viol_tol: 1.0e-4,
-               linear_solver: mumps, jacobian_approximation: exact, mu_strategy: adaptive}}
+               linear_solver: mumps, jacobian_approximation: exact, mu_strategy: monotone}}
   # SNOPT as IFOPT sets it: major feasibility and minor feasibility 1e-3, major optimality
   # 1e-2, iterations limit 200000, all derivatives given, Verify level 3 (a finite-difference
   # check of every derivative at the start of each solve: its time is `solver_verify_time_s`,
@@ -244,13 +247,13 @@ conditions:
   - name: paper_form_snopt_with_ca
     formulation: {kind: arm_cito, friction: *stc, activation: *ca_written}
     solver: *snopt
-  # the paper's setup with IPOPT's adaptive barrier, both sides
-  - name: paper_adaptive_ipopt_with_ca
+  # the paper's setup with IPOPT's monotone barrier update, both sides
+  - name: paper_monotone_ipopt_with_ca
     formulation: {kind: arm_cito, friction: *stc, activation: *ca_written}
-    solver: *ipopt_paper_adaptive
-  - name: paper_adaptive_ipopt_without_ca
+    solver: *ipopt_paper_monotone
+  - name: paper_monotone_ipopt_without_ca
     formulation: {kind: arm_cito, friction: *stc}
-    solver: *ipopt_paper_adaptive
+    solver: *ipopt_paper_monotone
   # a study of the project's own (Table 1 does not use it): the distance trigger (6) alone,
   # as written, d_thresh = 0.01 m, (6b) hard, beside paper_ipopt_without_ca
   - name: paper_distance_ipopt

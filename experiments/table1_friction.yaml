@@ -78,10 +78,10 @@ anchors:
     {name: ipopt, tol: 1.0e-3, max_iter: 3000, derivatives: compiled_stages,
      options: {hessian_approximation: limited-memory, constr_viol_tol: 1.0e-4,
                linear_solver: mumps, jacobian_approximation: exact}}
-  ipopt_paper_adaptive: &ipopt_paper_adaptive
+  ipopt_paper_monotone: &ipopt_paper_monotone
     {name: ipopt, tol: 1.0e-3, max_iter: 3000, derivatives: compiled_stages,
      options: {hessian_approximation: limited-memory, constr_viol_tol: 1.0e-4,
-               linear_solver: mumps, jacobian_approximation: exact, mu_strategy: adaptive}}
+               linear_solver: mumps, jacobian_approximation: exact, mu_strategy: monotone}}
   snopt_paper: &snopt_paper
     {name: snopt, tol: 1.0e-3, max_iter: 1000, derivatives: compiled_stages,
      options: {Major optimality tolerance: 1.0e-2, Minor feasibility tolerance: 1.0e-3,
@@ -126,13 +126,13 @@ conditions:
   - name: paper_snopt_cc
     formulation: {kind: arm_cito, friction: *cc}
     solver: *snopt_paper
-  # the paper's setup with IPOPT's adaptive barrier, both sides
-  - name: paper_adaptive_ipopt_stc
+  # the paper's setup with IPOPT's monotone barrier update, both sides
+  - name: paper_monotone_ipopt_stc
     formulation: {kind: arm_cito, friction: *stc}
-    solver: *ipopt_paper_adaptive
-  - name: paper_adaptive_ipopt_cc
+    solver: *ipopt_paper_monotone
+  - name: paper_monotone_ipopt_cc
     formulation: {kind: arm_cito, friction: *cc}
-    solver: *ipopt_paper_adaptive
+    solver: *ipopt_paper_monotone
 
 report:
   baseline: ipopt_cc
