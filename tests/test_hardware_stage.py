@@ -604,3 +604,27 @@ def test_a_failed_trial_whose_rig_the_machine_starved_is_retried_not_a_result(tm
     assert m["status"] == "machine" and m["failure_reason"].startswith("starved: the simulated "
                                                                        "rig fell")
     out.attachments[".mcap"].unlink()
+
+
+def test_a_path_leaving_the_workspace_is_named_beside_an_error_elsewhere_in_its_condition(
+        tmp_path):
+    """The reference-against-workspace check runs with the task, so a bad key in the same
+    condition's solver does not hide it (regression: only the field error was listed)."""
+    import shutil
+    from pipeline.config import ConfigError
+    for name in ("hw_line.yaml", "hw_letters.yaml"):
+        shutil.copy(ROOT / "experiments" / name, tmp_path / name)
+    (tmp_path / "paths").mkdir()
+    for letter in "neu":
+        shutil.copy(ROOT / "experiments" / "paths" / f"letter_{letter}.csv", tmp_path / "paths")
+    (tmp_path / "paths" / "letter_e.csv").write_text("x_m,y_m\n0.0,0.0\n0.9,0.0\n")
+    text = (tmp_path / "hw_letters.yaml").read_text()
+    old = "  - name: nlp_stc_e\n    formulation: *stc\n    solver: *ipopt_warm\n"
+    assert old in text
+    (tmp_path / "hw_letters.yaml").write_text(text.replace(
+        old, "  - name: nlp_stc_e\n    formulation: *stc\n    solver: {name: ipopt, tolx: 1}\n"))
+    with pytest.raises(ConfigError) as err:
+        load_experiment(tmp_path / "hw_letters.yaml")
+    mine = [e for e in err.value.errors if "nlp_stc_e" in e]
+    assert any("tolx" in e for e in mine) and any("leaves task.stage.safety's workspace" in e
+                                                  for e in mine), mine

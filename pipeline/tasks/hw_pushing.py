@@ -25,7 +25,7 @@ from pathlib import Path
 from typing import Literal
 
 import numpy as np
-from pydantic import Field
+from pydantic import Field, model_validator
 
 from formulations.pusher_slider.model import SliderParams
 from formulations.pusher_slider.scene import Horizon, PushingLimits, TrackingWeights
@@ -113,6 +113,13 @@ class HwPushingTask(Strict):
     rig: RigConfig = RigConfig()
     success: HwSuccess
     record: bool = True
+
+    @model_validator(mode="after")
+    def _reference_fits(self):
+        """The task's own cross-field checks, run with the task: errors elsewhere in the
+        condition (its formulation, its solver) do not hide them."""
+        check_task(self)
+        return self
 
 
 def sample(task, rng: np.random.Generator) -> dict:
@@ -376,10 +383,9 @@ def _per_push(values: list[float]) -> str:
     return " ".join("nan" if not np.isfinite(v) else f"{v:.3f}" for v in values)
 
 
-def check(condition) -> None:
+def check_task(task: HwPushingTask) -> None:
     """The reference's file reads as a path, and the reference stays inside the stage's
     workspace (a trial that would end in a workspace stop is refused before anything moves)."""
-    task = condition.task
     try:
         moving_s = duration(task.reference)
     except (ValueError, OSError) as exc:
@@ -404,5 +410,5 @@ METRICS = ("first_plan_time_s", "solver_builds", "tracking_error_mean_m", "track
 TASKS.register(TaskKind(name="hw_pushing", config=HwPushingTask,
                         formulations=frozenset({"qs_nlp", "qs_miqp"}), sample=sample, run=run,
                         metrics=METRICS, record=record_hardware, episodes=True,
-                        one_at_a_time=True, check=check,
+                        one_at_a_time=True,
                         cacheable=lambda c: c.task.rig.kind == "sim"))
