@@ -84,8 +84,11 @@ def test_ctrl_c_keeps_every_finished_row_marks_the_cut_trial_and_exits_130(tmp_p
                        "{sleep_s: 2.0}}\n")
     command = [sys.executable, "-m", "pipeline", "run", str(variant), "--only", "ok",
                "--workers", "1", "--out", str(tmp_path)]
+    # a terminal's process takes SIGINT by default; a test run launched in the background
+    # inherits it ignored, which Python then keeps
     run = subprocess.Popen(command, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                           text=True, start_new_session=True)
+                           text=True, start_new_session=True,
+                           preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     rows = tmp_path / "probe_slow" / "rows"
     deadline = time.monotonic() + 120
     while not (rows.exists() and list(rows.glob("*.arrow"))) and time.monotonic() < deadline:
