@@ -17,7 +17,6 @@ column per controller (the grid's name before `_latency`).
 """
 from __future__ import annotations
 
-import re
 
 import sys
 from pathlib import Path
@@ -120,7 +119,10 @@ def candidates(yaml_path: str) -> list[Path]:
             continue
         conv = d.solver_success.astype(bool)
         t = d.solver_time_s[conv].to_numpy(float)
-        key = re.sub(r"(^|-)p\d+-", r"\1", c.name)   # the condition's name less its count
+        act = c.formulation.activation
+        key = (f"{c.solver.name} (tol {c.solver.tol:g}), activation {act.task}"
+               + (", as written" if act.complementarity == "replaced" and act.task != "none"
+                  else ""))
         lines.setdefault(key, []).append((
             len(c.task.scene.pairs), d.success.astype(bool).mean(),
             *((np.median(t), t.min(), t.max()) if t.size else (np.nan,) * 3),
