@@ -19,7 +19,7 @@ trials: 20
 anchors:                            # as in table1_contact_activation.yaml
   # derivatives: compiled_stages added after the first runs, as there (see its note)
   ipopt: &ipopt {name: ipopt, tol: 1.0e-6, max_iter: 3000, derivatives: compiled_stages, options: {mu_strategy: adaptive}}
-  # constraint_block_columns: 64 added in session 18 after the 20-goal runs, as on Table 1's
+  # constraint_block_columns: 64 added on 2026-12-17 (10d8455) after the 20-goal runs, as on Table 1's
   # activation half (see its note), on every SNOPT column: one binding moves rows x n
   # derivative numbers through Python at each call, and both grow with the candidates, so the
   # one-block rows timed that exchange along with SNOPT; it changes SNOPT's path, so every

@@ -1,6 +1,6 @@
 # eight_at_speed against the MuJoCo plant (fig3_eight_mujoco.yaml's physics): the tracking
 # variant's feed-forward meets a block it was not built on (MuJoCo's support gives a
-# limit-surface ratio c of 0.057 m where the model has 0.034 m). Added in session 9 after the
+# limit-surface ratio c of 0.057 m where the model has 0.034 m). Added on 2026-12-16 (1a0adaf) after the
 # hardware trials, where the variant lost to the paper's controller on the rig's MuJoCo
 # block at the paper's slow speeds; every controller parameter is eight_at_speed's.
 extends: eight_at_speed.yaml

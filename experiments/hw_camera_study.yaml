@@ -1,7 +1,7 @@
 # A study the paper could not run: how much camera a rig needs. The circle of hw_circle.yaml
 # (one lap) against the simulated rig with the tracker's latency and position noise on a grid;
 # the controller and the rest of the rig as hw_line.yaml (extended). Declared before any run.
-# Session 9, after the first run: the grid ran the paper's controller by IPOPT, whose solves
+# On 2026-12-16 (46c97b5), after the first run: the grid ran the paper's controller by IPOPT, whose solves
 # overran the 33 ms period and stopped 14 of the 16 trials (docs/results.md), so the grid
 # compared partial laps. It now runs the two controllers that meet their deadlines here, the
 # paper's NLP by real-time iterations and the tracking variant; the grid itself is unchanged.

@@ -117,6 +117,8 @@ def run_trial(spec: TrialSpec, executor: str) -> dict:
     with scratch_folder(spec):
         outcome = cond.task_kind.run(cond, sample, 0.9 * spec.time_limit_s)
         row["wall_time_s"] = time.perf_counter() - t0
+        row.update(outcome.metrics)
+        row["solver_log"] = ""
         _keep_files(spec, cond, outcome, row)
     missing = [c for c in STANDARD_COLUMNS if c not in row]
     if missing:
@@ -171,8 +173,6 @@ def clear_stale_scratch(out_dir: Path) -> list[Path]:
 def _keep_files(spec: TrialSpec, cond: Condition, outcome, row: dict) -> None:
     """The trial's trajectories, attachments and recording into the experiment's folder, their
     names and sha256 into the row."""
-    row.update(outcome.metrics)
-    row["solver_log"] = ""
     t1 = time.perf_counter()
     if outcome.trajectories:
         path = trajectory_path(spec)

@@ -56,7 +56,7 @@ def key_in(tree, params):
 
 def test_changed_source_file_changes_trial_key(tmp_path):
     tree = tmp_path / "tree"  # not a git work tree: every file under the code folders counts
-    for d in ("pipeline", "formulations", "solvers"):
+    for d in ("common", "pipeline", "formulations", "solvers"):
         shutil.copytree(ROOT / d, tree / d, ignore=shutil.ignore_patterns("__pycache__"))
     shutil.copy2(ROOT / "pyproject.toml", tree / "pyproject.toml")
     params = {"experiment": "x", "trial": 0}
