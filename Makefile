@@ -32,6 +32,9 @@ setup: $(STAMP)
 test: setup                       ## fast test suite (a few minutes)
 	$(PY) -m pytest
 
+test-slow: setup                  ## the slow tests only (real-time rig trials, long runs)
+	$(PY) -m pytest -m slow
+
 test-all: setup                   ## every test, the slow ones included
 	$(PY) -m pytest -m ""
 

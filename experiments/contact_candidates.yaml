@@ -167,6 +167,7 @@ grids:
       solver: [*ipopt_paper, *snopt_paper]
 
 report:
+  figures: [candidates.png]   # drawn from these rows by `make reproduce`
   baseline: p4-none-ipopt
   layout: rows
   pairs: [[p4-state-ipopt, p4-none-ipopt], [p8-state-ipopt, p8-none-ipopt],

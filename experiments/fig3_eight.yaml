@@ -97,6 +97,7 @@ conditions:
     solver: *snopt_paper
 
 report:
+  figures: [fig3.png, fig4a.png]   # drawn from these rows by `make reproduce`
   baseline: nlp_cc
   metrics: [solve_time_median_s, solve_time_p90_s, solve_time_max_s, solve_fail_count, tracking_error_mean_m,
             tracking_error_max_m, final_error_m, mode_agreement]

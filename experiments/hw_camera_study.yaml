@@ -63,5 +63,6 @@ grids:
     axes: *axes
 
 report:
+  figures: [camera.png]   # drawn from these rows by `make reproduce`
   metrics: [tracking_error_mean_m, tracking_error_max_m, estimation_error_mean_m,
             measurement_age_mean_s, compute_time_mean_s, deadline_misses]

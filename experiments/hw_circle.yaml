@@ -116,5 +116,6 @@ conditions:
     task: {rig: {sim: {profile: {pushes: *pushes}}}}
 
 report:
+  figures: [hardware.png]   # drawn from these rows by `make reproduce`
   paper:
     nlp_stc: {tracking_error_mean_m: 0.019, compute_time_mean_s: 0.0255}

@@ -152,6 +152,7 @@ conditions:
            success: {tracking_error_mean_m: 0.0310}}
 
 report:
+  figures: [hardware.png]   # drawn from these rows by `make reproduce`
   paper:
     nlp_stc_n: {tracking_error_mean_m: 0.0313, compute_time_mean_s: 0.017}
     nlp_stc_e: {tracking_error_mean_m: 0.0332, compute_time_mean_s: 0.017}

@@ -125,6 +125,7 @@ conditions:
     initial_solver: *ipopt_warm
 
 report:
+  figures: [hardware.png]   # drawn from these rows by `make reproduce`
   metrics: [tracking_error_mean_m, tracking_error_max_m, path_error_mean_m, compute_time_mean_s,
             compute_time_p99_s, control_rate_hz, deadline_misses, measurement_age_mean_s,
             estimation_error_mean_m, recovery_time_max_s]

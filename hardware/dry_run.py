@@ -1,7 +1,7 @@
 """A dry run against a rig: connect, read its poses and status, send only zero commands, and
 measure what a trial will see.
 
-    python -m hardware.dry_run EXPERIMENT.yaml [--seconds 5] [--rig sim|dds]
+    python -m pipeline dry-run EXPERIMENT.yaml [--seconds 5] [--rig sim|dds]
 
 Per topic: messages, rate (Hz, over their stamps), age on arrival (rig clock minus stamp: the
 latency plus the offset between the rig's clock and this host's reading of it; mean, p99 and
@@ -10,14 +10,8 @@ starts the simulated rig as a trial would.
 """
 from __future__ import annotations
 
-import argparse
-import sys
-import tempfile
-from pathlib import Path
-
 import numpy as np
 
-from hardware.bus import Bus
 from hardware.clock import RigClock
 from hardware.messages import seconds
 from hardware.stage import RigLink
@@ -66,36 +60,3 @@ def dry_run(link: RigLink, clock: RigClock, seconds: float, period_s: float) -> 
                          "heartbeats_missed": int(np.sum(np.maximum(beats - 1, 0))),
                          "state": link.rig_state}
     return out
-
-
-def main(argv: list[str] | None = None) -> int:
-    from pipeline.config import load_experiment
-    from pipeline.tasks.hw_pushing import _start_rig
-    ap = argparse.ArgumentParser(prog="python -m hardware.dry_run", description=__doc__.split("\n")[0])
-    ap.add_argument("experiment", type=Path)
-    ap.add_argument("--seconds", type=float, default=5.0)
-    ap.add_argument("--rig", choices=["sim", "dds"])
-    args = ap.parse_args(argv)
-    exp = load_experiment(args.experiment, {"rig": {"kind": args.rig}} if args.rig else None)
-    task = exp.conditions[0].task
-    clock = RigClock(task.rig.time_scale)
-    proc, namespace, loopback = None, task.rig.namespace, task.rig.dds.loopback
-    with tempfile.TemporaryDirectory(prefix="stc_cip_dry_") as tmp:
-        if task.rig.kind == "sim":
-            proc, setup = _start_rig(task, clock, Path(tmp), args.seconds + 10.0)
-            namespace, loopback = setup["namespace"], True
-        try:
-            link = RigLink(Bus(task.rig.domain, namespace, loopback), clock, ArrivalLog())
-            figures = dry_run(link, clock, args.seconds, task.stage.period_s)
-        finally:
-            if proc is not None:
-                proc.terminate()
-                proc.wait(timeout=30)
-    for topic, f in figures.items():
-        print(f"{topic}: " + ", ".join(f"{k} {v:.4g}" if isinstance(v, float) else f"{k} {v}"
-                                       for k, v in f.items()))
-    return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -20,6 +20,8 @@ from typing import NamedTuple
 
 import numpy as np
 
+from hardware.mcap_log import observed
+
 
 TOUCH_M = 1.5e-3       # the disc's gap to the face below which it counts as touching (m)
 MIN_SPEED_MPS = 5e-3   # the block's speed below which a sample is left out (m/s)
@@ -63,7 +65,6 @@ def fit_c(t: np.ndarray, block: np.ndarray, pusher: np.ndarray, side_m: float,
 def measured_poses(log: Path) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The log's block poses (3, n) at their stamps t (n,) and the pusher's centres (2, n)
     interpolated at those stamps (world frame, s, m, rad), as a rig's trial is judged on."""
-    from pipeline.tasks.hw_pushing import observed
     seen = observed(log)
     if len(seen["t"]) < 3 or not np.all(np.isfinite(seen["pusher"])):
         raise ValueError(f"{log}: {len(seen['t'])} block poses and no pusher poses to match; "

@@ -1,8 +1,8 @@
 """Live viewing: a running hardware trial streamed to a Rerun viewer, one message per step.
 
-`python -m pipeline run EXPERIMENT.yaml --live [URL]` sets `STC_CIP_LIVE` to the viewer's
-gRPC address (default Rerun's own, `rerun+http://127.0.0.1:9876/proxy`: start `rerun` first);
-every trial of a hardware experiment then streams its control steps there as they happen, as
+`python -m pipeline run EXPERIMENT.yaml --live [URL]` sets the hardware task's `live` to the
+viewer's gRPC address (default Rerun's own, `rerun+http://127.0.0.1:9876/proxy`: start `rerun`
+first); every trial of a hardware experiment then streams its control steps there as they happen, as
 well as writing its recording at the end. A step only hands its row to a queue; a thread of
 its own builds the Rerun messages (about 1 ms a step, with spikes of several ms: not on the
 control loop) and the SDK sends them from its own. A full queue drops the step (counted), so
@@ -28,7 +28,6 @@ import rerun.blueprint as rrb
 from common.colors import COLORS
 from formulations.pusher_slider.model import footprint
 
-LIVE_ENV = "STC_CIP_LIVE"
 FLUSH_S = 2.0  # how long a trial's end waits for the viewer to take the rest, s (plus the
 # SDK's own connection timeout when no viewer ever answered)
 QUEUE_STEPS = 300  # steps waiting to be logged before new ones are dropped (10 s at 30 Hz)

@@ -11,13 +11,15 @@ import json
 from pathlib import Path
 from typing import Iterator
 
+import numpy as np
+
 from mcap.exceptions import EndOfFile, McapError
 from mcap.records import Channel, Message
 from mcap.stream_reader import StreamReader
 from mcap.writer import Writer
 
 from hardware.bus import TOPICS
-from hardware.messages import PoseStamped, Status, TwistStamped, seconds
+from hardware.messages import PoseStamped, Status, TwistStamped, planar, seconds
 
 _TIME = "int32 sec\nuint32 nanosec\n"
 _HEADER = "builtin_interfaces/Time stamp\nstring frame_id\n"
@@ -114,3 +116,23 @@ def _whole_messages(f) -> list:
     except (EndOfFile, McapError):  # the record the kill cut short ends the file
         pass
     return out
+
+
+def observed(path: Path) -> dict:
+    """What a real rig's trial is judged on, from its log: the tracker's block poses (n, 3) at
+    their capture stamps t (n,), the pusher's positions (n, 2) interpolated to them, no pushes
+    known (world frame, m, rad, s)."""
+    block, pusher = [], []
+    for topic, _, msg in read(path):
+        if topic == "block_pose":
+            block.append(planar(msg))
+        elif topic == "pusher_pose":
+            pusher.append(planar(msg))
+    t = np.array([b[0] for b in block])
+    poses = np.array([b[1] for b in block]).reshape(-1, 3)
+    poses[:, 2] = np.unwrap(poses[:, 2])
+    pt = np.array([p[0] for p in pusher])
+    pxy = np.array([p[1][:2] for p in pusher]).reshape(-1, 2)
+    at = np.stack([np.interp(t, pt, pxy[:, i]) for i in range(2)], axis=1) if len(pt) else \
+        np.full((len(t), 2), np.nan)
+    return {"t": t, "block": poses, "pusher": at, "pushes": np.zeros((0, 5))}

@@ -1,6 +1,6 @@
 """The stage's estimator and controller run offline on a trial's MCAP log (hardware.mcap_log):
 
-    python -m hardware.replay EXPERIMENT.yaml CONDITION TRIAL.mcap
+    python -m pipeline replay EXPERIMENT.yaml CONDITION TRIAL.mcap
 
 The log's received messages are delivered as the live stage polled them, each control step
 runs at its logged time with the clock reading, when its command goes out, the logged
@@ -10,8 +10,6 @@ time (its logged status says so): after it the warm starts part.
 """
 from __future__ import annotations
 
-import argparse
-import sys
 from collections import deque
 from pathlib import Path
 from typing import Callable
@@ -91,25 +89,3 @@ def replay(log: Path, make_stage: Callable, scale: float) -> list[dict]:
                         "time_limited": any(s in record["status"] for s in TIME_LIMITED),
                         "phase": record["phase"]})
     return out
-
-
-def main(argv: list[str] | None = None) -> int:
-    from pipeline.config import load_experiment
-    from pipeline.tasks.hw_pushing import make_stage
-    ap = argparse.ArgumentParser(prog="python -m hardware.replay", description=__doc__.split("\n")[0])
-    ap.add_argument("experiment", type=Path)
-    ap.add_argument("condition")
-    ap.add_argument("log", type=Path)
-    args = ap.parse_args(argv)
-    cond = load_experiment(args.experiment).condition(args.condition)
-    steps = replay(args.log, lambda link, clock: make_stage(cond, link, clock, limit_solves=False),
-                   cond.task.rig.time_scale)
-    limited = next((k for k, s in enumerate(steps) if s["time_limited"]), len(steps))
-    diff = [float(np.max(np.abs(s["logged"] - s["replayed"]))) for s in steps[:limited]]
-    print(f"{len(steps)} commands; compared up to the first time-limited solve: {limited}; "
-          f"largest difference {max(diff, default=0.0):.3g} m/s")
-    return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

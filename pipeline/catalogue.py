@@ -16,7 +16,12 @@ def catalogue() -> str:
     lines = ["task kinds:"]
     for k in TASKS.all().values():
         lines.append(f"  {k.name:<14} formulations: {', '.join(sorted(k.formulations))}; "
-                     f"{'episodes; ' if k.episodes else ''}{_status(k.availability())}")
+                     f"{'episodes; ' if k.episodes else ''}"
+                     + "".join(f"commands: {', '.join(n for n, _ in k.commands)}; "
+                               for _ in k.commands[:1])
+                     + "".join(f"run flags: {', '.join(f.flag for f in k.run_flags)}; "
+                               for _ in k.run_flags[:1])
+                     + _status(k.availability()))
     lines.append("formulation kinds:")
     for k in FORMULATIONS.all().values():
         lines.append(f"  {k.name:<14} builds {k.problem_kind} problems; "

@@ -1,9 +1,11 @@
 """Command line: python -m pipeline check|run|report|diff FILE [options], or
-python -m pipeline list (every registered task kind, formulation, solver and plant)."""
+python -m pipeline list (every registered task kind, formulation, solver and plant), or a
+task kind's own command (`python -m pipeline list` names them; the hardware kind's are
+dry-run and replay). A task kind adds its flags to `run` (the hardware kind: --rig, --live)."""
 from __future__ import annotations
 
 import argparse
-import os
+import importlib
 import re
 import socket
 import sys
@@ -11,11 +13,11 @@ import tempfile
 import time
 from pathlib import Path
 
-from hardware.live_view import DEFAULT_URL, LIVE_ENV
 from pipeline.config import ConfigError, Experiment, load_experiment
 from pipeline.executor import default_workers
 from pipeline.provenance import ROOT
 from pipeline.store import UnreadableResults
+from pipeline.tasks.registry import TASKS, RunFlag
 
 RESULTS = ROOT / "results"
 REFERENCE = RESULTS / "reference"
@@ -187,7 +189,30 @@ def cmd_diff(exp: Experiment, args) -> int:
     return 0 if result.ok else 1
 
 
+def task_kind_flags() -> dict[str, tuple[RunFlag, list[str]]]:
+    """Every task kind's `run` flags: flag -> (its spec, the kinds that declare it)."""
+    flags: dict[str, tuple[RunFlag, list[str]]] = {}
+    for kind in TASKS.all().values():
+        for spec in kind.run_flags:
+            flags.setdefault(spec.flag, (spec, []))[1].append(kind.name)
+    return flags
+
+
+def task_kind_commands() -> dict[str, str]:
+    """Every task kind's own commands: name -> "module:function"."""
+    return {name: target for kind in TASKS.all().values() for name, target in kind.commands}
+
+
+def run_command(target: str, argv: list[str]) -> int:
+    module, function = target.split(":")
+    return getattr(importlib.import_module(module), function)(argv)
+
+
 def main(argv: list[str] | None = None) -> int:
+    argv = sys.argv[1:] if argv is None else argv
+    commands = task_kind_commands()
+    if argv and argv[0] in commands:
+        return run_command(commands[argv[0]], argv[1:])
     ap = OneLineParser(prog="python -m pipeline", description=__doc__)
     ap.add_argument("command", choices=["check", "run", "report", "diff", "list"])
     ap.add_argument("file", nargs="?", help="experiment YAML (not for list)")
@@ -204,13 +229,11 @@ def main(argv: list[str] | None = None) -> int:
                     "results/reference/)")
     ap.add_argument("--rtol", type=positive_float, default=1e-6,
                     help="diff: relative tolerance of floating-point columns (default 1e-6)")
-    ap.add_argument("--rig", choices=["sim", "dds"],
-                    help="hardware experiments: run against the simulated rig or the rig on "
-                         "DDS (the YAML's rig section gives its domain and namespace)")
-    ap.add_argument("--live", nargs="?", const=DEFAULT_URL, metavar="URL",
-                    help="hardware experiments: stream each trial's control steps to the Rerun "
-                         f"viewer at URL as they happen (default {DEFAULT_URL}; start `rerun` "
-                         "first); the trials run again rather than come from the cache")
+    flags = task_kind_flags()
+    for flag, (spec, kinds) in flags.items():
+        note = "; the trials run again rather than come from the cache" if spec.recompute else ""
+        ap.add_argument(flag, **{**spec.options, "help": f"{', '.join(kinds)} experiments: "
+                                 f"{spec.options.get('help', '')}{note}"})
     ap.add_argument("--skip-unavailable", action="store_true",
                     help="run conditions whose solvers are available, report the rest skipped")
     try:
@@ -232,17 +255,20 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     try:
         exp = load_experiment(args.file)
-        kinds = {c.task.kind for c in exp.conditions} - {"hw_pushing"}
-        for flag, given in (("--rig", args.rig), ("--live", args.live)):
-            if given and kinds:
-                print(f"error: {flag} applies to hardware experiments (task kind hw_pushing), "
-                      f"not {', '.join(sorted(kinds))}", file=sys.stderr)
+        override: dict = {}
+        for flag, (spec, declared) in flags.items():
+            given = getattr(args, flag.lstrip("-").replace("-", "_"))
+            if given is None:
+                continue
+            others = {c.task.kind for c in exp.conditions} - set(declared)
+            if others:
+                print(f"error: {flag} applies to experiments of task kind "
+                      f"{', '.join(declared)}, not {', '.join(sorted(others))}", file=sys.stderr)
                 return 2
-        if args.rig:
-            exp = load_experiment(args.file, {"rig": {"kind": args.rig}})
-        if args.live:
-            os.environ[LIVE_ENV] = args.live  # read by every trial, in whatever process
-            args.force = True
+            override.update(spec.task_override(given))
+            args.force = args.force or spec.recompute
+        if override:
+            exp = load_experiment(args.file, override)
     except ConfigError as exc:
         print(f"{args.file}: {len(exc.errors)} error(s):", file=sys.stderr)
         for e in exc.errors:

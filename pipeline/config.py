@@ -27,7 +27,7 @@ from pipeline.data_files import BASE_DIR
 from pipeline.tasks.registry import TASKS, TaskKind
 from solvers.native_options import refusal
 from solvers.registry import get_backend
-from solvers.settings import SolverConfig
+from solvers.config import SolverConfig
 
 
 class _Loader(yaml.SafeLoader):
@@ -164,9 +164,13 @@ class ReportConfig(Strict):
     baseline: str | None = None
     pairs: list[tuple[str, str]] = Field(
         [], description="further (condition, condition) pairs to test on the same trials")
-    layout: Literal["rows", "table1"] = Field(
-        "rows", description="table1: also the paper's Table 1 layout, conditions as columns, "
-                            "times over solver-converged and over successful runs")
+    layout: str = Field(
+        "rows", description="'rows', or a layout of the conditions' task kind drawn after the "
+                            "condition table (the arm pushing kind's 'table1': the paper's "
+                            "Table 1, conditions as columns)")
+    figures: list[str] = Field(
+        [], description="the figures (files under results/) drawn from this experiment's "
+                        "rows, linked from results/REPORT.md")
     paper: dict[str, dict[str, float]] = {}
     paper_note: str = ""
     setups: Setups | None = None
@@ -214,6 +218,11 @@ class Experiment(Strict):
             raise ValueError(f"report.metrics names {', '.join(map(repr, missing))}, which the "
                              f"task kinds of these conditions do not record; they record: "
                              f"{', '.join(sorted(offered))}")
+        layouts = {"rows"} | {n for c in self.conditions for n, _ in c.task_kind.layouts}
+        if self.report.layout not in layouts:
+            kinds = sorted({c.task.kind for c in self.conditions})
+            raise ValueError(f"report.layout {self.report.layout!r} is not a layout of task kind "
+                             f"{', '.join(kinds)}; layouts: {', '.join(sorted(layouts))}")
         return self
 
     def condition(self, name: str) -> Condition:
@@ -315,7 +324,8 @@ def _read_raw(path: Path, seen: tuple[Path, ...] = ()) -> dict:
     what differs; lists are replaced, a variant that
     names `conditions` or `grids` replaces the base's whole set of both, one that names
     `condition_changes` changes the named conditions only, and `drop_conditions` drops the
-    named ones)."""
+    named ones). The base's `report.figures` stay the base's: they are drawn from its own rows.
+    """
     try:
         raw = yaml.load(path.read_text(encoding="utf-8"), Loader=_Loader)
     except FileNotFoundError:
@@ -345,6 +355,8 @@ def _read_raw(path: Path, seen: tuple[Path, ...] = ()) -> dict:
         raise ConfigError([f"{path}: name: required in a variant (extends: {parent}); without "
                            f"a name of its own its results would go to its base's folder, "
                            f"results/{base.get('name', '<base>')}/, among the base's rows"])
+    if isinstance(base.get("report"), dict):
+        base["report"].pop("figures", None)
     inherited = None
     if "conditions" in raw or "grids" in raw:
         base.pop("conditions", None)

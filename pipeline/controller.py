@@ -22,7 +22,7 @@ import numpy as np
 from formulations.registry import FORMULATIONS
 from solvers.problems import advance
 from solvers.registry import get_solver
-from solvers.settings import SolverConfig
+from solvers.config import SolverConfig
 
 STAGE_SNAP = 1e-9  # elapsed / h within this of a whole number of stages counts as one
 

@@ -101,45 +101,13 @@ def condition_table(df: pd.DataFrame, exp: Experiment) -> pd.DataFrame:
     return pd.DataFrame(out)
 
 
-TABLE1_PAPER = (("time_avg_s", "time avg (s)"), ("time_min_s", "time min (s)"),
-                ("time_max_s", "time max (s)"), ("success_rate", "success rate"))
-
-
-def table1_layout(df: pd.DataFrame, exp: Experiment, heading: str = "##") -> list[str]:
-    """The paper's Table 1 layout: one column per condition; time avg / min / max (s) over the
-    runs the solver reports converged (the paper's statistic) with the paper's figure beside
-    ours, the converged and success rates, and the same times over successful runs."""
-    names = [c.name for c in exp.conditions if (df.condition == c.name).any()]
-    rows: dict[str, list[str]] = {}
-
-    def cell(v: float, rate: bool = False) -> str:
-        return "" if v is None or np.isnan(v) else (f"{100 * v:.0f}%" if rate else f"{v:.2f}")
-
-    for name in names:
-        d = df[df.condition == name]
-        conv = d.solver_success.astype(bool).to_numpy()
-        ok = d.success.astype(bool).to_numpy()
-        paper = exp.report.paper.get(name, {})
-        for label, values, mask in (("converged", d[TIME].to_numpy(float), conv),
-                                    ("successful", d[TIME].to_numpy(float), ok)):
-            t = values[mask]
-            for key, stat in (("avg", np.mean), ("min", np.min), ("max", np.max)):
-                mine = cell(stat(t) if t.size else np.nan)
-                theirs = cell(paper.get(f"time_{key}_s", np.nan)) if label == "converged" else ""
-                rows.setdefault(f"time {key} over {label} runs (s)", []).append(
-                    f"{mine} ({theirs})" if theirs else mine)
-        rows.setdefault("converged rate", []).append(cell(conv.mean(), rate=True))
-        success = paper.get("success_rate", np.nan)
-        rows.setdefault("success rate", []).append(
-            cell(ok.mean(), rate=True) + (f" ({cell(success, rate=True)})"
-                                          if not np.isnan(success) else ""))
-        rows.setdefault("trials", []).append(str(len(d)))
-    header = ["| | " + " | ".join(names) + " |", "|---|" + "---|" * len(names)]
-    body = [f"| {k} | " + " | ".join(v) + " |" for k, v in rows.items()]
-    return [f"{heading} As the paper's Table 1", "",
-            "Times are the solver's over the runs it reports converged, as the paper's; the "
-            "paper's figure in brackets (its CPU: AMD Ryzen 7 2700X). Success adds the task's "
-            "checks to the solver's word.", "", *header, *body, ""]
+def task_kind_layout(df: pd.DataFrame, exp: Experiment, heading: str = "##") -> list[str]:
+    """The report layout `report.layout` names, from its conditions' task kind (none for
+    'rows')."""
+    if exp.report.layout == "rows":
+        return []
+    layouts = {name: draw for c in exp.conditions for name, draw in c.task_kind.layouts}
+    return layouts[exp.report.layout](df, exp, heading)
 
 
 def paired_tests(df: pd.DataFrame, exp: Experiment) -> list[str]:
@@ -226,8 +194,7 @@ def write_report(exp: Experiment, out_dir: Path) -> tuple[Path, str]:
     df, _ = results_only(df)
     if exp.report.setups is not None:
         lines += setups_layout(df, exp)
-    if exp.report.layout == "table1":
-        lines += table1_layout(df, exp)
+    lines += task_kind_layout(df, exp)
     lines += paired_tests(df, exp)
     if len(failures):
         lines += ["## Most common failure reasons", ""]

@@ -10,19 +10,12 @@ import numpy as np
 
 from pipeline.cli import RESULTS
 from pipeline.config import load_experiment
-from pipeline.report import condition_table, results_only, table1_layout, write_report
+from pipeline.report import condition_table, results_only, task_kind_layout, write_report
 from pipeline.setups import setups_layout
 from pipeline.store import ResultsMissing, UnreadableResults, load_table
 
 SHOWN = ("condition", "trials", "success_rate", "time_avg_s", "time_min_s", "time_max_s",
          "time_median_s", "time_sgm_all_s", "iterations_median")
-
-
-# the figures `make reproduce` draws, by the experiments whose rows they are drawn from
-FIGURES_FROM = {"fig3_line": ("fig3.png",), "fig3_eight": ("fig3.png", "fig4a.png"),
-                "contact_candidates": ("candidates.png",), "hw_line": ("hardware.png",),
-                "hw_circle": ("hardware.png",), "hw_letters": ("hardware.png",),
-                "hw_camera_study": ("camera.png",)}
 
 
 def _cell(v) -> str:
@@ -47,7 +40,7 @@ def section(yaml_path: str) -> list[str]:
     rows, _ = results_only(rows)
     paper_cols = [c for c in table.columns if c.startswith("paper_")]
     cols = list(SHOWN) + [f"{m}_mean" for m in exp.report.metrics] + paper_cols
-    figures = [f for f in FIGURES_FROM.get(exp.name, ()) if (RESULTS / f).exists()]
+    figures = [f for f in exp.report.figures if (RESULTS / f).exists()]
     lines += [f"Full table with statistics and provenance: [{md.relative_to(RESULTS)}]"
               f"({md.relative_to(RESULTS)}) (also `.csv`, `.tex`)." +
               "".join(f" Figure: [{f}]({f})." for f in figures), "",
@@ -58,8 +51,8 @@ def section(yaml_path: str) -> list[str]:
         lines += ["", f"Paper: {exp.report.paper_note.strip()}"]
     if exp.report.setups is not None:
         lines += [""] + setups_layout(rows, exp, heading="###")
-    if exp.report.layout == "table1":
-        lines += [""] + table1_layout(rows, exp, heading="###")
+    layout = task_kind_layout(rows, exp, heading="###")
+    lines += [""] + layout if layout else []
     return lines + [""]
 
 

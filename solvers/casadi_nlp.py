@@ -15,20 +15,28 @@ import os
 import tempfile
 import time
 from functools import lru_cache
-from typing import Callable
+from typing import Callable, Literal
 
 import casadi as ca
 import numpy as np
+from pydantic import Field
 
 from solvers.compiled_stages import derivative_functions
 from solvers.problems import NlpProblem
 from solvers.native_options import nlp_refusal, type_refusal
-from solvers.registry import SolverBackend, check_optional_settings, register
+from solvers.registry import SolverBackend, register
 from solvers.result import SolveResult
-from solvers.settings import SolverSettings
+from solvers.settings import Setting
 
 _CACHE: dict[tuple, ca.Function] = {}
 _CARRIES_STATE: set[tuple] = set()  # cached solvers whose next solve depends on their last
+
+
+JIT = Setting("jit", bool, Field(False, description=(
+    "the problem's functions compiled with gcc -O3 before the first solve (JIT_OPTIONS)")))
+OBJECTIVE_SCALING = Setting("objective_scaling", Literal["none", "gradient"], Field(
+    "none", description="'gradient' scales the objective by IPOPT's gradient-based rule "
+    "(objective_scale), for solvers without NLP scaling of their own"))
 
 
 def forget_stateful_solvers() -> None:
@@ -111,9 +119,7 @@ def make_solve(name: str, option_map: Callable, carries_state: Callable[[dict], 
     whether a solver built with those options gives results that depend on its earlier solves
     (then it is dropped at each trial's start); `compiled_derivatives(problem)` gives the
     plugin's options that hand it the compiled stage derivatives (solvers.compiled_stages)."""
-    def solve(problem: NlpProblem, settings: SolverSettings,
-              time_limit_s: float | None = None) -> SolveResult:
-        check_optional_settings(name, settings)
+    def solve(problem: NlpProblem, settings, time_limit_s: float | None = None) -> SolveResult:
         plugin, opts = option_map(settings.tol, settings.max_iter, dict(settings.options),
                                   time_limit_s, problem)
         if settings.jit:
@@ -182,17 +188,17 @@ def make_solve(name: str, option_map: Callable, carries_state: Callable[[dict], 
     return solve
 
 
-def register_casadi(name: str, plugin: str, option_map: Callable, optional: tuple[str, ...],
+def register_casadi(name: str, plugin: str, option_map: Callable, settings: tuple[Setting, ...],
                     quiet: dict, carries_state: Callable[[dict], bool] = lambda opts: False,
                     compiled_derivatives: Callable[[NlpProblem], dict] = derivative_functions,
                     option_types: Callable[[], dict[str, str]] = dict) -> None:
-    """Register the CasADi NLP backend `name` (nlpsol plugin `plugin`); `option_types` gives
-    the solver's options and their types (native_options.type_refusal), checked before the
-    probe solve."""
+    """Register the CasADi NLP backend `name` (nlpsol plugin `plugin`), taking `jit` and
+    `settings`; `option_types` gives the solver's options and their types
+    (native_options.type_refusal), checked before the probe solve."""
     solve = make_solve(name, option_map, carries_state, compiled_derivatives)
     register(SolverBackend(name=name, problem_kind="nlp", solve=solve,
                            availability=lambda: _plugin_reason(plugin),
-                           optional_settings=frozenset(optional),
+                           settings=(JIT, *settings),
                            check_options=lambda s: type_refusal(name, s.options,
                                                                 option_types())
                            or nlp_refusal(solve, s),

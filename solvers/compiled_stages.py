@@ -26,15 +26,29 @@ import sys
 import tempfile
 from functools import lru_cache
 from pathlib import Path
+from typing import Literal
 
 import casadi as ca
 import numpy as np
+from pydantic import Field
 
 from solvers.problems import NlpProblem, StageBlock
+from solvers.settings import Setting
 
 CACHE_ENV = "STC_CIP_COMPILED_DIR"
 OPT_ENV = "STC_CIP_GCC_OPT"
 _FUNCTIONS: dict[str, dict[str, ca.Function]] = {}
+
+
+def _one_compilation(config) -> None:
+    if getattr(config, "jit", False) and config.derivatives == "compiled_stages":
+        raise ValueError("jit and derivatives: compiled_stages both compile the problem; "
+                         "choose one")
+
+
+DERIVATIVES = Setting("derivatives", Literal["symbolic", "compiled_stages"], Field(
+    "symbolic", description="'compiled_stages' assembles the problem's derivatives from one "
+    "stage's, compiled (solvers.compiled_stages)"), check=_one_compilation)
 
 
 def gcc_flags() -> tuple[str, ...]:

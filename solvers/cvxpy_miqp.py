@@ -4,8 +4,13 @@ takes most of a second), so NLP-only runs do not pay for it."""
 from __future__ import annotations
 
 import numpy as np
+from pydantic import Field
 
 from solvers.result import SolveResult
+from solvers.settings import Setting
+
+MIP_GAP = Setting("mip_gap", float, Field(1e-4, ge=0, description=(
+    "the relative MIP gap at which the branch and bound stops")))
 
 
 def miqp_result(miqp, problem, solution, status_ok: bool, wall: float, gap: float,

@@ -3,8 +3,8 @@
 `objective_scaling: gradient`."""
 from __future__ import annotations
 
-from solvers.casadi_nlp import register_casadi
-from solvers.compiled_stages import cached_functions
+from solvers.casadi_nlp import OBJECTIVE_SCALING, register_casadi
+from solvers.compiled_stages import DERIVATIVES, cached_functions
 from solvers.problems import NlpProblem
 
 # native options for CasADi's Fatrop interface rather than Fatrop itself: the Lagrangian
@@ -22,5 +22,5 @@ def fatrop_options(tol: float, max_iter: int, native: dict, time_limit_s: float 
                       **interface}
 
 
-register_casadi("fatrop", "fatrop", fatrop_options, optional=("objective_scaling", "derivatives"),
+register_casadi("fatrop", "fatrop", fatrop_options, settings=(OBJECTIVE_SCALING, DERIVATIVES),
                 quiet={"print_level": 0}, compiled_derivatives=cached_functions)

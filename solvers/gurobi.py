@@ -6,7 +6,7 @@ from __future__ import annotations
 import time
 
 
-from solvers.cvxpy_miqp import miqp_result
+from solvers.cvxpy_miqp import MIP_GAP, miqp_result
 from solvers.native_options import gurobi_refusal
 from solvers.registry import SolverBackend, register
 from solvers.result import SolveResult
@@ -60,4 +60,4 @@ def solve_gurobi(miqp, settings: SolverSettings, time_limit_s: float | None = No
 
 register(SolverBackend(name="gurobi", problem_kind="miqp", solve=solve_gurobi,
                        availability=_gurobi_availability, check_options=gurobi_refusal,
-                       quiet_options={"OutputFlag": 0}))
+                       quiet_options={"OutputFlag": 0}, settings=(MIP_GAP,)))

@@ -8,6 +8,7 @@ import sys
 from functools import lru_cache
 
 from solvers.casadi_nlp import register_casadi
+from solvers.compiled_stages import DERIVATIVES
 from solvers.problems import NlpProblem
 
 
@@ -49,5 +50,5 @@ def ipopt_option_types() -> dict[str, str]:
 TYPE = re.compile(r"this (integer|real|string) option")
 
 
-register_casadi("ipopt", "ipopt", ipopt_options, optional=("derivatives",),
+register_casadi("ipopt", "ipopt", ipopt_options, settings=(DERIVATIVES,),
                 quiet={"print_level": 0}, option_types=ipopt_option_types)

@@ -7,7 +7,7 @@ from __future__ import annotations
 import time
 import warnings
 
-from solvers.cvxpy_miqp import miqp_result
+from solvers.cvxpy_miqp import MIP_GAP, miqp_result
 from solvers.native_options import scip_refusal
 from solvers.registry import SolverBackend, register
 from solvers.result import SolveResult
@@ -46,4 +46,5 @@ def solve_scip(miqp, settings: SolverSettings, time_limit_s: float | None = None
 
 
 register(SolverBackend(name="scip", problem_kind="miqp", solve=solve_scip,
-                       availability=_scip_availability, check_options=scip_refusal))
+                       availability=_scip_availability, check_options=scip_refusal,
+                       settings=(MIP_GAP,)))

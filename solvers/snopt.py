@@ -20,16 +20,22 @@ from pathlib import Path
 
 import casadi as ca
 import numpy as np
+from pydantic import Field
 
-from solvers.problems import NlpProblem
 from solvers.casadi_nlp import bound_violation
-from solvers.compiled_stages import derivative_functions
+from solvers.compiled_stages import DERIVATIVES, derivative_functions
 from solvers.native_options import nlp_refusal, type_refusal
-from solvers.registry import SolverBackend, check_optional_settings, register
+from solvers.problems import NlpProblem
+from solvers.registry import SolverBackend, register
 from solvers.result import SolveResult
+from solvers.settings import Setting
 from solvers.snopt_blocks import chain, row_blocks
 from solvers.snopt_options import TYPES as SNOPT_TYPES
-from solvers.settings import SolverSettings
+
+CONSTRAINT_BLOCK_COLUMNS = Setting("constraint_block_columns", int, Field(
+    0, ge=0, description="the constraint handed to Drake in contiguous row blocks, each bound "
+    "to the columns its rows use, at most this many (or the widest row's); 0: one block over "
+    "every column (solvers.snopt_blocks)"))
 
 _CACHE: dict[str, tuple] = {}
 
@@ -78,7 +84,6 @@ def solve(problem: NlpProblem, settings: SolverSettings,
     from pydrake.solvers import CommonSolverOption, MathematicalProgram, SnoptSolver, SolverOptions
 
     t_build = time.perf_counter()
-    check_optional_settings("snopt", settings)
     f_fun, g_fun, pattern = _functions(problem, settings.derivatives)
     p_val = problem.p_value
     prog = MathematicalProgram()
@@ -175,6 +180,6 @@ class VerificationClock:
 
 
 register(SolverBackend(name="snopt", problem_kind="nlp", solve=solve, availability=_availability,
-                       optional_settings=frozenset({"derivatives", "constraint_block_columns"}),
+                       settings=(DERIVATIVES, CONSTRAINT_BLOCK_COLUMNS),
                        check_options=lambda s: type_refusal("SNOPT", s.options, SNOPT_TYPES)
                        or nlp_refusal(solve, s)))

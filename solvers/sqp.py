@@ -4,8 +4,20 @@ Gauss-Newton Hessian (`hessian`), a fixed number of iterations as a success
 (`real_time_iteration`), `objective_scaling`."""
 from __future__ import annotations
 
-from solvers.casadi_nlp import register_casadi
+from typing import Literal
+
+from pydantic import Field
+
+from solvers.casadi_nlp import OBJECTIVE_SCALING, register_casadi
 from solvers.problems import NlpProblem
+from solvers.settings import Setting
+
+HESSIAN = Setting("hessian", Literal["exact", "gauss_newton"], Field(
+    "exact", description="'gauss_newton' uses the cost's Hessian alone "
+    "(solvers.casadi_nlp.gauss_newton_hessian)"))
+REAL_TIME_ITERATION = Setting("real_time_iteration", bool, Field(
+    False, description="stopping at max_iter is a success (the last iterate used): a fixed "
+    "number of iterations per control step"))
 
 QP_OPTIONS = {  # per QP solver of sqpmethod, as functions of the NLP tolerance
     "osqp": lambda tol: {"osqp": {"verbose": False, "eps_abs": tol * 1e-2, "eps_rel": tol * 1e-2,
@@ -35,6 +47,6 @@ def with_osqp(opts: dict) -> bool:
 
 
 register_casadi("sqp", "sqpmethod", sqp_options,
-                optional=("hessian", "real_time_iteration", "objective_scaling"),
+                settings=(HESSIAN, REAL_TIME_ITERATION, OBJECTIVE_SCALING),
                 quiet={"print_iteration": False, "print_header": False, "print_status": False},
                 carries_state=with_osqp)

@@ -187,6 +187,7 @@ def test_the_friction_check_is_coulombs_law_on_the_pyramid(ft, slip, violation):
     assert got.item() == pytest.approx(violation)
 
 
+@pytest.mark.slow  # real time or a long run: make test-slow
 def test_a_solved_translation_plan_has_no_phantom_force(translation):
     cond = translation.condition("ipopt_with_ca")
     sample = {"goal_x": 0.656, "goal_y": -0.038}

@@ -4,6 +4,8 @@ import re
 import subprocess
 import sys
 
+import pytest
+
 from conftest import ROOT
 from pipeline.provenance import code_files, code_folders
 
@@ -27,6 +29,7 @@ def test_code_folders_are_the_packages_pyproject_ships():
     assert not any("__pycache__" in f for f in files)
 
 
+@pytest.mark.slow  # real time or a long run: make test-slow
 def test_edited_data_file_or_code_asset_recomputes_and_unrelated_files_keep_the_cache(tree):
     exp = "tests/data/path_small.yaml"
     asset = tree / "formulations" / "pusher_slider" / "scene.json"  # not .py, untracked

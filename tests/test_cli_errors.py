@@ -28,8 +28,8 @@ PROBE = str(DATA / "probe.yaml")
     ("check", ["--only", "nothing*"], "argument --only: 'nothing*' matches no condition"),
     ("diff", ["--rtol", "0"], "argument --rtol: expected a number > 0, got 0"),
     ("run", ["--out", str(ROOT / "results" / "reference")], "argument --out:"),
-    ("run", ["--live"], "--live applies to hardware experiments (task kind hw_pushing), not "),
-    ("run", ["--rig", "sim"], "--rig applies to hardware experiments (task kind hw_pushing), not"),
+    ("run", ["--live"], "--live applies to experiments of task kind hw_pushing, not "),
+    ("run", ["--rig", "sim"], "--rig applies to experiments of task kind hw_pushing, not"),
 ])
 def test_bad_value_is_one_line_naming_the_flag_and_writes_nothing(tmp_path, capsys, command,
                                                                   flags, named):
@@ -54,6 +54,7 @@ def test_damaged_row_is_named_moved_aside_and_recomputed(tmp_path, capsys):
     assert victim.exists() and len(store.rows()) == 3
 
 
+@pytest.mark.slow  # real time or a long run: make test-slow
 def test_damaged_table_report_names_the_file_and_run_rebuilds_it(tmp_path):
     exp = load_experiment(DATA / "probe.yaml")
     run_experiment(exp, tmp_path / "probe", only="ok", quiet=True)
@@ -74,6 +75,7 @@ def test_report_before_any_run_says_so(tmp_path, capsys):
     assert "does not exist: run the experiment first" in capsys.readouterr().err
 
 
+@pytest.mark.slow  # real time or a long run: make test-slow
 def test_ctrl_c_keeps_every_finished_row_marks_the_cut_trial_and_exits_130(tmp_path):
     import os
     import signal

@@ -12,7 +12,7 @@ from pipeline.runner import run_experiment
 from solvers import compiled_stages
 from solvers.compiled_stages import compile_stages, derivative_functions
 from solvers.registry import get_solver
-from solvers.settings import SolverConfig, SolverSettings
+from solvers.config import SolverConfig
 
 ROOT = Path(__file__).resolve().parents[1]
 H, N = 0.1, 4
@@ -162,15 +162,16 @@ def test_a_solve_with_compiled_stages_finds_the_symbolic_solution(solver, tol, g
     if backend.availability() is not None:
         pytest.skip(backend.availability())
     prob = _toy(f"toy solve {solver}", gaps=gaps)
-    symbolic = backend.solve(prob, SolverSettings(tol=tol))
-    compiled = backend.solve(prob, SolverSettings(tol=tol, derivatives="compiled_stages"))
+    symbolic = backend.solve(prob, SolverConfig(name=solver, tol=tol))
+    compiled = backend.solve(prob, SolverConfig(name=solver, tol=tol,
+                                                derivatives="compiled_stages"))
     assert symbolic.success and compiled.success, (symbolic.status, compiled.status)
     np.testing.assert_allclose(compiled.solution, symbolic.solution, atol=1e-6)
 
 
 def test_compiled_stages_is_refused_where_it_cannot_apply():
     with pytest.raises(ValueError, match="jit and derivatives: compiled_stages"):
-        SolverSettings(jit=True, derivatives="compiled_stages")
+        SolverConfig(name="ipopt", jit=True, derivatives="compiled_stages")
     with pytest.raises(ValueError, match="derivatives 'compiled_stages' is supported by solver"):
         SolverConfig(name="sqp", derivatives="compiled_stages")
     with pytest.raises(ValueError, match="built from a stage template"):

@@ -286,3 +286,23 @@ def test_a_variant_without_a_name_is_refused_saying_why(tmp_path):
     nameless = write(tmp_path, "extends: base.yaml\ntrials: 1\n", "nameless.yaml")
     assert any("name: required in a variant (extends: base.yaml)" in e and
                "results/qs_small/" in e for e in errors_of(nameless))
+
+
+def test_a_variant_does_not_inherit_the_figures_drawn_from_its_bases_rows(tmp_path):
+    base = BASE.replace("report: {baseline: cc-ipopt}",
+                        "report: {baseline: cc-ipopt, figures: [base.png]}")
+    assert base != BASE
+    write(tmp_path, base, "base.yaml")
+    assert load_experiment(tmp_path / "base.yaml").report.figures == ["base.png"]
+    variant = load_experiment(write(tmp_path, "extends: base.yaml\nname: v\n", "v.yaml"))
+    assert variant.report.figures == []
+
+
+def test_a_report_layout_must_be_one_its_task_kind_draws(tmp_path):
+    """`report.layout` names a layout of the conditions' task kind (the arm's `table1`)."""
+    bad = write(tmp_path, BASE.replace("report: {baseline: cc-ipopt}",
+                                       "report: {baseline: cc-ipopt, layout: table1}"), "b.yaml")
+    assert any("report.layout 'table1' is not a layout of task kind qs_planning; layouts: rows"
+               in e for e in errors_of(bad))
+    arm = load_experiment(ROOT / "experiments" / "table1_friction.yaml")
+    assert arm.report.layout == "table1"

@@ -27,6 +27,7 @@ def diff(runs, capsys, *extra) -> tuple[int, str]:
     return code, capsys.readouterr().out
 
 
+@pytest.mark.slow  # real time or a long run: make test-slow
 def test_two_runs_agree_apart_from_times_and_timeouts(runs, capsys):
     code, out = diff(runs, capsys)
     assert code == 0, out

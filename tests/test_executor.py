@@ -88,6 +88,7 @@ def test_single_trial_run_matches_full_run(tmp_path):
         assert one.loc[1, col] == pytest.approx(full.loc[1, col], rel=1e-9)
 
 
+@pytest.mark.slow  # real time or a long run: make test-slow
 def test_dask_and_local_give_same_rows(tmp_path):
     exp = load_experiment(DATA / "qs_small.yaml")
     run_experiment(exp, tmp_path / "local", workers=2, quiet=True)

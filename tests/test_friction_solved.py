@@ -16,7 +16,7 @@ from formulations.pusher_slider.model import STICK
 from plants.exact_plant import ExactPlant
 from pipeline.tasks.qs_planning import friction_violation, plan_modes, rollout
 from solvers.registry import get_solver
-from solvers.settings import SolverSettings
+from solvers.config import SolverConfig
 
 P, LIM = SliderParams(), PushingLimits()
 W = TrackingWeights(q=(30, 30, 1, 300), q_n=(6000, 6000, 200, 3000), r=(0.5, 0.5, 0.005))
@@ -31,7 +31,7 @@ def solve(model, py_goal):
     goal = np.array([0.1, 0.0, 0.0, py_goal])
     ref = np.linspace(x0, goal, n + 1).T
     prob = build_pushing_nlp(P, LIM, W, model, h, x0, ref)
-    res = get_solver("ipopt").solve(prob, SolverSettings(options={"print_level": 0}))
+    res = get_solver("ipopt").solve(prob, SolverConfig(name="ipopt", options={"print_level": 0}))
     sol = prob.decode(res.solution)
     return res, sol["x"], inputs_of(sol)
 

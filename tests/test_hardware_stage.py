@@ -20,7 +20,8 @@ from hardware.stage import Stage, StageParams
 from pipeline.config import load_experiment
 from pipeline.tasks import hw_pushing
 from pipeline.recording import read_series
-from pipeline.tasks.hw_pushing import make_stage
+from pipeline.tasks.hw_stage import make_stage
+from pipeline.tasks.pushing.recovery import per_push_text, recoveries
 from pipeline.tasks.hw_recording import record_hardware
 from conftest import descendant_pids
 
@@ -197,6 +198,7 @@ def _condition(**changes):
     return cond.model_copy(update={"task": type(cond.task).model_validate(task)})
 
 
+@pytest.mark.slow  # real time or a long run: make test-slow
 def test_a_short_line_against_the_simulated_rig_completes_and_tracks(tmp_path):
     out = hw_pushing.run(_condition(), {}, 300)
     m = out.metrics
@@ -238,6 +240,7 @@ def test_a_short_line_against_the_simulated_rig_completes_and_tracks(tmp_path):
         m["tracking_error_max_m"], abs=0.01)
 
 
+@pytest.mark.slow  # real time or a long run: make test-slow
 def test_the_controller_sees_the_tracker_not_the_truth():
     """With 5 mm of tracker noise the stage's estimate is 5 mm off the truth: the rig's true
     pose never reaches it."""
@@ -247,6 +250,7 @@ def test_the_controller_sees_the_tracker_not_the_truth():
     assert out.metrics["estimation_error_mean_m"] > 0.003
 
 
+@pytest.mark.slow  # real time or a long run: make test-slow
 def test_a_stale_pose_stops_the_trial_before_anything_is_pushed():
     out = hw_pushing.run(_condition(**{"rig.sim.profile.tracker.latency_s": 0.5,
                                        "stage.safety.pose_age_max_s": 0.25}), {}, 300)
@@ -255,6 +259,7 @@ def test_a_stale_pose_stops_the_trial_before_anything_is_pushed():
     assert out.metrics["control_steps"] == 0
 
 
+@pytest.mark.slow  # real time or a long run: make test-slow
 def test_missed_deadlines_are_counted_answered_and_stop_the_trial_when_repeated():
     """A period no solve fits in: every solve runs out of time, the previous plan's input is
     sent instead (the pusher keeps pushing), the misses and the skipped boundaries are counted,
@@ -297,31 +302,33 @@ def test_a_bad_path_file_is_refused_before_anything_moves(tmp_path, content, exp
     assert "letter_e.csv" in message or expected.startswith("leaves")  # the path's own file
 
 
-def _external_rig(cond, folder: Path, seconds: float):
-    """The simulated rig started on its own, as a ROS 2 rig would be: (process, namespace);
-    its arming token is in folder/setup.json."""
+def _external_rig(cond, seconds: float):
+    """The simulated rig started on its own, as a ROS 2 rig would be (hardware.rig's
+    SimulatedRig: its namespace and arming token)."""
     from hardware.clock import RigClock
-    proc, setup = hw_pushing._start_rig(cond.task, RigClock(cond.task.rig.time_scale), folder,
-                                        seconds)
-    return proc, setup["namespace"]
+    from hardware.rig import SimulatedRig
+    from pipeline.tasks.pushing.targets import reference
+    start = reference(cond.task.reference, np.array([0.0]), cond.task.slider)[0][:3, 0]
+    rig = SimulatedRig(cond.task.rig, RigClock(cond.task.rig.time_scale), start, seconds)
+    rig.start()
+    return rig
 
 
+@pytest.mark.slow  # real time or a long run: make test-slow
 def test_a_trial_against_a_rig_on_dds_runs_judged_on_the_trackers_poses(tmp_path):
     """The stage against a rig it did not start (`rig.kind: dds`, as `--rig dds`): the same
     stage and rows, judged on the tracker's poses (no truth, so no estimation error); its
     rows are never taken from the cache."""
     sim = _condition(**{"rig.sim.profile.time_scale": 1.0})
-    proc, namespace = _external_rig(sim, tmp_path, 120.0)  # room for a slow solver build
+    rig = _external_rig(sim, 120.0)  # room for a slow solver build
     try:
-        token = __import__("json").loads((tmp_path / "setup.json").read_text())["token"]
-        dds = _condition(**{"rig.kind": "dds", "rig.namespace": namespace,
-                            "rig.dds.loopback": True, "rig.dds.token": token,
+        dds = _condition(**{"rig.kind": "dds", "rig.namespace": rig.namespace,
+                            "rig.dds.loopback": True, "rig.dds.token": rig.token,
                             "rig.sim.profile.time_scale": 1.0,
                             "success.tracking_error_mean_m": 1.0})
         out = hw_pushing.run(dds, {}, 300)
     finally:
-        proc.terminate()
-        proc.wait(timeout=30)
+        rig.stop()
     m = out.metrics
     assert m["stops"] == "" and m["control_steps"] > 5, m["failure_reason"]
     assert np.isnan(m["estimation_error_mean_m"]) and np.isfinite(m["tracking_error_mean_m"])
@@ -331,27 +338,27 @@ def test_a_trial_against_a_rig_on_dds_runs_judged_on_the_trackers_poses(tmp_path
     assert kind.cacheable(dds) is False and kind.cacheable(sim) is True
 
 
-def test_the_dry_run_measures_the_rig_and_moves_nothing(tmp_path):
+@pytest.mark.slow  # real time or a long run: make test-slow
+def test_the_dry_run_measures_the_rig_and_moves_nothing():
     from hardware.bus import Bus
     from hardware.clock import RigClock
     from hardware.dry_run import ArrivalLog, dry_run
     from hardware.stage import RigLink
     cond = _condition()
-    proc, namespace = _external_rig(cond, tmp_path, 20.0)
+    rig = _external_rig(cond, 20.0)
     try:
         clock = RigClock(cond.task.rig.time_scale)
-        link = RigLink(Bus(cond.task.rig.domain, namespace), clock, ArrivalLog())
+        link = RigLink(Bus(cond.task.rig.domain, rig.namespace), clock, ArrivalLog())
         figures = dry_run(link, clock, 2.0, cond.task.stage.period_s)
     finally:
-        proc.terminate()
-        proc.wait(timeout=30)
+        truth = rig.stop().poses
     assert figures["block_pose"]["messages"] > 10 and figures["pusher_pose"]["messages"] > 10
     assert figures["block_pose"]["age_min_s"] >= 0.0  # the tracker's latency and the polling
     assert figures["rig_status"]["heartbeats_missed"] == 0
-    truth = np.load(tmp_path / "truth.npz")
     assert np.ptp(truth["pusher"][:, 0]) < 1e-6 and np.ptp(truth["pusher"][:, 1]) < 1e-6
 
 
+@pytest.mark.slow  # real time or a long run: make test-slow
 def test_ctrl_c_stops_the_trial_with_zero_commands_and_the_reason_recorded():
     import os
     import signal
@@ -376,7 +383,7 @@ def test_recovery_is_the_time_to_settle_back_after_each_push_not_a_later_excursi
     err[(t >= 3.0) & (t < 4.2)] = 0.03     # push 2 knocks it out for 1.2 s
     err[t >= 9.5] = 0.03                   # an excursion at the end, long after push 1
     pushes = np.array([[1.0, 0, 0, 0, 0], [3.0, 0, 0, 0, 0]])
-    rec = hw_pushing._recoveries({"pushes": pushes}, t, err, band=0.02)
+    rec = recoveries({"pushes": pushes}, t, err, band=0.02)
     assert rec[0] == pytest.approx(0.0)
     assert rec[1] == pytest.approx(1.2, abs=0.011)
 
@@ -387,11 +394,12 @@ def test_each_push_gets_its_own_recovery_in_order_and_one_past_the_path_is_nan()
     err[(t >= 1.0) & (t < 1.5)] = 0.03     # push 1: 0.5 s out
     err[(t >= 3.0) & (t < 4.2)] = 0.03     # push 2: 1.2 s out
     pushes = np.array([[1.0, 0, 0, 0, 0], [3.0, 0, 0, 0, 0], [12.0, 0, 0, 0, 0]])
-    rec = hw_pushing._recoveries({"pushes": pushes}, t, err, band=0.02)
+    rec = recoveries({"pushes": pushes}, t, err, band=0.02)
     assert len(rec) == 3 and np.isnan(rec[2])
-    assert hw_pushing._per_push(rec) == "0.500 1.200 nan"
+    assert per_push_text(rec) == "0.500 1.200 nan"
 
 
+@pytest.mark.slow  # real time or a long run: make test-slow
 def test_a_push_that_separates_pusher_and_block_is_answered_by_regaining_the_face():
     """A shove along the push sends the block 2 cm ahead: the stage counts the loss, goes back
     to the face's centre, touches it again and completes the line."""
@@ -417,6 +425,7 @@ def test_a_push_that_separates_pusher_and_block_is_answered_by_regaining_the_fac
 def test_the_solvers_are_built_before_the_rig_starts(monkeypatch):
     """A JIT build takes seconds: done after the rig started, it came out of the simulated
     rig's lifetime (a trial with two JIT builds stopped on 'rig stopped: duration reached')."""
+    from hardware.rig import SimulatedRig
     from solvers import casadi_nlp
 
     class RigStarted(Exception):
@@ -428,7 +437,7 @@ def test_the_solvers_are_built_before_the_rig_starts(monkeypatch):
     cond = _condition()
     cond = cond.model_copy(update={"solver": cond.solver.model_copy(update={"jit": False})})
     casadi_nlp._CACHE.clear()
-    monkeypatch.setattr(hw_pushing, "_start_rig", start_rig)
+    monkeypatch.setattr(SimulatedRig, "start", start_rig)
     with pytest.raises(RigStarted) as started:
         hw_pushing.run(cond, {}, 300)
     assert started.value.args[0] == 2  # the first plan's IPOPT and the tracking one (its limit)
@@ -486,6 +495,7 @@ def _cmdline(pid: int) -> str:
         return ""
 
 
+@pytest.mark.slow  # real time or a long run: make test-slow
 def test_a_controller_killed_mid_trial_leaves_its_log_readable_and_no_rig_running(tmp_path):
     """kill -9 of the trial's process (the controller) mid-trial: the rig it started exits
     within a second, the MCAP log it was writing holds every message but the last control
@@ -527,6 +537,7 @@ def test_a_controller_killed_mid_trial_leaves_its_log_readable_and_no_rig_runnin
     assert len(list(read(kept[0]))) == len(topics) and not list(scratch.glob("*"))
 
 
+@pytest.mark.slow  # real time or a long run: make test-slow
 def test_the_rig_obeys_only_the_stage_that_armed_it(tmp_path):
     """A second publisher on the rig's topic (a stray `ros2 topic pub`, a replayed log, a
     second run) neither moves the rig nor wakes it: its commands, without the arming token
@@ -536,9 +547,8 @@ def test_the_rig_obeys_only_the_stage_that_armed_it(tmp_path):
     from hardware.bus import Bus, take
     from hardware.messages import planar, velocity_command
     cond = _condition(**{"rig.sim.profile.time_scale": 1.0})
-    proc, namespace = _external_rig(cond, tmp_path, 8.0)
-    setup = __import__("json").loads((tmp_path / "setup.json").read_text())
-    bus = Bus(cond.task.rig.domain, namespace)
+    rig_process = _external_rig(cond, 8.0)
+    bus = Bus(cond.task.rig.domain, rig_process.namespace)
     command, poses, rig = bus.writer("pusher_command"), bus.reader("pusher_pose"), \
         bus.reader("rig_status")
     try:
@@ -555,14 +565,14 @@ def test_the_rig_obeys_only_the_stage_that_armed_it(tmp_path):
         start, _ = pusher_after(1.0, "")                         # no token
         moved_stray, states = pusher_after(1.0, "not-the-token")  # another stage's
         assert np.hypot(*(moved_stray - start)) < 1e-4 and "active" not in states, states
-        armed, states = pusher_after(1.0, setup["token"])
+        armed, states = pusher_after(1.0, rig_process.token)
         assert np.hypot(*(armed - start)) > 0.01 and "active" in states
         watchdog = cond.task.rig.sim.profile.watchdog_s
         _, states = pusher_after(watchdog + 1.0, "")            # strays alone: it stops
         assert "stopped" in states, states
     finally:
-        proc.wait(timeout=60)
-    truth = np.load(tmp_path / "truth.npz")
+        rig_process.proc.wait(timeout=60)  # its duration reached
+    truth = rig_process.stop().poses
     assert int(truth["foreign_commands"]) > 50
 
 
@@ -573,6 +583,7 @@ def test_an_inverted_workspace_is_called_inverted():
         SafetyLimits(workspace_x_m=(0.5, -0.5), workspace_y_m=(-0.5, 0.5))
 
 
+@pytest.mark.slow  # real time or a long run: make test-slow
 def test_a_failed_trial_whose_rig_the_machine_starved_is_retried_not_a_result(tmp_path):
     """The rig process paused for 1.5 s of host time (as a starved machine pauses it) falls
     behind its clock; a trial that then fails is the machine's doing: status 'machine', which

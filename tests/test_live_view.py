@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 import rerun_cli
 
-from hardware.live_view import LIVE_ENV, QUEUE_STEPS, LiveView
+from hardware.live_view import QUEUE_STEPS, LiveView
 from pipeline.recording import read_series, read_strips
 from pipeline.tasks import hw_pushing
 from test_hardware_stage import _condition
@@ -77,10 +77,10 @@ def test_the_viewer_stops_with_every_process_it_started(viewer):
     assert not _running(server)
 
 
-def test_a_running_trial_streams_every_step_to_the_viewer(viewer, monkeypatch):
+@pytest.mark.slow  # real time or a long run: make test-slow
+def test_a_running_trial_streams_every_step_to_the_viewer(viewer):
     url, close = viewer
-    monkeypatch.setenv(LIVE_ENV, url)
-    out = hw_pushing.run(_condition(), {}, 300)
+    out = hw_pushing.run(_condition(live=url), {}, 300)
     assert out.metrics["success"], out.metrics["failure_reason"]
     out.attachments[".mcap"].unlink()
     saved = close()
@@ -100,6 +100,7 @@ def test_a_running_trial_streams_every_step_to_the_viewer(viewer, monkeypatch):
     assert plans.shape[1] == _condition().task.horizon.n + 1
 
 
+@pytest.mark.slow  # real time or a long run: make test-slow
 def test_no_viewer_listening_holds_nothing_up(capsys):
     """Steps are queued, not logged, on the caller's thread: a burst far faster than the
     logger overflows the queue, and the overflow is dropped and counted, not waited for."""

@@ -9,7 +9,7 @@ from formulations.pusher_slider.miqp import QsMiqpFormulation, build_hybrid_miqp
 from formulations.pusher_slider.model import SliderParams, dynamics
 from formulations.pusher_slider.scene import PushingLimits, TrackingWeights
 from solvers.registry import get_solver, unavailable_reason
-from solvers.settings import SolverSettings
+from solvers.config import SolverConfig
 
 P, LIM = SliderParams(), PushingLimits()
 N, H = 35, 0.1
@@ -31,7 +31,9 @@ def nominal(fn=0.3, ft=0.0, dpy=0.0, py0=0.0):
 def solve(x0, x_nom, u_nom, weights=W, hybrid=HYB, solver="scip", options=None):
     """Solve one MIQP; SCIP at its default tolerances unless `options` says otherwise."""
     miqp = build_hybrid_miqp(P, LIM, weights, hybrid, H, x0, x_nom, u_nom)
-    res = get_solver(solver).solve(miqp, SolverSettings(mip_gap=1e-6, options=options or {}), 60)
+    gap = {} if solver == "daqp" else {"mip_gap": 1e-6}  # DAQP's branch and bound is exact
+    res = get_solver(solver).solve(miqp, SolverConfig(name=solver, options=options or {}, **gap),
+                                   60)
     assert res.success, res.status
     return res, miqp.decode(res.solution)
 
@@ -117,6 +119,6 @@ def test_daqp_needs_the_hessian_regularisation_and_reports_its_failure_without_i
     x_nom, u_nom = nominal(ft=0.03)
     x0 = x_nom[:, 0] + np.array([0.005, -0.01, 0.1, 0.01])
     miqp = build_hybrid_miqp(P, LIM, W, HYB, H, x0, x_nom, u_nom)
-    bare = get_solver("daqp").solve(miqp, SolverSettings(options={"hessian_regularisation": 0.0}))
+    bare = get_solver("daqp").solve(miqp, SolverConfig(name="daqp", options={"hessian_regularisation": 0.0}))
     assert not bare.success and bare.solution.size == 0 and "exit flag" in bare.status
-    assert get_solver("daqp").solve(miqp, SolverSettings()).success
+    assert get_solver("daqp").solve(miqp, SolverConfig(name="daqp")).success

@@ -5,6 +5,8 @@ import subprocess
 import sys
 import textwrap
 
+import pytest
+
 from conftest import ROOT
 
 PY = sys.executable
@@ -63,6 +65,7 @@ def pipeline(tree, *args) -> subprocess.CompletedProcess:
                           text=True)
 
 
+@pytest.mark.slow  # real time or a long run: make test-slow
 def test_a_toy_task_kind_is_one_new_module(tree):
     (tree / "pipeline" / "tasks" / "die.py").write_text(TOY_TASK)
     (tree / "die.yaml").write_text(TOY_EXPERIMENT)
@@ -75,6 +78,144 @@ def test_a_toy_task_kind_is_one_new_module(tree):
     module = tree / "pipeline" / "tasks" / "die.py"
     module.write_text(module.read_text().replace("1 + int(", "2 + int("))  # the module is hashed
     assert "8 computed, 0 cached" in pipeline(tree, "run", "die.yaml").stdout
+
+
+TOY_MODULES = {
+    "formulations/secret.py": '''\
+        """Toy formulation: a secret number to guess, between 1 and `top`."""
+        from typing import Literal
+
+        from common.schema import Strict
+        from formulations.registry import FORMULATIONS, FormulationKind
+
+
+        class Secret(Strict):
+            kind: Literal["secret"]
+            top: int = 10
+
+
+        def build(cfg, secret: int) -> dict:
+            return {"secret": secret, "top": cfg.top}
+
+
+        FORMULATIONS.register(FormulationKind(name="secret", config=Secret,
+                                              problem_kind="guess", build=build))
+        ''',
+    "solvers/bisection.py": '''\
+        """Toy solver: bisection on a secret, with a setting of its own (`guesses`)."""
+        import numpy as np
+        from pydantic import Field
+
+        from solvers.registry import SolverBackend, register
+        from solvers.result import SolveResult
+        from solvers.settings import Setting
+
+        GUESSES = Setting("guesses", int, Field(8, gt=0, description="at most this many"))
+
+
+        def solve(problem, config, time_limit_s=None):
+            lo, hi, n = 1, problem["top"], 0
+            while lo < hi and n < config.guesses:
+                mid, n = (lo + hi) // 2, n + 1
+                lo, hi = (mid + 1, hi) if mid < problem["secret"] else (lo, mid)
+            return SolveResult(success=lo == hi, status="found" if lo == hi else "gave up",
+                               iterations=n, wall_time_s=0.0, solver_time_s=0.0,
+                               objective=float(lo), constraint_violation=0.0,
+                               solution=np.array([lo]))
+
+
+        register(SolverBackend(name="bisection", problem_kind="guess", solve=solve,
+                               availability=lambda: None, settings=(GUESSES,)))
+        ''',
+    "plants/oracle.py": '''\
+        """Toy plant: an oracle that tells whether a guess is the secret (world 'guessing')."""
+        from typing import Literal
+
+        from common.schema import Strict
+        from plants.registry import PLANTS, PlantKind
+
+
+        class Oracle(Strict):
+            kind: Literal["oracle"]
+
+
+        PLANTS.register(PlantKind(name="oracle", config=Oracle, world="guessing",
+                                  make=lambda cfg, secret: lambda guess: guess == secret))
+        ''',
+    "pipeline/tasks/guessing.py": '''\
+        """Toy task kind: draw a secret, solve for it, ask the plant whether it was found."""
+        from typing import Literal, Union
+
+        from common.schema import Strict
+        from formulations.registry import FORMULATIONS
+        from pipeline.tasks.outcome import TrialOutcome
+        from pipeline.tasks.registry import TASKS, TaskKind
+        from plants.registry import PLANTS, plant_configs
+        from solvers.registry import get_solver
+
+
+        class GuessingTask(Strict):
+            kind: Literal["guessing"]
+            plant: Union[plant_configs("guessing")]
+            record: bool = False
+
+
+        def sample(task, rng):
+            return {"secret": int(rng.integers(1, 101))}
+
+
+        def run(condition, sample, time_limit_s):
+            problem = FORMULATIONS.get("secret").build(condition.formulation, sample["secret"])
+            res = get_solver(condition.solver.name).solve(problem, condition.solver)
+            told = PLANTS.get(condition.task.plant.kind).make(condition.task.plant,
+                                                              sample["secret"])
+            found = told(int(res.solution[0]))
+            return TrialOutcome(metrics={"success": found, "failure_reason": "", "status":
+                                         res.status, "solver_time_s": 0.0, "iterations":
+                                         res.iterations, "objective": res.objective,
+                                         "constraint_violation": 0.0, "guessed": res.objective})
+
+
+        TASKS.register(TaskKind(name="guessing", config=GuessingTask,
+                                formulations=frozenset({"secret"}), sample=sample, run=run,
+                                metrics=("guessed",)))
+        ''',
+}
+
+TOY_GUESSING = textwrap.dedent('''\
+    name: guessing
+    seed: 1
+    trials: 3
+    time_limit_s: 10
+    task: {kind: guessing, plant: {kind: oracle}}
+    conditions:
+      - {name: patient, formulation: {kind: secret, top: 100}, solver: {name: bisection}}
+      - {name: hasty, formulation: {kind: secret, top: 100},
+         solver: {name: bisection, guesses: 2}}
+    report: {metrics: [guessed]}
+    ''')
+
+
+def test_a_toy_formulation_solver_plant_and_task_kind_are_one_module_each(tree):
+    """Each sort of plug-in is one new module in its own layer, and a solver's own setting
+    (here `guesses`) is declared in its module, taken by it and refused by the others."""
+    for rel, text in TOY_MODULES.items():
+        (tree / rel).write_text(textwrap.dedent(text))
+    (tree / "guessing.yaml").write_text(TOY_GUESSING)
+    listed = pipeline(tree, "list").stdout
+    for name in ("guessing", "secret", "bisection", "oracle"):
+        assert re.search(rf"^  {name}\s", listed, re.MULTILINE), (name, listed)
+    run = pipeline(tree, "run", "guessing.yaml", "--workers", "1")
+    assert run.returncode == 0, run.stderr[-2000:]
+    rows = __import__("pandas").read_parquet(tree / "results" / "guessing" / "trials.parquet")
+    found = rows.groupby("condition")["success"].mean()
+    assert found["patient"] == 1.0 and found["hasty"] == 0.0  # 2 halvings cannot find 1 in 100
+    assert set(rows["solver.guesses"]) == {8, 2}
+    (tree / "ipopt_guessing.yaml").write_text(TOY_GUESSING.replace(
+        "{name: bisection, guesses: 2}", "{name: ipopt, guesses: 2}"))
+    refused = pipeline(tree, "check", "ipopt_guessing.yaml")
+    assert refused.returncode == 2
+    assert "guesses 2 is supported by solver 'bisection' only, not 'ipopt'" in refused.stderr
 
 
 def test_a_module_that_fails_to_import_is_listed_with_its_error(tree):
@@ -99,7 +240,8 @@ def test_every_shipped_plug_in_module_imports_in_a_fresh_process():
               "from pipeline.tasks.registry import TASKS\n"
               "from formulations.registry import FORMULATIONS\n"
               "from plants.registry import PLANTS\n"
-              "for r in (TASKS, FORMULATIONS, PLANTS):\n"
+              "from solvers.registry import SOLVERS\n"
+              "for r in (TASKS, FORMULATIONS, PLANTS, SOLVERS):\n"
               "    assert not r.broken(), r.broken()\n"
               "print(sorted(TASKS.all()))\n")
     done = subprocess.run([PY, "-c", script], cwd=ROOT, capture_output=True, text=True)

@@ -19,7 +19,8 @@ def test_table1_layout_gives_converged_and_successful_times_with_the_papers_figu
     successful runs; the rates in percent."""
     import pandas as pd
 
-    from pipeline.report import paired_tests, table1_layout
+    from pipeline.report import paired_tests
+    from pipeline.tasks.arm_table1_layout import table1_layout
 
     exp = load_experiment(DATA.parents[1] / "experiments" / "table1_friction.yaml")
     rows = [("ipopt_stc", True, True, 1.0), ("ipopt_stc", True, False, 3.0),

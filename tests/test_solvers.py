@@ -9,7 +9,7 @@ import pytest
 
 from formulations.nlp_builder import NlpBuilder
 from solvers.registry import get_solver
-from solvers.settings import SolverSettings
+from solvers.config import SolverConfig
 
 
 def test_jit_build_leaves_no_files_in_the_working_directory(tmp_path, monkeypatch):
@@ -19,7 +19,7 @@ def test_jit_build_leaves_no_files_in_the_working_directory(tmp_path, monkeypatc
     x = b.var("x", 1, lb=-5, ub=5, init=0.0)
     b.cost += (x - 1) ** 2
     prob = b.build("jit-test")
-    res = get_solver("ipopt").solve(prob, SolverSettings(jit=True, options={"print_level": 0}))
+    res = get_solver("ipopt").solve(prob, SolverConfig(name="ipopt", jit=True, options={"print_level": 0}))
     assert res.success and abs(res.solution[0] - 1) < 1e-6
     assert list(tmp_path.iterdir()) == []
 
@@ -35,7 +35,7 @@ def _nearest_point_on_the_unit_disc(name: str):
 
 def test_snopt_reports_its_major_iterations():
     # regression: Drake's result has no iteration count, and every SNOPT row said -1
-    res = get_solver("snopt").solve(_nearest_point_on_the_unit_disc("snopt-test"), SolverSettings())
+    res = get_solver("snopt").solve(_nearest_point_on_the_unit_disc("snopt-test"), SolverConfig(name="snopt", ))
     assert res.success and np.hypot(*res.solution) == pytest.approx(1.0, abs=1e-6)
     assert 1 <= res.iterations < 50
 
@@ -46,7 +46,7 @@ def test_a_snopt_native_option_without_a_value_reaches_snopt(capsys, options, pi
     # table1_friction's snopt_*_lu_rook columns name SNOPT's valueless option with a 0, as
     # Drake's SetOption needs a value: SNOPT's print file (the trial log) shows it took effect
     res = get_solver("snopt").solve(_nearest_point_on_the_unit_disc("snopt-options"),
-                                    SolverSettings(options=options))
+                                    SolverConfig(name="snopt", options=options))
     assert res.success
     assert pivoting in capsys.readouterr().out
 
@@ -70,8 +70,8 @@ def test_sqp_with_gauss_newton_and_hpipm_reaches_the_ipopt_optimum():
     # regression: sqpmethod with OSQP and an eigen-clipped exact Hessian failed on every
     # planning problem; with the cost's Hessian and HPIPM it converges from the static guess
     prob = _planning_problem()
-    ipopt = get_solver("ipopt").solve(prob, SolverSettings(options={"print_level": 0}))
-    sqp = get_solver("sqp").solve(prob, SolverSettings(max_iter=100, hessian="gauss_newton",
+    ipopt = get_solver("ipopt").solve(prob, SolverConfig(name="ipopt", options={"print_level": 0}))
+    sqp = get_solver("sqp").solve(prob, SolverConfig(name="sqp", max_iter=100, hessian="gauss_newton",
                                                        options=SQP_HPIPM))
     assert ipopt.success and sqp.success, sqp.status
     assert sqp.objective == pytest.approx(ipopt.objective, rel=1e-3)
@@ -80,7 +80,7 @@ def test_sqp_with_gauss_newton_and_hpipm_reaches_the_ipopt_optimum():
 
 def test_real_time_iteration_accepts_the_iteration_limit():
     prob = _planning_problem()
-    settings = SolverSettings(max_iter=1, hessian="gauss_newton", options=SQP_HPIPM)
+    settings = SolverConfig(name="sqp", max_iter=1, hessian="gauss_newton", options=SQP_HPIPM)
     plain = get_solver("sqp").solve(prob, settings)
     rti = get_solver("sqp").solve(prob, settings.model_copy(update={"real_time_iteration": True}))
     assert not plain.success and plain.iterations == 1
@@ -89,11 +89,9 @@ def test_real_time_iteration_accepts_the_iteration_limit():
 
 
 def test_gauss_newton_and_real_time_iteration_are_sqp_only():
-    prob = _planning_problem()
-    for settings in (SolverSettings(hessian="gauss_newton"),
-                     SolverSettings(real_time_iteration=True)):
+    for setting in ({"hessian": "gauss_newton"}, {"real_time_iteration": True}):
         with pytest.raises(ValueError, match="'sqp' only"):
-            get_solver("ipopt").solve(prob, settings)
+            SolverConfig(name="ipopt", **setting)
 
 
 def test_objective_scale_follows_ipopts_gradient_rule():
@@ -110,8 +108,8 @@ def test_fatrop_with_objective_scaling_converges_where_unscaled_stalls():
     # regression: Fatrop has no NLP scaling; on this sliding plan (N = 35, slack weight 1000)
     # it stalled at its iteration limit, IPOPT (which scales the objective) did not
     prob = _planning_problem(goal=(0.1768, 0.045, -0.2135), n=35)
-    ipopt = get_solver("ipopt").solve(prob, SolverSettings(options={"print_level": 0}))
-    fatrop = SolverSettings(tol=1e-4, max_iter=500, options={"print_level": 0})
+    ipopt = get_solver("ipopt").solve(prob, SolverConfig(name="ipopt", options={"print_level": 0}))
+    fatrop = SolverConfig(name="fatrop", tol=1e-4, max_iter=500, options={"print_level": 0})
     stalled = get_solver("fatrop").solve(prob, fatrop)
     scaled = get_solver("fatrop").solve(prob, fatrop.model_copy(update={"objective_scaling": "gradient"}))
     assert ipopt.success and not stalled.success and stalled.iterations > 400
@@ -126,7 +124,7 @@ def test_fatrops_interface_options_reach_casadis_interface_not_fatrop():
     """convexify_strategy is an option of CasADi's Fatrop interface; handed to Fatrop itself
     it is refused at the solve ("Fatrop option not supported")."""
     prob = _planning_problem()
-    settings = SolverSettings(max_iter=300, options={
+    settings = SolverConfig(name="fatrop", max_iter=300, options={
         "print_level": 0, "convexify_strategy": "eigen-clip", "convexify_margin": 1e-6})
     res = get_solver("fatrop").solve(prob, settings)
     assert res.iterations > 0 and np.all(np.isfinite(res.solution))
@@ -134,4 +132,4 @@ def test_fatrops_interface_options_reach_casadis_interface_not_fatrop():
 
 def test_ipopt_refuses_a_second_objective_scaling():
     with pytest.raises(ValueError, match="scales the objective itself"):
-        get_solver("ipopt").solve(_planning_problem(), SolverSettings(objective_scaling="gradient"))
+        SolverConfig(name="ipopt", objective_scaling="gradient")

@@ -8,6 +8,7 @@ import sys
 import time
 
 import numpy as np
+import pytest
 
 from conftest import DATA, ROOT
 from pipeline.config import load_experiment
@@ -54,6 +55,7 @@ def key_in(tree, params):
                           check=True).stdout.strip()
 
 
+@pytest.mark.slow  # real time or a long run: make test-slow
 def test_changed_source_file_changes_trial_key(tmp_path):
     tree = tmp_path / "tree"  # not a git work tree: every file under the code folders counts
     for d in ("common", "pipeline", "formulations", "solvers"):

@@ -11,7 +11,7 @@ from formulations.pusher_slider.scene import PushingLimits, TrackingWeights
 from pipeline.config import ConfigError, load_experiment
 from pipeline.tasks.pushing.targets import CircleReference, check_sticking, reference
 from solvers.registry import get_solver
-from solvers.settings import SolverSettings
+from solvers.config import SolverConfig
 
 P, LIM = SliderParams(), PushingLimits(fn_max=2.0)
 W = TrackingWeights(q=(30, 30, 1, 0), q_n=(6000, 6000, 200, 0), r=(0.5, 0.5, 0.005))
@@ -26,7 +26,7 @@ def plan_on_reference(u_ref):
     x_ref, u_nom = reference(FAST_CIRCLE, h * np.arange(n + 1), P)
     prob = build_pushing_nlp(P, LIM, W, STC, h, x_ref[:, 0], x_ref, integrator="rk4",
                              u_ref=u_nom[:, :n] if u_ref else None)
-    res = get_solver("ipopt").solve(prob, SolverSettings(options={"print_level": 0}))
+    res = get_solver("ipopt").solve(prob, SolverConfig(name="ipopt", options={"print_level": 0}))
     assert res.success, res.status
     sol = prob.decode(res.solution)
     return sol["x"], inputs_of(sol), x_ref, u_nom[:, :n]

@@ -25,6 +25,7 @@ from common.schema import Range, Strict
 from plants.arm_box_mujoco import ArmReplayParams
 from plants.registry import PLANTS
 from pipeline.tasks.arm_recording import record_arm
+from pipeline.tasks.arm_table1_layout import table1_layout
 from pipeline.tasks.outcome import TrialOutcome, solve_columns
 from pipeline.tasks.registry import TASKS, TaskKind
 from solvers.compiled_stages import compile_stages
@@ -380,4 +381,5 @@ METRICS = ("solver_success", "solve_wall_time_s", "build_time_s", "box_final_err
 TASKS.register(TaskKind(name="arm_pushing", config=ArmPushingTask,
                         formulations=frozenset({"arm_cito"}), sample=sample, run=run,
                         metrics=METRICS, record=record_arm, check=check,
-                        prepare=prepare, compute_bound=True))
+                        prepare=prepare, compute_bound=True,
+                        layouts=(("table1", table1_layout),)))

@@ -1,11 +1,10 @@
 """Hardware pushing trials (paper section 4.2): one trial is one run of the hardware stage
 (hardware.stage) against a rig, in the rig's clock.
 
-`rig.kind: sim` starts the simulated rig (hardware.sim_rig) as its own process for the trial,
-with the YAML's profile, the block at the reference's start and the pusher `pusher_start_m`
-behind the pushed face's centre, on a DDS domain and a namespace of the trial's own. The
-controller is the receding-horizon controller of the simulated episodes (pipeline.controller)
-with the YAML's formulation and solver. Rows: tracking errors against the reference at the same
+The rig is `rig.kind`'s (hardware.rig): `sim` starts the simulated rig as its own process for
+the trial, with the YAML's profile, the block at the reference's start, on a DDS domain and a
+namespace of the trial's own; `dds` is a rig already on the network. The stage's controller is
+pipeline.tasks.hw_stage's. Rows: tracking errors against the reference at the same
 time and against the path (nearest point), from the rig's truth (only the recorder reads it;
 the stage sees the bus alone), the estimate's error, compute times, deadlines, measurement
 ages, recovery after each push, stops and their reasons.
@@ -13,12 +12,7 @@ ages, recovery after each push, stops and their reasons.
 from __future__ import annotations
 
 import contextlib
-import json
-import os
-import secrets
 import signal
-import subprocess
-import sys
 import tempfile
 import threading
 from pathlib import Path
@@ -27,65 +21,22 @@ from typing import Literal
 import numpy as np
 from pydantic import Field, model_validator
 
+from common.schema import Strict
 from formulations.pusher_slider.model import SliderParams
 from formulations.pusher_slider.scene import Horizon, PushingLimits, TrackingWeights
-from common.schema import Strict
-from hardware.bus import Bus
 from hardware.clock import RigClock
-from hardware.live_view import LIVE_ENV, LiveView
-from hardware.mcap_log import McapLog, read
-from hardware.messages import planar
-from hardware.rig_profile import RigProfile
-from hardware.stage import OPERATOR_STOP, RigLink, Stage, StageParams
-from pipeline.controller import RecedingHorizonController
+from hardware.live_view import DEFAULT_URL, LiveView
+from hardware.mcap_log import McapLog
+from hardware.rig import RigConfig, rig_for
+from hardware.stage import OPERATOR_STOP, RigLink, StageParams
 from pipeline.statuses import INTERRUPTED, MACHINE
 from pipeline.tasks.hw_recording import record_hardware
+from pipeline.tasks.hw_stage import make_stage
 from pipeline.tasks.outcome import TrialOutcome
+from pipeline.tasks.pushing.recovery import per_push_text, recoveries
 from pipeline.tasks.pushing.targets import Reference, check_sticking, duration, reference
 from pipeline.tasks.pushing.tracking import tracking_errors
-from pipeline.tasks.registry import TASKS, TaskKind
-
-ROOT = Path(__file__).resolve().parents[2]
-
-
-class SimRig(Strict):
-    """The simulated rig: its profile, and where the pusher starts (m behind the pushed face's
-    centre, along its normal)."""
-
-    profile: RigProfile = RigProfile()
-    pusher_start_m: float = Field(0.05, gt=0)
-
-
-class DdsRig(Strict):
-    """A rig on the DDS network (a lab's ROS 2 system): discovery on loopback only, or as
-    CYCLONEDDS_URI configures it; the real pusher's radius (m); the arming token."""
-
-    loopback: bool = False
-    pusher_radius_m: float = Field(0.005, gt=0)
-    token: str = Field("", description=(
-        "the arming token the stage's commands carry (frame id world#<token>), the one the "
-        "rig's driver is given to obey; its own watchdog and that check are the driver's"))
-
-
-class RigConfig(Strict):
-    """Which rig a trial runs against (`kind`, `--rig` on the command line), on DDS domain
-    `domain` under `namespace` (the simulated rig's gets the trial's process id appended, so
-    concurrent runs do not hear each other)."""
-
-    kind: Literal["sim", "dds"] = "sim"
-    domain: int = Field(42, ge=0, le=232)
-    namespace: str = "stc"
-    sim: SimRig = SimRig()
-    dds: DdsRig = DdsRig()
-
-    @property
-    def pusher_radius_m(self) -> float:
-        return self.sim.profile.physics.pusher_radius_m if self.kind == "sim" \
-            else self.dds.pusher_radius_m
-
-    @property
-    def time_scale(self) -> float:
-        return self.sim.profile.time_scale if self.kind == "sim" else 1.0
+from pipeline.tasks.registry import TASKS, RunFlag, TaskKind
 
 
 class HwSuccess(Strict):
@@ -113,6 +64,9 @@ class HwPushingTask(Strict):
     rig: RigConfig = RigConfig()
     success: HwSuccess
     record: bool = True
+    live: str | None = Field(None, description=(
+        "the Rerun viewer (gRPC URL) each trial streams its control steps to as they happen "
+        "(hardware.live_view; `--live` sets it); none: a recording at the end only"))
 
     @model_validator(mode="after")
     def _reference_fits(self):
@@ -127,33 +81,11 @@ def sample(task, rng: np.random.Generator) -> dict:
     return {}
 
 
-def _controller(condition) -> RecedingHorizonController:
-    task = condition.task
-    n, h = task.horizon.n, task.horizon.h
-
-    def u_nominal(t: float) -> np.ndarray:
-        u = reference(task.reference, t + h * np.arange(n), task.slider)[1]
-        return u if task.initial_control == "feasible" else np.zeros_like(u)
-    bound = np.array([np.inf, np.inf, np.inf, task.limits.py_max])
-    return RecedingHorizonController(condition.formulation, task, condition.solver, u_nominal,
-                                     -bound, bound, initial_solver=condition.initial_solver)
-
-
-def make_stage(condition, link, clock, limit_solves: bool = True,
-               interrupted: threading.Event | None = None, on_step=None) -> Stage:
-    """The condition's stage on `link` and `clock` (a rig's, or a replay's)."""
-    task = condition.task
-    return Stage(task.stage, _controller(condition),
-                 lambda t: reference(task.reference, t, task.slider), duration(task.reference),
-                 task.slider, task.rig.pusher_radius_m, link, clock,
-                 limit_solves=limit_solves, interrupted=interrupted, on_step=on_step)
-
-
 @contextlib.contextmanager
 def _live_view(condition):
-    """The trial's live stream to the viewer `STC_CIP_LIVE` names (hardware/live_view.py), as
-    the stage's on_step; None when it names none."""
-    url = os.environ.get(LIVE_ENV)
+    """The trial's live stream to the viewer `task.live` names (hardware/live_view.py), as the
+    stage's on_step; None when it names none."""
+    url = condition.task.live
     if not url:
         yield None
         return
@@ -162,24 +94,6 @@ def _live_view(condition):
         yield view.step
     finally:
         view.close()
-
-
-def _start_rig(task: HwPushingTask, clock: RigClock, folder: Path, rig_s: float):
-    sim = task.rig.sim
-    start = reference(task.reference, np.array([0.0]), task.slider)[0][:3, 0]
-    c, s = np.cos(start[2]), np.sin(start[2])
-    behind = 0.5 * sim.profile.block.side + sim.profile.physics.pusher_radius_m \
-        + sim.pusher_start_m
-    setup = {"profile": sim.profile.model_dump(mode="json"),
-             "block_start": start.tolist(),
-             "pusher_start": [start[0] - c * behind, start[1] - s * behind],
-             "domain": task.rig.domain, "namespace": f"{task.rig.namespace}_{os.getpid()}",
-             "origin": clock.origin, "duration_s": rig_s, "truth": str(folder / "truth.npz"),
-             "token": secrets.token_hex(8)}
-    (folder / "setup.json").write_text(json.dumps(setup))
-    proc = subprocess.Popen([sys.executable, "-m", "hardware.sim_rig", "--setup",
-                             str(folder / "setup.json")], cwd=ROOT)
-    return proc, setup
 
 
 @contextlib.contextmanager
@@ -214,54 +128,21 @@ def _run(condition, interrupted: threading.Event, on_step) -> TrialOutcome:
     clock = RigClock(task.rig.time_scale)
     _build_solvers(condition, clock)
     log_path = Path(tempfile.mkstemp(prefix="stc_cip_trial_", suffix=".mcap")[1])
-    if task.rig.kind == "dds":
-        log = McapLog(log_path, task.rig.namespace)
-        link = RigLink(Bus(task.rig.domain, task.rig.namespace, task.rig.dds.loopback),
-                       clock, log, token=task.rig.dds.token)
-        try:
-            steps = make_stage(condition, link, clock, interrupted=interrupted,
-                               on_step=on_step).run()
-        finally:
-            log.close()
-        truth, known = observed(log_path), False
-    else:
-        rig_s = duration(task.reference) + task.stage.ready_timeout_s + 30.0  # with approach
-        with tempfile.TemporaryDirectory(prefix="stc_cip_rig_") as tmp:
-            folder = Path(tmp)
-            proc, setup = _start_rig(task, clock, folder, rig_s)
-            log = McapLog(log_path, setup["namespace"])
-            try:
-                link = RigLink(Bus(setup["domain"], setup["namespace"]), clock, log,
-                               token=setup["token"])
-                steps = make_stage(condition, link, clock, interrupted=interrupted,
-                               on_step=on_step).run()
-            finally:
-                proc.send_signal(signal.SIGTERM)
-                proc.wait(timeout=60)
-                log.close()
-            truth, known = dict(np.load(folder / "truth.npz")), True
-    outcome = _outcome(task, steps, truth, link, known)
+    start = reference(task.reference, np.array([0.0]), task.slider)[0][:3, 0]
+    rig_s = duration(task.reference) + task.stage.ready_timeout_s + 30.0  # with approach
+    rig = rig_for(task.rig, clock, start, rig_s)
+    log = McapLog(log_path, rig.namespace)
+    rig.start()
+    try:
+        link = rig.link(clock, log)
+        steps = make_stage(condition, link, clock, interrupted=interrupted,
+                           on_step=on_step).run()
+    finally:
+        log.close()
+        truth = rig.stop(log_path)
+    outcome = _outcome(task, steps, truth.poses, link, truth.known)
     outcome.attachments[".mcap"] = log_path
     return outcome
-
-
-def observed(log_path: Path) -> dict:
-    """What a real rig's trial is judged on, from its log: the tracker's block poses at their
-    capture stamps, the pusher's positions interpolated to them, no pushes known."""
-    block, pusher = [], []
-    for topic, _, msg in read(log_path):
-        if topic == "block_pose":
-            block.append(planar(msg))
-        elif topic == "pusher_pose":
-            pusher.append(planar(msg))
-    t = np.array([b[0] for b in block])
-    poses = np.array([b[1] for b in block]).reshape(-1, 3)
-    poses[:, 2] = np.unwrap(poses[:, 2])
-    pt = np.array([p[0] for p in pusher])
-    pxy = np.array([p[1][:2] for p in pusher]).reshape(-1, 2)
-    at = np.stack([np.interp(t, pt, pxy[:, i]) for i in range(2)], axis=1) if len(pt) else \
-        np.full((len(t), 2), np.nan)
-    return {"t": t, "block": poses, "pusher": at, "pushes": np.zeros((0, 5))}
 
 
 def _outcome(task: HwPushingTask, log, truth: dict, link: RigLink, known: bool) -> TrialOutcome:
@@ -285,8 +166,8 @@ def _outcome(task: HwPushingTask, log, truth: dict, link: RigLink, known: bool) 
     est_err = np.array([np.hypot(*(x[:2] - truth["block"][min(np.searchsorted(tt, t),
                                                                  len(tt) - 1)][:2]))
                         for x, t in zip(st["x_pred"], st["t"])])
-    per_push = _recoveries(truth, tt[in_track], err, task.success.recovery_band_m)
-    recoveries = [r for r in per_push if np.isfinite(r)]
+    per_push = recoveries(truth, tt[in_track], err, task.success.recovery_band_m)
+    recovered = [r for r in per_push if np.isfinite(r)]
     compute = st["compute_s"][solved] if solved.any() else np.zeros(0)
     mean_err = _mean(err)
     completed = log.stop_reason == "" and np.isfinite(t0)
@@ -295,8 +176,8 @@ def _outcome(task: HwPushingTask, log, truth: dict, link: RigLink, known: bool) 
                "did not complete the path"),
               (mean_err <= s.tracking_error_mean_m,
                f"mean tracking error {mean_err:.4f} m > {s.tracking_error_mean_m} m"),
-              (all(r <= s.recovery_max_s for r in recoveries),
-               f"recovery {max(recoveries, default=0):.2f} s > {s.recovery_max_s} s")]
+              (all(r <= s.recovery_max_s for r in recovered),
+               f"recovery {max(recovered, default=0):.2f} s > {s.recovery_max_s} s")]
     reasons = [msg for ok, msg in checks if not ok]
     lag = float(truth["lag_max_s"]) if "lag_max_s" in truth else float("nan")
     starved = bool(reasons) and lag > task.rig.sim.profile.starved_lag_s
@@ -326,8 +207,8 @@ def _outcome(task: HwPushingTask, log, truth: dict, link: RigLink, known: bool) 
         "solve_failures": int(np.sum(~st["solve_ok"][solved])) if steps else 0,
         "measurement_age_mean_s": _mean(st["age_s"][track]) if track.any() else float("nan"),
         "estimation_error_mean_m": _mean(est_err) if known else float("nan"),
-        "recovery_time_max_s": float(max(recoveries, default=float("nan"))),
-        "recovery_times_s": _per_push(per_push),
+        "recovery_time_max_s": float(max(recovered, default=float("nan"))),
+        "recovery_times_s": per_push_text(per_push),
         "contact_losses": len(log.losses),
         "stops": log.stop_reason,
         "rig_foreign_commands": int(truth["foreign_commands"]) if "foreign_commands" in truth
@@ -351,36 +232,6 @@ def _outcome(task: HwPushingTask, log, truth: dict, link: RigLink, known: bool) 
 
 def _mean(a: np.ndarray) -> float:
     return float(np.mean(a)) if np.size(a) else float("nan")
-
-
-def _recoveries(truth: dict, times: np.ndarray, err: np.ndarray, band: float,
-                hold_s: float = 0.5) -> list[float]:
-    """Seconds from each push until the block is within `band` of the reference and stays
-    there for `hold_s`, looked for before the next push (0 if it never left; the time to the
-    next push or the end if it never settled; NaN for a push outside the tracked window), one
-    per scripted push in order. A later excursion unrelated to the push does not count
-    against it."""
-    pushes = np.atleast_2d(truth["pushes"]).reshape(-1, 5)[:, 0]
-    out = []
-    for i, push in enumerate(pushes):
-        end = pushes[i + 1] if i + 1 < len(pushes) else np.inf
-        w = (times >= push) & (times < end)
-        t, e = times[w], err[w]
-        if not t.size:
-            out.append(float("nan"))
-            continue
-        outside = np.r_[0, np.cumsum(e > band)]  # outside[j] = samples out before j
-        stop = np.searchsorted(t, t + hold_s)    # the first sample past each one's hold
-        settled = (outside[stop] - outside[np.arange(t.size)] == 0) & (t + hold_s <= t[-1])
-        out.append(float(t[np.argmax(settled)] - push) if settled.any()
-                   else float(t[-1] - push))
-    return out
-
-
-def _per_push(values: list[float]) -> str:
-    """One value a push, in the order of the pushes (s, 3 decimals; 'nan' for a push the
-    trial did not reach)."""
-    return " ".join("nan" if not np.isfinite(v) else f"{v:.3f}" for v in values)
 
 
 def check_task(task: HwPushingTask) -> None:
@@ -407,8 +258,20 @@ METRICS = ("first_plan_time_s", "solver_builds", "tracking_error_mean_m", "track
            "estimation_error_mean_m", "recovery_time_max_s", "contact_losses",
            "rig_foreign_commands", "rig_lag_max_s")
 
+RUN_FLAGS = (
+    RunFlag("--rig", {"choices": ["sim", "dds"], "help": (
+        "run against the simulated rig or the rig on DDS (the YAML's rig section gives its "
+        "domain and namespace)")}, lambda kind: {"rig": {"kind": kind}}),
+    RunFlag("--live", {"nargs": "?", "const": DEFAULT_URL, "metavar": "URL", "help": (
+        "stream each trial's control steps to the Rerun viewer at URL as they happen (default "
+        f"{DEFAULT_URL}; start `rerun` first)")}, lambda url: {"live": url}, recompute=True),
+)
+
 TASKS.register(TaskKind(name="hw_pushing", config=HwPushingTask,
                         formulations=frozenset({"qs_nlp", "qs_miqp"}), sample=sample, run=run,
                         metrics=METRICS, record=record_hardware, episodes=True,
                         one_at_a_time=True,
-                        cacheable=lambda c: c.task.rig.kind == "sim"))
+                        cacheable=lambda c: c.task.rig.kind == "sim",
+                        run_flags=RUN_FLAGS,
+                        commands=(("dry-run", "pipeline.hardware_commands:dry_run_main"),
+                                  ("replay", "pipeline.hardware_commands:replay_main"))))

@@ -14,14 +14,33 @@ drive a rig (`one_at_a_time`) never runs two trials at once, whatever `--workers
 `compute_bound`: its trials use a CPU throughout, so a failed one that had less than half its
 wall time on a CPU was starved by the machine and is retried (pipeline.sandbox).
 `friction_homotopy`: whether its trials solve through `formulation.friction.homotopy` (the
-other kinds solve once at eps, and a condition naming one is refused).
+other kinds solve once at eps, and a condition naming one is refused). `run_flags`: the
+command-line flags of `python -m pipeline run` that apply to its experiments (RunFlag), and
+`layouts`: (name, `draw(rows, experiment, heading) -> markdown lines`), the report layouts an
+experiment of this kind may name in `report.layout`. `commands`: `python -m pipeline NAME
+ARGS...` entry points of its own, (NAME,
+"module:function") with `function(argv) -> exit code`, imported when called (they may read
+experiments, which this registry's discovery must not need).
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Callable
+from typing import Any, Callable
 
 from common.plugins import Registry, always_available
+
+
+@dataclass(frozen=True)
+class RunFlag:
+    """A flag of `python -m pipeline run` that a task kind adds: `flag` with argparse's
+    keywords `options`, and `task_override(value)`, the mapping deep-merged into every
+    condition's task when it is given; `recompute`: its trials then run again rather than come
+    from the cache."""
+
+    flag: str
+    options: dict
+    task_override: Callable[[Any], dict]
+    recompute: bool = False
 
 
 @dataclass(frozen=True)
@@ -41,6 +60,9 @@ class TaskKind:
     friction_homotopy: bool = False
     compute_bound: bool = False
     availability: Callable[[], str | None] = always_available
+    run_flags: tuple[RunFlag, ...] = ()
+    layouts: tuple[tuple[str, Callable], ...] = ()
+    commands: tuple[tuple[str, str], ...] = ()
 
 
 TASKS: Registry[TaskKind] = Registry("task kind", ("pipeline.tasks",))
