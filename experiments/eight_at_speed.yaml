@@ -1,4 +1,4 @@
-# Tracking at speed (issue #12's variant): the eight of fig3_eight at 0.18 m/s (1.2 rad/s on
+# Tracking at speed (the tracking variant): the eight of fig3_eight at 0.18 m/s (1.2 rad/s on
 # 0.15 m circles, 4x fig3_eight's speed), h = 0.04 s and N = 35 (a 1.4 s horizon, as the
 # CasADi pusher-slider MPC the issue names), re-solved every h on the exact plant, started on
 # the reference with its own inputs. The paper's cost (9a) weighs the absolute inputs

@@ -15,7 +15,7 @@ anchors:                            # as in hw_line.yaml
     name: ipopt
     tol: 1.0e-6
     max_iter: 1000
-    # session 12, after the runs of sessions 9-11: compiled (JIT) functions, as the real-time
+    # on 2026-12-17 (c01758e), after the first rig runs: compiled (JIT) functions, as the real-time
     # iterations have had from the start; the same iterates, 1.28x faster a solve offline
     jit: true
     options: {warm_start_init_point: "yes", mu_init: 1.0e-4, warm_start_bound_push: 1.0e-6,
@@ -85,7 +85,7 @@ conditions:
     task: {reference: {kind: path, file: paths/letter_u.csv, speed_mps: 0.04},
            success: {tracking_error_mean_m: 0.0310}}
 
-  # added in session 9, before its first hardware run: the tracking variant, with the paper's
+  # added on 2026-12-16 (e83e04a), before its first hardware run: the tracking variant, with the paper's
   # heading along the path (heading sticking is refused here: the letters' turns of radius
   # under 0.1 m need a central push outside the friction cone, |ft| > 0.3 fn)
   - name: nlp_stc_track_n
@@ -106,7 +106,7 @@ conditions:
     task: {reference: {kind: path, file: paths/letter_u.csv, speed_mps: 0.04},
            success: {tracking_error_mean_m: 0.0310}}
 
-  # added in session 11, after the rig runs of sessions 9 and 11 showed the first variant
+  # added on 2026-12-17 (07f3792), after the first rig runs showed the first variant
   # trailing the paper's controller on every trial: the variant's second form (anchor
   # stc_track_c), chosen offline on the MuJoCo proxy (one lap of hw_circle's circle on fig3's
   # MuJoCo plant with the rig's block; the model's c swept over 0.038-0.075 m before any rig run
@@ -131,7 +131,7 @@ conditions:
     task: {slider: {c_m: 0.05}, reference: {kind: path, file: paths/letter_u.csv, speed_mps: 0.04},
            success: {tracking_error_mean_m: 0.0310}}
 
-  # added in session 14, before its first rig run: the classic real-time iteration, one SQP
+  # added on 2026-12-17 (fa6b138), before its first rig run: the classic real-time iteration, one SQP
   # iteration a control step (Diehl's scheme), beside the two of nlp_stc_rti (see hw_line.yaml)
   - name: nlp_stc_rti1_n
     formulation: *stc

@@ -16,7 +16,7 @@ anchors:
     name: ipopt
     tol: 1.0e-6
     max_iter: 1000
-    # session 12, after the runs of sessions 9-11: compiled (JIT) functions, as the real-time
+    # on 2026-12-17 (c01758e), after the first rig runs: compiled (JIT) functions, as the real-time
     # iterations have had from the start; the same iterates, 1.28x faster a solve offline
     jit: true
     options: {warm_start_init_point: "yes", mu_init: 1.0e-4, warm_start_bound_push: 1.0e-6,
@@ -96,13 +96,13 @@ conditions:
     formulation: *stc
     solver: *sqp_rti
     initial_solver: *ipopt_warm
-  # added in session 9, before its first hardware run: the tracking variant, side by side
+  # added on 2026-12-16 (e83e04a), before its first hardware run: the tracking variant, side by side
   - name: nlp_stc_track
     formulation: *stc_track
     solver: *sqp_rti
     initial_solver: *ipopt_warm
 
-  # added in session 11, after the rig runs of sessions 9 and 11 showed the first variant
+  # added on 2026-12-17 (07f3792), after the first rig runs showed the first variant
   # trailing the paper's controller on every trial: the variant's second form (anchor
   # stc_track_c), chosen offline on the MuJoCo proxy (one lap of hw_circle's circle on fig3's
   # MuJoCo plant with the rig's block; the model's c swept over 0.038-0.075 m before any rig run
@@ -115,7 +115,7 @@ conditions:
     initial_solver: *ipopt_warm
     task: {slider: {c_m: 0.05}}
 
-  # added in session 14, before its first rig run: the classic real-time iteration, one SQP
+  # added on 2026-12-17 (fa6b138), before its first rig run: the classic real-time iteration, one SQP
   # iteration a control step (Diehl's scheme), beside the two of nlp_stc_rti. Offline, on one
   # lap of the circle on the controllers' model, HPIPM's two QPs are 0.76 of the 0.85 ms
   # CasADi call, and one iteration costs 1.03 ms a step against 1.38 at the same 7.5 mm error

@@ -33,7 +33,7 @@ task:
         seed_q_rad: [-0.47, -0.82, 1.95, -1.14, 1.10, -3.12]   # elbow up, wrist down
     # The tip against each vertical face, anywhere on its flat part (extent: face: the contact
     # point is the point nearest the tip of the face's square less a 15 mm edge margin).
-    # Changed on 2026-12-16 (session 10) after the full runs, which had one point a face, its
+    # Changed on 2026-12-16 (3e7239c) after the full runs, which had one point a face, its
     # centre: the paper pairs the end effector with each vertical *surface*. With centre points
     # 42 of 100 goals failed on every IPOPT column, nearly all more than 30 deg off +x: the tip,
     # behind the -x face, had to reach a side face's centre round the box's corner, and IPOPT
@@ -63,7 +63,7 @@ task:
     contact_tol_m: 1.0e-3
     force_tol_n: 1.0e-2             # N: out of contact, off Coulomb's law on the pairs, and
                                     # outside the true contact's cone (the tip's sphere against
-                                    # the cube; added in session 10, applied to every column)
+                                    # the cube; added on 2026-12-16 (3e7239c), applied to every column)
     slip_threshold_mps: 1.0e-3
     penetration_tol: 1.0e-6         # the tip inside the box, a fraction of its half side
                                     # (added 2026-12-23: the largest among the shipped
@@ -87,7 +87,7 @@ anchors:
   ipopt: &ipopt {name: ipopt, tol: 1.0e-6, max_iter: 3000, derivatives: compiled_stages, options: {mu_strategy: adaptive}}
   ipopt_monotone: &ipopt_monotone {name: ipopt, tol: 1.0e-6, max_iter: 3000, derivatives: compiled_stages}
   # SNOPT's constraint handed to Drake in row blocks of at most 64 columns, on both SNOPT
-  # columns (added in session 18 after the 100-goal runs, for speed alone: Drake moves rows x
+  # columns (added on 2026-12-17 (5ca0669) after the 100-goal runs, for speed alone: Drake moves rows x
   # bound variables derivative numbers through Python at each call, and on goal 1 a major
   # iteration fell from 227 to 117 ms; the Jacobian's entries then reach SNOPT in another
   # order, which changes its path, so both columns were rerun; the friction half keeps one
@@ -177,7 +177,7 @@ conditions:
     solver: *ipopt
     task: {scene: {pairs: *centre_pairs}}
 
-  # A homotopy on the slack weights, both sides (added in session 15, after the runs above):
+  # A homotopy on the slack weights, both sides (added on 2026-12-17 (5ad177c), after the runs above):
   # every slack weight (w2 and the friction law's) times 1e-4, then 1e-2, then the declared
   # weights, each solve from the previous solution. Every failure of the two IPOPT columns is
   # a converged plan paying slack to push from a distance; a low weight first lets the plan
@@ -201,7 +201,7 @@ conditions:
     formulation: {kind: arm_cito, friction: {kind: cc, slack_weight: 1.0e4},
                   slack_homotopy: [1.0e-4, 1.0e-2]}
     solver: *ipopt
-  # The tip lifted, both sides of both solvers (added in session 21, after the runs above):
+  # The tip lifted, both sides of both solvers (added on 2026-12-18 (b402344), after the runs above):
   # tip_variables makes the tip centre's position and velocity at each knot stage variables
   # with equality rows p = FK(q), v_tip = J(q) v, the same NLP with the arm's kinematics
   # written once a knot instead of in every contact, friction and clearance row (guessed at

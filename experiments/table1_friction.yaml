@@ -66,7 +66,7 @@ anchors:
   ipopt_monotone: &ipopt_monotone {name: ipopt, tol: 1.0e-6, max_iter: 3000, derivatives: compiled_stages}    # IPOPT's default iteration limit
   snopt: &snopt {name: snopt, tol: 1.0e-6, max_iter: 3000, derivatives: compiled_stages}    # major iterations
   # SNOPT with rook pivoting in its LU factors (native option; the default is partial
-  # pivoting), declared in session 16 on both friction laws before its run on the 100 goals:
+  # pivoting), declared on 2026-12-17 (2297e57) on both friction laws before its run on the 100 goals:
   # most of the SNOPT columns' failures are info 44 (an ill-conditioned null-space basis), the
   # remedy SNOPT's guide gives. Chosen after two looks: rook and complete pivoting on 5 of
   # snopt_stc's info-44 goals (rook rescued 4), then rook against the default on goals 0-29 of

@@ -7,7 +7,7 @@
 # dynamics path rows of (x_k, v_next, tau, forces): the same equations, 8 variables a stage
 # more. Fatrop gets the same compiled stage derivatives as IPOPT (solvers.compiled_stages,
 # handed over as its function cache) and IPOPT's gradient-based objective scaling, as it has no
-# NLP scaling of its own. Declared before its first full run (session 13, after a look at 4
+# NLP scaling of its own. Declared before its first full run (2026-12-17, ba1fc1f, after a look at 4
 # goals, where no Fatrop solve converged in 3000 iterations with or without a convexified
 # Hessian, and IPOPT took fewer iterations on the explicit form): IPOPT on both forms, Fatrop
 # plain and with the Lagrangian's Hessian blocks eigenvalue-clipped; everything else as

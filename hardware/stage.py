@@ -124,7 +124,8 @@ class StageLog:
     """What a run did, one entry per control step (times on the rig clock, s)."""
 
     steps: dict[str, list] = field(default_factory=lambda: {k: [] for k in (
-        "t", "phase", "solved", "built", "age_s", "compute_s", "deadline_met", "solve_ok", "iterations", "x",
+        "t", "phase", "solved", "built", "age_s", "compute_s", "deadline_met", "solve_ok", "status",
+        "iterations", "x",
         "x_pred", "x_ref", "u", "v", "gap_m", "pusher_xy", "block_stamp")})
     track_start: float = math.nan
     losses: list[float] = field(default_factory=list)  # rig times contact was lost
@@ -279,7 +280,7 @@ class Stage:
         gap = self.estimator.gap(x[:3], pusher_xy)
         on_face = self.estimator.on_face(x[:3], pusher_xy)
         row = dict(t=now, solved=False, built=False, age_s=age, compute_s=0.0, deadline_met=True,
-                   solve_ok=True, iterations=0, x=x, x_pred=x_pred, x_ref=np.full(4, np.nan),
+                   solve_ok=True, status="", iterations=0, x=x, x_pred=x_pred, x_ref=np.full(4, np.nan),
                    u=np.full(3, np.nan), gap_m=gap, pusher_xy=pusher_xy, block_stamp=block_t)
         status = "moved"
         if self.phase == "wait":  # the first plan before anything moves (the rig is idle)
@@ -324,7 +325,7 @@ class Stage:
                 self.safety.count_solve(bool(res.success))
                 self.safety.count_deadline(met)
                 row.update(solved=True, compute_s=compute, deadline_met=met,
-                           solve_ok=bool(res.success),
+                           solve_ok=bool(res.success), status=str(res.status),
                            built=res.extras.get("build_time_s", 0.0) > 0,
                            iterations=res.iterations, x_ref=x_ref[:, 0],
                            u=np.full(3, np.nan) if u0 is None else u0)

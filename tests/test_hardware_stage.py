@@ -639,3 +639,14 @@ def test_a_path_leaving_the_workspace_is_named_beside_an_error_elsewhere_in_its_
     mine = [e for e in err.value.errors if "nlp_stc_e" in e]
     assert any("tolx" in e for e in mine) and any("leaves task.stage.safety's workspace" in e
                                                   for e in mine), mine
+
+
+def test_a_trials_failed_solves_are_named_by_status_with_their_longest_run():
+    from pipeline.tasks.hw_pushing import failed_solves
+    statuses = np.array(["Solve_Succeeded", "Maximum_WallTime_Exceeded", "Restoration_Failed",
+                         "Maximum_WallTime_Exceeded", "Solve_Succeeded",
+                         "Maximum_WallTime_Exceeded", "Solved_To_Acceptable_Level"])
+    ok = np.array([True, False, False, False, True, False, True])
+    assert failed_solves(statuses, ok) == ("Maximum_WallTime_Exceeded 3, Restoration_Failed 1", 3)
+    assert failed_solves(statuses[:1], ok[:1]) == ("", 0)
+    assert failed_solves(np.array([]), np.ones(0, bool)) == ("", 0)

@@ -19,12 +19,12 @@ Variants of the timed conditions are declared as YAML under experiments/bench/.
 6. The hardware stage against the simulated rig in real time (hw_line.yaml's conditions): per
    step compute mean and p99, deadline misses, tracking, each scheme's time over IPOPT's.
 
-Targets (issue #2): best reliable STC form at a median <= 10 ms per solve; pipeline time under
-10% of the median trial time; cached re-run of 100 trials under 10 s. Issue #3: NLP-STC median
-<= 2 ms and p99 <= 10 ms per control step; an open MIQP solver at a median <= 50 ms per step.
-Issue #11: IPOPT's STC columns at >= 99% success and <= 0.5 s average over converged runs,
-SNOPT's at >= 95% and <= 1 s. Issue #12: real-time iterations at <= 0.25x IPOPT's step time, p99
-under the period, misses under 0.1%. Nothing is asserted.
+Targets: best reliable STC form at a median <= 10 ms per solve; pipeline time under 10% of the
+median trial time; cached re-run of 100 trials under 10 s; NLP-STC median <= 2 ms and p99 <= 10
+ms per control step; an open MIQP solver at a median <= 50 ms per step; IPOPT's STC columns of
+Table 1 at >= 99% success and <= 0.5 s average over converged runs, SNOPT's at >= 95% and <= 1 s;
+real-time iterations at <= 0.25x IPOPT's step time, p99 under the period, misses under 0.1%.
+Nothing is asserted.
 """
 from __future__ import annotations
 

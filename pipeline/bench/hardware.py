@@ -2,7 +2,7 @@
 hw_line.yaml (the paper's controller by IPOPT, the real-time iterations at two and at one SQP
 iteration a step, the tracking variant) one trial each, one after the other in this run, with
 per-step compute time (mean, p99), the deadline-miss rate and the tracking error, and each
-scheme's mean step time over IPOPT's. Targets (issue #12): real-time iterations at <= 0.25x
+scheme's mean step time over IPOPT's. Targets: real-time iterations at <= 0.25x
 IPOPT's per-step time, p99 under the control period, misses under 0.1% at 30 Hz with the
 machine otherwise idle."""
 from __future__ import annotations

@@ -13,7 +13,7 @@ from pipeline.sampling import trial_rng
 from pipeline.tasks import qs_mpc
 from pipeline.tasks.pushing.tracking import control_step_times
 
-TARGET_MS = {"nlp": 2.0, "miqp": 50.0}  # median per control step (issue #3)
+TARGET_MS = {"nlp": 2.0, "miqp": 50.0}  # median per control step, the target
 
 
 def run(n_episodes: int) -> None:

@@ -1,6 +1,6 @@
 """Part 5: every Table 1 column on the same goals in one run (goals round-robin over the
 columns), with the ratios of average solve time over converged runs, STC / CC and CA / no CA
-per solver, beside the paper's (IPOPT 0.78 and 0.27). Targets (issue #11) on this machine:
+per solver, beside the paper's (IPOPT 0.78 and 0.27). Targets on this machine:
 every STC column with IPOPT at >= 99% success and <= 0.5 s average over converged runs; the
 SNOPT STC columns >= 95% at <= 1 s."""
 from __future__ import annotations

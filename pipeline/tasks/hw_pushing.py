@@ -186,6 +186,8 @@ def _outcome(task: HwPushingTask, log, truth: dict, link: RigLink, known: bool) 
                           f"(more than {task.rig.sim.profile.starved_lag_s} s); retried by the "
                           f"next run")
     steps = int(solved.sum())
+    failed_statuses, streak = failed_solves(np.asarray(st["status"])[solved],
+                                            st["solve_ok"][solved] if steps else np.ones(0, bool))
     metrics = {
         "success": not reasons, "failure_reason": "; ".join(reasons),
         "status": MACHINE if starved else
@@ -205,6 +207,8 @@ def _outcome(task: HwPushingTask, log, truth: dict, link: RigLink, known: bool) 
         "deadline_misses": int(np.sum(~st["deadline_met"][solved])) if steps else 0,
         "missed_boundaries": log.missed_boundaries,
         "solve_failures": int(np.sum(~st["solve_ok"][solved])) if steps else 0,
+        "solve_failure_streak_max": streak,
+        "solve_failure_statuses": failed_statuses,
         "measurement_age_mean_s": _mean(st["age_s"][track]) if track.any() else float("nan"),
         "estimation_error_mean_m": _mean(est_err) if known else float("nan"),
         "recovery_time_max_s": float(max(recovered, default=float("nan"))),
@@ -228,6 +232,17 @@ def _outcome(task: HwPushingTask, log, truth: dict, link: RigLink, known: bool) 
                     "compute_time_s": st["compute_s"], "measurement_age_s": st["age_s"],
                     "block_side_m": np.array(task.slider.side)}
     return TrialOutcome(metrics=metrics, trajectories=trajectories)
+
+
+def failed_solves(statuses: np.ndarray, ok: np.ndarray) -> tuple[str, int]:
+    """Of a trial's solves, in order: the failed ones' statuses with their counts, commonest
+    first ('Maximum_WallTime_Exceeded 12, Restoration_Failed 1'), and the longest run of
+    failures in a row (what the stage's `solve_failures_max` stops on)."""
+    failed = [str(s) for s, good in zip(statuses, ok) if not good]
+    names, counts = np.unique(failed, return_counts=True) if failed else ([], [])
+    order = sorted(zip(counts, names), key=lambda c: (-c[0], c[1]))
+    runs = np.diff(np.flatnonzero(np.r_[True, np.asarray(ok, bool), True])) - 1
+    return ", ".join(f"{n} {c}" for c, n in order), int(runs.max(initial=0))
 
 
 def _mean(a: np.ndarray) -> float:
@@ -254,7 +269,8 @@ def check_task(task: HwPushingTask) -> None:
 
 METRICS = ("first_plan_time_s", "solver_builds", "tracking_error_mean_m", "tracking_error_max_m", "path_error_mean_m",
            "compute_time_mean_s", "compute_time_p99_s", "control_rate_hz", "control_steps",
-           "deadline_misses", "missed_boundaries", "solve_failures", "measurement_age_mean_s",
+           "deadline_misses", "missed_boundaries", "solve_failures", "solve_failure_streak_max",
+           "measurement_age_mean_s",
            "estimation_error_mean_m", "recovery_time_max_s", "contact_losses",
            "rig_foreign_commands", "rig_lag_max_s")
 
