@@ -44,11 +44,14 @@ OPERATOR_STOP = "operator: interrupted"  # the stop reason of a Ctrl-C (`Stage.i
 
 
 class StageParams(Strict):
-    """Control period (s, rig clock), approach and retract (m, m/s), contact gaps (m), the
-    longest wait for the rig's first poses (s), the first plan's time limit (s, host) and how
-    long zero commands follow a stop (s)."""
+    """Control period (s, rig clock), a tracking solve's wall-time limit in periods, approach
+    and retract (m, m/s), contact gaps (m), the longest wait for the rig's first poses (s),
+    the first plan's time limit (s, host) and how long zero commands follow a stop (s)."""
 
     period_s: float = Field(1.0 / 30.0, gt=0)
+    solve_limit_periods: float = Field(1.0, gt=0, description=(
+        "a tracking solve's wall-time limit, in control periods; above 1 a solve may finish "
+        "after its deadline (counted as a miss) rather than fail"))
     standoff_m: float = Field(0.02, gt=0)
     approach_speed_mps: float = Field(0.05, gt=0)
     approach_gain_per_s: float = Field(4.0, gt=0)
@@ -201,10 +204,17 @@ class Stage:
         x_ref = self.reference(h * np.arange(n + 1))[0]
         t0 = time.perf_counter()
         self.ctrl.solve(x, x_ref, 0.0, 0.0, self.p.first_plan_limit_s)
-        limit = self.clock.host_duration(self.p.period_s) if self.limit_solves \
-            else self.p.first_plan_limit_s
-        self.ctrl.solve(x, x_ref, 0.0, 0.0, limit)
+        self.ctrl.solve(x, x_ref, 0.0, 0.0, self.solve_limit_s())
         self.log.first_plan_s = self.clock.scale * (time.perf_counter() - t0)
+
+    def solve_limit_s(self) -> float:
+        """A tracking solve's wall-time limit (host s): `solve_limit_periods` periods, one limit
+        for every step (a solver is built once per option set, and a limit that moved with
+        the time left rebuilt it at every step); a replay's, unlimited by the clock, is the
+        first plan's."""
+        if not self.limit_solves:
+            return self.p.first_plan_limit_s
+        return self.clock.host_duration(self.p.solve_limit_periods * self.p.period_s)
 
     def run(self) -> StageLog:
         """The trial in real time on the rig's clock: a step at every period's boundary. An
@@ -310,12 +320,9 @@ class Stage:
                 h, n = self.ctrl.h, self.ctrl.problem.horizon.n
                 x_ref = self.reference(tau + h * np.arange(n + 1))[0]
                 elapsed = 0.0 if self.last_solve_t is None else now - self.last_solve_t
-                # one limit for every step (the period): a solver is built once per option
-                # set, and a limit that moved with the time left rebuilt it at every step
-                limit = self.clock.host_duration(p.period_s) if self.limit_solves \
-                    else p.first_plan_limit_s
                 t0 = time.perf_counter()
-                u0, res, horizon, _ = self.ctrl.solve(x_pred, x_ref, tau, elapsed, limit)
+                u0, res, horizon, _ = self.ctrl.solve(x_pred, x_ref, tau, elapsed,
+                                                      self.solve_limit_s())
                 compute = self.clock.scale * (time.perf_counter() - t0)
                 self.last_solve_t, self.u_applied = now, u0
                 v = np.zeros(2) if u0 is None else \

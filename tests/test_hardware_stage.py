@@ -650,3 +650,13 @@ def test_a_trials_failed_solves_are_named_by_status_with_their_longest_run():
     assert failed_solves(statuses, ok) == ("Maximum_WallTime_Exceeded 3, Restoration_Failed 1", 3)
     assert failed_solves(statuses[:1], ok[:1]) == ("", 0)
     assert failed_solves(np.array([]), np.ones(0, bool)) == ("", 0)
+
+
+def test_a_tracking_solves_limit_is_the_declared_number_of_periods_on_the_hosts_clock():
+    params = StageParams(safety=LIMITS, period_s=0.04, solve_limit_periods=2.5)
+    stage = Stage(params, None, None, 1.0, SliderParams(side=0.1, mass=1.0, mu_ground=0.4),
+                  0.005, link=None, clock=RigClock(0.5))
+    assert stage.solve_limit_s() == pytest.approx(2.5 * 0.04 / 0.5)  # rig s at half speed
+    assert StageParams(safety=LIMITS).solve_limit_periods == 1.0
+    stage.limit_solves = False  # a replay: unlimited by the clock
+    assert stage.solve_limit_s() == params.first_plan_limit_s
