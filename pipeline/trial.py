@@ -129,9 +129,6 @@ def run_trial(spec: TrialSpec, executor: str) -> dict:
 SCRATCH = ".scratch"  # under the experiment's folder: each trial's temporary files
 
 
-SCRATCH = ".scratch"  # under the experiment's folder: each trial's temporary files
-
-
 @contextlib.contextmanager
 def scratch_folder(spec: TrialSpec):
     """The trial's temporary files (the simulated rig's, the MCAP log as it is written, a

@@ -14,7 +14,6 @@ import contextlib
 import os
 import tempfile
 import time
-from functools import lru_cache
 from typing import Callable, Literal
 
 import casadi as ca
@@ -51,24 +50,22 @@ JIT_OPTIONS = {"jit": True, "compiler": "shell", "jit_cleanup": True,
                "jit_options": {"flags": ["-O3"], "verbose": False}}
 
 
-@lru_cache(maxsize=1)
-def _jit_directory() -> str:
-    """A per-process scratch directory for JIT sources and objects (CasADi writes its C file
-    to the working directory and has no option to move it)."""
-    return tempfile.mkdtemp(prefix="stc_cip_jit_")
-
-
 @contextlib.contextmanager
-def _working_directory(path: str | None):
-    if path is None:
+def _jit_directory(jit: bool):
+    """With `jit`, one build in a directory of its own for its JIT sources and objects (CasADi
+    writes its C file to the working directory and has no option to move it), made where
+    temporary files go now (a trial's scratch folder) and removed after the build, whose
+    solver has loaded its object by then."""
+    if not jit:
         yield
         return
     old = os.getcwd()
-    os.chdir(path)
-    try:
-        yield
-    finally:
-        os.chdir(old)
+    with tempfile.TemporaryDirectory(prefix="stc_cip_jit_") as path:
+        os.chdir(path)
+        try:
+            yield
+        finally:
+            os.chdir(old)
 
 
 def _plugin_reason(plugin: str) -> str | None:
@@ -137,7 +134,7 @@ def make_solve(name: str, option_map: Callable, carries_state: Callable[[dict], 
             scale = ca.SX.sym("objective_scale")  # a parameter: one build serves every scale
             nlp = {"x": problem.w, "p": ca.vertcat(problem.p, scale), "f": scale * problem.f,
                    "g": problem.g}
-            with _working_directory(_jit_directory() if settings.jit else None):
+            with _jit_directory(settings.jit):
                 _CACHE[key] = ca.nlpsol(f"{name}_solver", plugin, nlp, opts)
             if carries_state(opts):
                 _CARRIES_STATE.add(key)

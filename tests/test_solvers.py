@@ -2,7 +2,7 @@
 takes a valueless native option; the SQP backend with a Gauss-Newton Hessian and HPIPM
 converges, and runs real-time iterations; Fatrop with IPOPT's objective scaling converges where
 it stalled."""
-
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
@@ -22,6 +22,22 @@ def test_jit_build_leaves_no_files_in_the_working_directory(tmp_path, monkeypatc
     res = get_solver("ipopt").solve(prob, SolverConfig(name="ipopt", jit=True, options={"print_level": 0}))
     assert res.success and abs(res.solution[0] - 1) < 1e-6
     assert list(tmp_path.iterdir()) == []
+
+
+def test_jit_builds_in_one_process_survive_the_trials_scratch_folders(tmp_path):
+    """regression: the JIT directory was made once per process, in the first trial's scratch
+    folder; that folder goes when its trial ends, and the next trial's JIT build in the same
+    process failed (FileNotFoundError), as the second JIT condition of a run did."""
+    from pipeline.trial import scratch_folder
+    for k in range(2):
+        b = NlpBuilder()
+        x = b.var("x", 1, lb=-5, ub=5, init=0.0)
+        b.cost += (x - k) ** 2 + x ** 4
+        spec = SimpleNamespace(out_dir=str(tmp_path), condition_name=f"jit{k}", trial=0)
+        with scratch_folder(spec):
+            res = get_solver("ipopt").solve(b.build(f"jit-scratch-{k}"), SolverConfig(
+                name="ipopt", jit=True, options={"print_level": 0}))
+        assert res.success, res.status
 
 
 def _nearest_point_on_the_unit_disc(name: str):
