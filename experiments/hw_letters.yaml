@@ -66,6 +66,29 @@ conditions:
     task: {reference: {kind: path, file: paths/letter_u.csv, speed_mps: 0.04},
            success: {tracking_error_mean_m: 0.0310}}
 
+  # added on 2026-12-23, before its first run: the paper's controller (IPOPT) re-solved at
+  # 15 Hz, two camera periods. On this machine its 30 Hz step takes 21 ms at the median, 33 ms
+  # at p90 and 39 ms at p99 (hw_line.yaml's nlp_stc, the machine otherwise idle, at 7d37bea), and the
+  # slow steps come in runs: the line stopped on 10 missed deadlines in a row. A shorter
+  # per-step limit fails those steps instead (24% of steps over 0.8 of the period, in runs of
+  # up to 10: more than the 5 failed solves in a row the stage stops on)
+  - name: nlp_stc_15hz_n
+    formulation: *stc
+    solver: *ipopt_warm
+    task: {stage: {period_s: 0.0666666667}, success: {tracking_error_mean_m: 0.0313}}
+  - name: nlp_stc_15hz_e
+    formulation: *stc
+    solver: *ipopt_warm
+    task: {stage: {period_s: 0.0666666667},
+           reference: {kind: path, file: paths/letter_e.csv, speed_mps: 0.04},
+           success: {tracking_error_mean_m: 0.0332}}
+  - name: nlp_stc_15hz_u
+    formulation: *stc
+    solver: *ipopt_warm
+    task: {stage: {period_s: 0.0666666667},
+           reference: {kind: path, file: paths/letter_u.csv, speed_mps: 0.04},
+           success: {tracking_error_mean_m: 0.0310}}
+
   # added after the first runs: see hw_line.yaml
   - name: nlp_stc_rti_n
     formulation: *stc

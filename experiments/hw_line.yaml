@@ -90,6 +90,16 @@ conditions:
   - name: nlp_stc
     formulation: *stc
     solver: *ipopt_warm
+  # added on 2026-12-23, before its first run: the paper's controller (IPOPT) re-solved at
+  # 15 Hz, two camera periods. On this machine its 30 Hz step takes 21 ms at the median, 33 ms
+  # at p90 and 39 ms at p99 (hw_line nlp_stc, the machine otherwise idle, at 7d37bea), and the
+  # slow steps come in runs: the line stopped on 10 missed deadlines in a row. A shorter
+  # per-step limit fails those steps instead (24% of steps over 0.8 of the period, in runs of
+  # up to 10: more than the 5 failed solves in a row the stage stops on)
+  - name: nlp_stc_15hz
+    formulation: *stc
+    solver: *ipopt_warm
+    task: {stage: {period_s: 0.0666666667}}
   # added after the first runs, where IPOPT's p99 overran the 33 ms period (docs/results.md):
   # the speed scheme the issue asks for beside the paper's controller, the profile unchanged
   - name: nlp_stc_rti
