@@ -68,6 +68,11 @@ task:
     penetration_tol: 1.0e-6         # the tip inside the box, a fraction of its half side
                                     # (added 2026-12-23: the largest among the shipped
                                     # successes is 4e-7, so none changes)
+  # impulse consistency (pipeline.tasks.arm_impulses; a metric, not part of success; declared
+  # 2026-12-23 before any run of it): a pair carrying force over a step touches for at least
+  # half the step, and the box's point leaves along the push at most 0.02 m/s faster than the
+  # tip, the speed at which the gap opens by contact_tol_m within one 50 ms step
+  impulses: {contact_fraction_min: 0.5, separation_speed_tol_mps: 0.02}
   replay:                           # MuJoCo, its own row of the table (not part of success)
     plant: {kind: mujoco_arm, timestep_s: 5.0e-4, bandwidth_rad_s: 60.0, damping_ratio: 1.0,
             box_joints: planned, cone: elliptic}

@@ -6,7 +6,8 @@ box about its vertical joint. The plan is judged on its own residuals, independe
 formulation: the box at its goal at rest within the tolerances, no slack or complementarity
 residual above the tolerances, no force at a pair out of contact (a phantom force), Coulomb's
 law at every pair in contact, and the total force on the box inside Coulomb's cone around the
-true contact normal (the tip's sphere against the cube, whatever pairs carry it).
+true contact normal (the tip's sphere against the cube, whatever pairs carry it). Each row
+also reports the plan's impulse consistency (pipeline.tasks.arm_impulses), not part of success.
 """
 from __future__ import annotations
 
@@ -24,6 +25,7 @@ from formulations.arm.scene import ArmScene
 from common.schema import Range, Strict
 from plants.arm_box_mujoco import ArmReplayParams
 from plants.registry import PLANTS
+from pipeline.tasks.arm_impulses import ImpulseCheck, impulse_metrics
 from pipeline.tasks.arm_recording import record_arm
 from pipeline.tasks.arm_table1_layout import table1_layout
 from pipeline.tasks.outcome import TrialOutcome, solve_columns
@@ -80,6 +82,7 @@ class ArmPushingTask(Strict):
     limits: ArmLimits
     goal: ArmGoal
     success: ArmSuccess
+    impulses: ImpulseCheck = ImpulseCheck()
     replay: ArmReplay | None = None
     record: bool = True
 
@@ -304,6 +307,9 @@ def run(condition, sample: dict, time_limit_s: float) -> TrialOutcome:
     geo = knot_geometry(task.scene, traj["q"], traj["v"], traj["q_box"], traj["v_box"])
     m = evaluate(task, traj, geo, goal)
     reasons = judge(task, res, m)
+    impulses = impulse_metrics(task.impulses, task.success, task.horizon.h, traj, geo,
+                               [p.face for p in task.scene.pairs],
+                               task.scene.motion == "rotation")
     unit = "rad" if task.scene.motion == "rotation" else "m"
     metrics = {
         **solve_columns(res, reasons),
@@ -311,6 +317,7 @@ def run(condition, sample: dict, time_limit_s: float) -> TrialOutcome:
         "box_final_error_m": m["box_final_error"] if unit == "m" else float("nan"),
         "box_final_error_rad": m["box_final_error"] if unit == "rad" else float("nan"),
         **{f"solver_{k}": v for k, v in res.extras.items() if k != "build_time_s"},
+        **impulses,
     }
     replayed = {}
     if task.replay is not None:
@@ -374,6 +381,8 @@ METRICS = ("solver_success", "solve_wall_time_s", "build_time_s", "box_final_err
            "phantom_force_max_n", "friction_violation_max_n", "contact_cone_violation_max_n",
            "normal_force_max_n",
            "friction_split_max_n", "active_pairs", "contact_knots", "penetration_max",
+           "impulse_consistent", "impulse_contact_fraction_min",
+           "impulse_separation_speed_max_mps",
            "replay_success", "replay_final_error", "replay_final_speed",
            "replay_joint_error_max_rad", "replay_free_final_error",
            "replay_free_box_tilt_max_rad")
