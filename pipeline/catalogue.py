@@ -11,17 +11,20 @@ def _status(reason: str | None) -> str:
     return "available" if reason is None else f"UNAVAILABLE: {reason}"
 
 
+def _extras(kind) -> str:
+    """A task kind's own commands and run flags, as 'commands: a, b; run flags: --x; '."""
+    parts = [("commands", [n for n, _ in kind.commands]),
+             ("run flags", [f.flag for f in kind.run_flags])]
+    return "".join(f"{label}: {', '.join(names)}; " for label, names in parts if names)
+
+
 def catalogue() -> str:
     """A text listing, one line per plug-in, grouped by sort."""
     lines = ["task kinds:"]
     for k in TASKS.all().values():
         lines.append(f"  {k.name:<14} formulations: {', '.join(sorted(k.formulations))}; "
-                     f"{'episodes; ' if k.episodes else ''}"
-                     + "".join(f"commands: {', '.join(n for n, _ in k.commands)}; "
-                               for _ in k.commands[:1])
-                     + "".join(f"run flags: {', '.join(f.flag for f in k.run_flags)}; "
-                               for _ in k.run_flags[:1])
-                     + _status(k.availability()))
+                     f"{'episodes; ' if k.episodes else ''}{_extras(k)}"
+                     f"{_status(k.availability())}")
     lines.append("formulation kinds:")
     for k in FORMULATIONS.all().values():
         lines.append(f"  {k.name:<14} builds {k.problem_kind} problems; "

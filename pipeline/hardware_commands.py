@@ -20,8 +20,7 @@ from hardware.dry_run import ArrivalLog, dry_run
 from hardware.replay import replay
 from hardware.rig import rig_for
 from pipeline.config import load_experiment
-from pipeline.tasks.hw_stage import make_stage
-from pipeline.tasks.pushing.targets import reference
+from pipeline.tasks.hw_stage import make_stage, start_pose
 
 
 def dry_run_main(argv: list[str]) -> int:
@@ -34,8 +33,7 @@ def dry_run_main(argv: list[str]) -> int:
     exp = load_experiment(args.experiment, {"rig": {"kind": args.rig}} if args.rig else None)
     task = exp.conditions[0].task
     clock = RigClock(task.rig.time_scale)
-    start = reference(task.reference, np.array([0.0]), task.slider)[0][:3, 0]
-    rig = rig_for(task.rig, clock, start, args.seconds + 10.0)
+    rig = rig_for(task.rig, clock, start_pose(task), args.seconds + 10.0)
     rig.start()
     try:
         figures = dry_run(rig.link(clock, ArrivalLog()), clock, args.seconds,

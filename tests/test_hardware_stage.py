@@ -307,9 +307,9 @@ def _external_rig(cond, seconds: float):
     SimulatedRig: its namespace and arming token)."""
     from hardware.clock import RigClock
     from hardware.rig import SimulatedRig
-    from pipeline.tasks.pushing.targets import reference
-    start = reference(cond.task.reference, np.array([0.0]), cond.task.slider)[0][:3, 0]
-    rig = SimulatedRig(cond.task.rig, RigClock(cond.task.rig.time_scale), start, seconds)
+    from pipeline.tasks.hw_stage import start_pose
+    rig = SimulatedRig(cond.task.rig, RigClock(cond.task.rig.time_scale), start_pose(cond.task),
+                       seconds)
     rig.start()
     return rig
 

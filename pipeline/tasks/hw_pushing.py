@@ -31,7 +31,7 @@ from hardware.rig import RigConfig, rig_for
 from hardware.stage import OPERATOR_STOP, RigLink, StageParams
 from pipeline.statuses import INTERRUPTED, MACHINE
 from pipeline.tasks.hw_recording import record_hardware
-from pipeline.tasks.hw_stage import make_stage
+from pipeline.tasks.hw_stage import make_stage, start_pose
 from pipeline.tasks.outcome import TrialOutcome
 from pipeline.tasks.pushing.recovery import per_push_text, recoveries
 from pipeline.tasks.pushing.targets import Reference, check_sticking, duration, reference
@@ -119,7 +119,7 @@ def _build_solvers(condition, clock: RigClock) -> None:
     reference's start on a controller then thrown away. Built later, the first plan came out
     of the simulated rig's lifetime, which ran out on a trial with two JIT builds."""
     task = condition.task
-    start = reference(task.reference, np.array([0.0]), task.slider)[0][:3, 0]
+    start = start_pose(task)
     make_stage(condition, link=None, clock=clock).first_plan(np.r_[start, 0.0])
 
 
@@ -128,7 +128,7 @@ def _run(condition, interrupted: threading.Event, on_step) -> TrialOutcome:
     clock = RigClock(task.rig.time_scale)
     _build_solvers(condition, clock)
     log_path = Path(tempfile.mkstemp(prefix="stc_cip_trial_", suffix=".mcap")[1])
-    start = reference(task.reference, np.array([0.0]), task.slider)[0][:3, 0]
+    start = start_pose(task)
     rig_s = duration(task.reference) + task.stage.ready_timeout_s + 30.0  # with approach
     rig = rig_for(task.rig, clock, start, rig_s)
     log = McapLog(log_path, rig.namespace)

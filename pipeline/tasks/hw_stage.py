@@ -24,6 +24,11 @@ def _controller(condition) -> RecedingHorizonController:
                                      -bound, bound, initial_solver=condition.initial_solver)
 
 
+def start_pose(task) -> np.ndarray:
+    """The block's pose (x, y, theta; world frame, m, rad) at the reference's start."""
+    return reference(task.reference, np.array([0.0]), task.slider)[0][:3, 0]
+
+
 def make_stage(condition, link, clock, limit_solves: bool = True,
                interrupted: threading.Event | None = None, on_step=None) -> Stage:
     """The condition's stage on `link` and `clock` (a rig's, or a replay's)."""
