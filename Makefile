@@ -10,7 +10,8 @@ EXPERIMENTS := experiments/qs_planning.yaml experiments/fig3_line.yaml experimen
                experiments/fig3_line_mujoco.yaml \
                experiments/fig3_eight_mujoco.yaml experiments/table1_contact_activation.yaml \
                experiments/table1_friction.yaml experiments/table1_start_faces.yaml \
-               experiments/table1_stage_solver.yaml \
+               experiments/table1_stage_solver.yaml experiments/table1_execution_activation.yaml \
+               experiments/table1_execution_friction.yaml \
                experiments/contact_candidates.yaml experiments/hw_line.yaml \
                experiments/hw_circle.yaml experiments/hw_letters.yaml \
                experiments/hw_camera_study.yaml
@@ -19,7 +20,7 @@ EXP ?= qs_planning
 RUN_FLAGS ?=
 BENCH_FLAGS ?=
 
-.PHONY: setup test test-all qs-planning fig3 fig3-h003 fig3-mujoco fig4 tracking-at-speed table1 table1-strict table1-start-faces table1-stage-solver candidates hardware-sim hardware-camera reproduce report reference bench view check clean
+.PHONY: setup test test-all qs-planning fig3 fig3-h003 fig3-mujoco fig4 tracking-at-speed table1 table1-strict table1-execution table1-start-faces table1-stage-solver candidates hardware-sim hardware-camera reproduce report reference bench view check clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -77,6 +78,10 @@ table1-strict: setup              ## Table 1's strict columns: exact-Hessian IPO
 	$(PY) -m pipeline run experiments/table1_contact_activation.yaml --only '[!p]*' $(RUN_FLAGS) || exit 1; \
 	$(PY) -m pipeline run experiments/table1_friction.yaml --only '[!p]*' $(RUN_FLAGS) || exit 1; \
 	echo "make table1-strict: total $$(( $$(date +%s) - start )) s"
+
+table1-execution: setup           ## why Table 1's plans fail in MuJoCo: the paper's IPOPT columns replayed five ways, each without one cause
+	$(PY) -m pipeline run experiments/table1_execution_activation.yaml $(RUN_FLAGS)
+	$(PY) -m pipeline run experiments/table1_execution_friction.yaml $(RUN_FLAGS)
 
 table1-start-faces: setup         ## Table 1's translation task with the tip starting beside a side face
 	$(PY) -m pipeline run experiments/table1_start_faces.yaml $(RUN_FLAGS)

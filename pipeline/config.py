@@ -323,8 +323,8 @@ def _read_raw(path: Path, seen: tuple[Path, ...] = ()) -> dict:
     over OTHER's, OTHER's data files named from the variant's folder (a variant names only
     what differs; lists are replaced, a variant that
     names `conditions` or `grids` replaces the base's whole set of both, one that names
-    `condition_changes` changes the named conditions only, and `drop_conditions` drops the
-    named ones). The base's `report.figures` stay the base's: they are drawn from its own rows.
+    `condition_changes` changes the named conditions only, `drop_conditions` drops the
+    named ones and `keep_conditions` drops all others). The base's `report.figures` stay the base's: they are drawn from its own rows.
     """
     try:
         raw = yaml.load(path.read_text(encoding="utf-8"), Loader=_Loader)
@@ -474,6 +474,15 @@ def load_experiment(path: str | Path, task_override: dict | None = None) -> Expe
                                           f"{path}: condition_changes", errors)
     conditions = _drop_conditions(conditions, raw, raw.pop("drop_conditions", None),
                                   f"{path}: drop_conditions", errors)
+    keep = raw.pop("keep_conditions", None)
+    if keep is not None:
+        known = [c.get("name") for c in conditions if isinstance(c, dict)]
+        dropped = [n for n in known if n not in keep] if isinstance(keep, list) else keep
+        if isinstance(keep, list):
+            errors += [f"{path}: keep_conditions: no condition named {n!r}; conditions: "
+                       f"{', '.join(str(k) for k in known)}" for n in keep if n not in known]
+        conditions = _drop_conditions(conditions, raw, dropped, f"{path}: keep_conditions",
+                                      errors)
     _prune_inherited_report(raw, {c.get("name") for c in conditions if isinstance(c, dict)})
     resolved = []
     for cond in conditions:

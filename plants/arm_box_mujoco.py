@@ -11,7 +11,10 @@ rotation) or a free body (`free`, the extra that shows what the planar assumptio
 Per control interval the plant holds a joint command: the position and velocity setpoints
 move linearly from the last command's to the new one over the interval, and the motor torque
 is tau_ff + kp (q_ref - q) + kd (v_ref - v), clipped to the URDF's effort limits, at every
-simulation step.
+simulation step. The failure decomposition (pipeline.tasks.arm_execution) also drives it in
+ways that each remove one cause: the arm's joints set along a path at every simulation step
+(`follow`), and, in a model built without the tip's contact, the box under a given wrench
+(`push`) or released from a given state (`set_box`).
 """
 from __future__ import annotations
 
@@ -45,8 +48,10 @@ class ArmReplayParams(Strict):
     cone: Literal["elliptic", "pyramidal"] = "elliptic"
 
 
-def build_model(scene: ArmScene, cfg: ArmReplayParams):
-    """The MjModel of the scene: the arm from the URDF, tip, table and box."""
+def build_model(scene: ArmScene, cfg: ArmReplayParams, tip_contact: bool = True):
+    """The MjModel of the scene: the arm from the URDF, tip, table and box; without
+    `tip_contact` the tip does not touch the box (the box moves only as it is pushed by an
+    applied wrench or as it is set)."""
     import mujoco
     spec = mujoco.MjSpec.from_file(str(URDF))
     spec.option.timestep = cfg.timestep_s
@@ -80,7 +85,7 @@ def build_model(scene: ArmScene, cfg: ArmReplayParams):
                  mass=scene.box.mass_kg, contype=0, conaffinity=0)
     # the only contacts, each with its own friction (MuJoCo would take the larger of two
     # geoms' coefficients): tip-box, and box-table unless the box turns on its joint
-    pairs = [("tip", "box", scene.box.mu_robot)]
+    pairs = [("tip", "box", scene.box.mu_robot)] if tip_contact else []
     if not (rotation and cfg.box_joints == "planned"):
         pairs.append(("box", "table", scene.box.mu_ground))
     for g1, g2, mu in pairs:
@@ -100,16 +105,17 @@ class ArmBoxPlant:
     State: [q (6), v (6), q_box, v_box] with q_box as the plan's (x, y in m or the angle in
     rad), read from the simulation whatever its box joints."""
 
-    def __init__(self, scene: ArmScene, cfg: ArmReplayParams) -> None:
+    def __init__(self, scene: ArmScene, cfg: ArmReplayParams, tip_contact: bool = True) -> None:
         import mujoco
         self._mj = mujoco
         self.scene, self.cfg = scene, cfg
-        self.model = build_model(scene, cfg)
+        self.model = build_model(scene, cfg, tip_contact)
         self.data = mujoco.MjData(self.model)
         self._arm_q = np.array([self.model.joint(n).qposadr[0] for n in JOINTS])
         self._arm_v = np.array([self.model.joint(n).dofadr[0] for n in JOINTS])
         self._box_joint = self.model.joint("box" if cfg.box_joints == "free" else
                                            ("box_angle" if scene.motion == "rotation" else "box_x"))
+        self._box_body = self.model.body("box").id
         self._kp = self._kd = np.zeros(6)
         self._setpoint = (np.zeros(6), np.zeros(6))
         self.time_s = 0.0
@@ -146,6 +152,47 @@ class ArmBoxPlant:
             self._mj.mj_step(self.model, self.data)
         self._setpoint = (np.asarray(q_ref, float), np.asarray(v_ref, float))
         self.time_s += steps * self.model.opt.timestep
+
+    def follow(self, q_ref: np.ndarray, v_ref: np.ndarray, duration_s: float) -> None:
+        """The arm's joints set, at every simulation step, on the line from the last setpoint
+        to `q_ref` (rad) at the velocity `v_ref` (rad/s) over `duration_s`: a kinematic arm,
+        whose tip pushes the box with no tracking error."""
+        steps = max(int(round(duration_s / self.model.opt.timestep)), 1)
+        q0 = self._setpoint[0]
+        self.data.ctrl[:] = 0.0
+        for i in range(steps):
+            s = i / steps
+            self.data.qpos[self._arm_q] = (1 - s) * q0 + s * np.asarray(q_ref, float)
+            self.data.qvel[self._arm_v] = v_ref
+            self._mj.mj_step(self.model, self.data)
+        self.data.qpos[self._arm_q], self.data.qvel[self._arm_v] = q_ref, v_ref
+        self._mj.mj_forward(self.model, self.data)
+        self._setpoint = (np.asarray(q_ref, float), np.asarray(v_ref, float))
+        self.time_s += steps * self.model.opt.timestep
+
+    def push(self, force_n: np.ndarray, torque_nm: np.ndarray, duration_s: float) -> None:
+        """The box under the wrench `force_n` (3,), `torque_nm` (3,) at its centre (world
+        frame), held for `duration_s`, the arm held at its setpoint (meant for a model without
+        the tip's contact)."""
+        steps = max(int(round(duration_s / self.model.opt.timestep)), 1)
+        self.data.xfrc_applied[self._box_body] = np.r_[force_n, torque_nm]
+        self.data.ctrl[:] = 0.0
+        for _ in range(steps):
+            self.data.qpos[self._arm_q], self.data.qvel[self._arm_v] = self._setpoint
+            self._mj.mj_step(self.model, self.data)
+        self.data.xfrc_applied[self._box_body] = 0.0
+        self.time_s += steps * self.model.opt.timestep
+
+    def set_box(self, q_box: np.ndarray, v_box: np.ndarray) -> None:
+        """The box at the plan's coordinates `q_box` (x, y in m or the angle in rad) moving at
+        `v_box`, on its planned joints."""
+        if self.cfg.box_joints == "free":
+            raise ValueError("set_box needs box_joints: planned")
+        j, n = self._box_joint, box_dofs(self.scene)
+        start = np.array(self.scene.box.start_xy_m) if n == 2 else 0.0
+        self.data.qpos[j.qposadr[0]:j.qposadr[0] + n] = np.asarray(q_box, float) - start
+        self.data.qvel[j.dofadr[0]:j.dofadr[0] + n] = v_box
+        self._mj.mj_forward(self.model, self.data)
 
     def state(self) -> np.ndarray:
         d, j = self.data, self._box_joint

@@ -7,9 +7,9 @@ import casadi as ca
 import numpy as np
 import pytest
 
+from arm_plans import free_motion
 from formulations.arm import geometry as geo
 from formulations.arm.cito import Activation, _add_activation, build, plan
-from formulations.arm.ur3e import dynamics
 from formulations.friction import STCFriction, add_friction
 from formulations.nlp_builder import NlpBuilder
 from pipeline.config import ConfigError, load_experiment
@@ -207,15 +207,8 @@ def test_the_mujoco_replay_of_a_free_motion_plan_ends_where_the_plan_does(rotati
     """A hand-made plan: the arm pans away from the box and back without touching it, with
     the torques of its own backward Euler steps; the replay tracks it and the box stays."""
     task = rotation.condition("ipopt_cc").task
-    x0 = arm_pushing.start_state(task)
-    n, h = task.horizon.n, task.horizon.h
-    t = np.arange(n + 1) * h
-    q = x0[:6, None] + np.outer([0.3, 0.0, 0.0, 0.1, 0.2, 0.0], np.sin(np.pi * t / t[-1]) ** 2)
-    v = np.c_[np.zeros(6), np.diff(q, axis=1) / h]
-    inv = dynamics().inverse_dynamics
-    tau = np.array([np.asarray(inv(q[:, k + 1], v[:, k + 1], (v[:, k + 1] - v[:, k]) / h)).ravel()
-                    for k in range(n)]).T
-    traj = {"q": q, "v": v, "tau": tau, "q_box": np.zeros((1, n + 1))}
+    x0, traj = free_motion(task)
+    q = traj["q"]
     m, x = arm_pushing.replay(task, ArmReplayParams(), traj, x0, np.zeros(1))
     assert np.abs(x[:6, -1] - q[:, -1]).max() < 5e-3
     assert m["final_error"] < 1e-9  # the box was never touched

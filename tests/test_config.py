@@ -252,6 +252,16 @@ def test_a_variant_drops_named_conditions_and_the_report_pairs_naming_them(tmp_p
     assert any("drop_conditions: no condition named 'nope'" in e for e in errors_of(wrong))
 
 
+def test_a_variant_keeps_only_named_conditions(tmp_path):
+    write(tmp_path, (DATA / "mpc_small.yaml").read_text(), "base.yaml")
+    kept = load_experiment(tmp_path / "base.yaml").conditions[-1].name
+    variant = write(tmp_path, f"extends: base.yaml\nname: v\nkeep_conditions: [{kept}]\n",
+                    "variant.yaml")
+    assert [c.name for c in load_experiment(variant).conditions] == [kept]
+    wrong = write(tmp_path, "extends: base.yaml\nname: w\nkeep_conditions: [nope]\n", "w.yaml")
+    assert any("keep_conditions: no condition named 'nope'" in e for e in errors_of(wrong))
+
+
 def test_a_variant_in_another_folder_finds_its_bases_data_files(tmp_path):
     """A data file the base names (`file: paths/letter_n.csv`) is the base's, wherever the
     variant is (regression: it was looked for beside the variant, "data file not found")."""

@@ -25,6 +25,7 @@ from formulations.arm.scene import ArmScene
 from common.schema import Range, Strict
 from plants.arm_box_mujoco import ArmReplayParams
 from plants.registry import PLANTS
+from pipeline.tasks.arm_execution import CAUSE_METRICS, CauseReplays, cause_metrics
 from pipeline.tasks.arm_impulses import ImpulseCheck, impulse_metrics
 from pipeline.tasks.arm_recording import record_arm
 from pipeline.tasks.arm_table1_layout import table1_layout
@@ -65,12 +66,14 @@ class ArmSuccess(Strict):
 class ArmReplay(Strict):
     """The plan replayed in MuJoCo (plants.arm_box_mujoco): `plant` with the plan's box
     joints, judged by the box's error at the plan's last knot time against the tolerances;
-    `free_box` also replays it with a free box (its errors are extra columns)."""
+    `free_box` also replays it with a free box (its errors are extra columns); `causes`, the
+    failure decomposition's replays (pipeline.tasks.arm_execution), each its own columns."""
 
     plant: ArmReplayParams = ArmReplayParams()
     position_tol_m: float = Field(gt=0)
     angle_tol_rad: float = Field(gt=0)
     free_box: bool = True
+    causes: CauseReplays | None = None
 
 
 class ArmPushingTask(Strict):
@@ -323,6 +326,8 @@ def run(condition, sample: dict, time_limit_s: float) -> TrialOutcome:
     if task.replay is not None:
         replay_row, replayed = replay_metrics(task, traj, x_init, goal)
         metrics.update(replay_row)
+        if task.replay.causes is not None:
+            metrics.update(cause_metrics(task, form, traj, geo, x_init, goal))
     t = np.arange(task.horizon.n + 1) * task.horizon.h
     return TrialOutcome(metrics=metrics, trajectories={
         "time_s": t, **traj, **geo, **replayed, "goal": goal,
@@ -385,7 +390,7 @@ METRICS = ("solver_success", "solve_wall_time_s", "build_time_s", "box_final_err
            "impulse_separation_speed_max_mps",
            "replay_success", "replay_final_error", "replay_final_speed",
            "replay_joint_error_max_rad", "replay_free_final_error",
-           "replay_free_box_tilt_max_rad")
+           "replay_free_box_tilt_max_rad", *CAUSE_METRICS)
 
 TASKS.register(TaskKind(name="arm_pushing", config=ArmPushingTask,
                         formulations=frozenset({"arm_cito"}), sample=sample, run=run,
