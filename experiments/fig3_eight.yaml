@@ -79,7 +79,7 @@ conditions:
     solver: {name: fatrop, tol: 1.0e-4, max_iter: 200, jit: true,
              options: {mu_init: 1.0e-3, print_level: 0}}
   - name: nlp_stc_rti       # started from nlp_stc's converged first plan: from the nominal
-    formulation: *stc       # guess the iterations settle on worse KKT points (README)
+    formulation: *stc       # guess the iterations settle on worse KKT points (docs/results.md)
     solver: *sqp_rti
     initial_solver: *ipopt_warm
   - name: nlp_cc

@@ -9,7 +9,7 @@ task:
 # the real-time iterations at this step: 4 per step, HPIPM's own residual tolerances (1e-8).
 # The QP steps are ten times smaller than at h = 0.3, so the base's 1e-6 is ten times coarser
 # against them (12 paired line episodes: 3-4 of 12 successes with 2-8 iterations at 1e-6,
-# 7 of 12 with these, IPOPT 8 of 12; README)
+# 7 of 12 with these, IPOPT 8 of 12; docs/results.md)
 condition_changes:
   nlp_stc_rti:
     solver:

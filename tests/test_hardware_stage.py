@@ -208,7 +208,7 @@ def test_a_short_line_against_the_simulated_rig_completes_and_tracks(tmp_path):
     # moving with the time left rebuilt it at every step; a JIT build took 8 s at the first)
     assert m["solver_builds"] == 0
     assert m["estimation_error_mean_m"] < 0.005
-    # the block went along the line (the controller lags it, as the README says of its cost)
+    # the block went along the line (the controller lags it, as docs/results.md says of its cost)
     assert out.trajectories["block_true"][0, -1] > 0.025
     # every message of the trial is in its MCAP log, decoded with its ROS 2 schema's type
     logged = list(read(out.attachments[".mcap"]))
