@@ -9,10 +9,15 @@ extends: table1_contact_activation.yaml
 name: table1_execution_activation
 description: >
   The paper's IPOPT columns of Table 1's activation half, each plan replayed in MuJoCo as
-  today and in five ways that each remove one cause of its final error.
+  today, as a UR3e's servoj would drive it, and in five ways that each remove one cause
+  of its final error.
 keep_conditions: [paper_ipopt_with_ca, paper_ipopt_without_ca]
 task:
   replay:
+    # also the arm as a UR3e's controller drives it: servoj targets every 2 ms at URScript's
+    # defaults (lookahead 0.1 s, gain 300), no torque feed-forward (plants.arm_box_mujoco)
+    plant: {servoj: {period_s: 0.002, lookahead_time_s: 0.1, gain: 300.0}}
+    servoj: true
     # the fine steps: ten sub-steps per plan step (h = 5 ms), each the planner's one-stage NLP
     # with the torques fixed (fine_step) or the arm on the plan's path (fine_step_kinematic),
     # every slack at most 1e-6 (phi fn within 1e-6 m N, a hundredth of the plan checks'
@@ -27,7 +32,9 @@ report:
   layout: null
   setups: null
   pairs: [[paper_ipopt_with_ca, paper_ipopt_without_ca]]
-  metrics: [replay_success, replay_final_error, cause_kinematic_arm_success,
+  metrics: [replay_success, replay_final_error, replay_contact_joint_error_max_rad,
+            replay_servoj_success, replay_servoj_final_error,
+            replay_servoj_contact_joint_error_max_rad, cause_kinematic_arm_success,
             cause_kinematic_arm_final_error, cause_plan_forces_success,
             cause_plan_forces_final_error, cause_fine_step_success, cause_fine_step_final_error,
             cause_fine_step_kinematic_success, cause_fine_step_kinematic_final_error,

@@ -31,6 +31,20 @@ from common.schema import Strict
 from plants.registry import PLANTS, PlantKind
 
 
+class ServojParams(Strict):
+    """A UR controller's servoj(q, t, lookahead_time, gain), as URScript documents it: a joint
+    position target every `period_s` (t; 0.002 s is the controller's 500 Hz), `lookahead_time_s`
+    in [0.03, 0.2] s and `gain` in [100, 2000], at their URScript defaults. UR does not publish
+    the servo law; modelled as the joint acceleration gain (q_target - (q + lookahead v)),
+    the current position projected forward by the lookahead, realised by the joint servo
+    exactly (torque M a + bias, clipped to the effort limits): with the defaults a PD law of
+    17 rad/s at a damping ratio of 0.87 on every joint."""
+
+    period_s: float = Field(0.002, gt=0)
+    lookahead_time_s: float = Field(0.1, ge=0.03, le=0.2)
+    gain: float = Field(300.0, ge=100, le=2000)
+
+
 class ArmReplayParams(Strict):
     """Simulation step (s); the PD law's bandwidth (rad/s) and damping ratio, which set each
     joint's gains from its own inertia at the start configuration (kp = M_ii w^2,
@@ -43,6 +57,10 @@ class ArmReplayParams(Strict):
     bandwidth_rad_s: float = Field(60.0, gt=0)
     damping_ratio: float = Field(1.0, gt=0)
     box_joints: Literal["planned", "free"] = "planned"
+    drive: Literal["pd", "servoj"] = Field("pd", description=(
+        "'pd': the joint PD law with the plan's torques as feed-forward; 'servoj': joint "
+        "position targets as a UR controller's servoj takes them (`servoj`), no feed-forward"))
+    servoj: ServojParams = ServojParams()
     solref: tuple[float, float] = (0.002, 1.0)
     solimp: tuple[float, float, float, float, float] = (0.95, 0.99, 0.001, 0.5, 2.0)
     cone: Literal["elliptic", "pyramidal"] = "elliptic"
@@ -142,6 +160,11 @@ class ArmBoxPlant:
         feed-forward `tau_ff` (N m) held."""
         steps = max(int(round(duration_s / self.model.opt.timestep)), 1)
         q0, limit = self._setpoint[0], joint_limits().effort
+        if self.cfg.drive == "servoj":
+            self._servoj(q0, np.asarray(q_ref, float), steps)
+            self._setpoint = (np.asarray(q_ref, float), np.asarray(v_ref, float))
+            self.time_s += steps * self.model.opt.timestep
+            return
         for i in range(1, steps + 1):
             s = i / steps
             q_set, v_set = (1 - s) * q0 + s * q_ref, v_ref
@@ -152,6 +175,26 @@ class ArmBoxPlant:
             self._mj.mj_step(self.model, self.data)
         self._setpoint = (np.asarray(q_ref, float), np.asarray(v_ref, float))
         self.time_s += steps * self.model.opt.timestep
+
+    def _servoj(self, q0: np.ndarray, q_ref: np.ndarray, steps: int) -> None:
+        """`steps` simulation steps under servoj (ServojParams): the target moves linearly
+        from `q0` to `q_ref` over the interval, and each servoj period sends the point its end
+        should reach."""
+        sj, dt = self.cfg.servoj, self.model.opt.timestep
+        limit, duration = joint_limits().effort, steps * dt
+        mass = np.zeros((self.model.nv, self.model.nv))
+        arm = np.ix_(self._arm_v, self._arm_v)
+        for i in range(steps):
+            tick = np.floor(i * dt / sj.period_s + 1e-9) * sj.period_s
+            s = min((tick + sj.period_s) / duration, 1.0)
+            target = (1 - s) * q0 + s * q_ref
+            q, v = self.data.qpos[self._arm_q], self.data.qvel[self._arm_v]
+            accel = sj.gain * (target - (q + sj.lookahead_time_s * v))
+            self._mj.mj_step1(self.model, self.data)   # M and the bias at this state
+            self._mj.mj_fullM(self.model, self.data, mass)
+            tau = mass[arm] @ accel + self.data.qfrc_bias[self._arm_v]
+            self.data.ctrl[:] = np.clip(tau, -limit, limit)
+            self._mj.mj_step2(self.model, self.data)
 
     def follow(self, q_ref: np.ndarray, v_ref: np.ndarray, duration_s: float) -> None:
         """The arm's joints set, at every simulation step, on the line from the last setpoint

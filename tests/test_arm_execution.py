@@ -1,7 +1,7 @@
-"""The failure decomposition's replays (pipeline.tasks.arm_execution) on hand-made cases: the
-box released or pushed by a wrench in MuJoCo against Coulomb's and Newton's laws, the
-kinematic arm on its path, the planner's own model at its own step, and the columns of a plan
-that never touches the box."""
+"""The failure decomposition's replays (pipeline.tasks.arm_execution) and the servoj drive on
+hand-made cases: the box released or pushed by a wrench in MuJoCo against Coulomb's and
+Newton's laws, the kinematic arm on its path, the planner's own model at its own step, the
+columns of a plan that never touches the box, and servoj's declared law."""
 from pathlib import Path
 
 import numpy as np
@@ -133,3 +133,25 @@ def test_a_plan_that_never_touches_the_box_leaves_it_in_every_mode(rotation):
         assert m[f"cause_{mode}_final_error"] == pytest.approx(0.0, abs=1e-6), mode
         assert m[f"cause_{mode}_success"], mode
     assert m["cause_fine_step_substeps_solved"] == 2 * task.horizon.n
+
+
+def test_servoj_holds_a_still_target_and_its_lag_grows_with_the_lookahead(rotation):
+    """The declared servoj law, a = gain (q_target - (q + lookahead v)): gravity is the
+    joint servo's, so a still target holds; on a ramp at rate r, a longer lookahead puts the
+    joint further behind, by the difference in lookahead times r."""
+    task = rotation.conditions[0].task
+    x0 = arm_pushing.start_state(task)
+
+    def lag(lookahead_s: float, rate: float) -> float:
+        plant = ArmBoxPlant(task.scene, ArmReplayParams(drive="servoj", servoj={
+            "lookahead_time_s": lookahead_s}))
+        plant.reset(x0)
+        q_ref = x0[:6].copy()
+        for _ in range(40):                               # 2 s of a ramp on the base joint
+            q_ref[0] += rate * 0.05
+            plant.track(q_ref, np.zeros(6), np.zeros(6), 0.05)
+        return float(q_ref[0] - plant.state()[0]), plant.state()[:6]
+
+    _, q = lag(0.1, 0.0)
+    assert q == pytest.approx(x0[:6], abs=1e-6)
+    assert lag(0.1, 0.2)[0] - lag(0.05, 0.2)[0] == pytest.approx(0.05 * 0.2, rel=0.05)

@@ -66,13 +66,16 @@ class ArmSuccess(Strict):
 class ArmReplay(Strict):
     """The plan replayed in MuJoCo (plants.arm_box_mujoco): `plant` with the plan's box
     joints, judged by the box's error at the plan's last knot time against the tolerances;
-    `free_box` also replays it with a free box (its errors are extra columns); `causes`, the
-    failure decomposition's replays (pipeline.tasks.arm_execution), each its own columns."""
+    `free_box` also replays it with a free box (its errors are extra columns), `servoj` with
+    the arm driven as a UR controller's servoj drives it (plant.servoj; columns replay_servoj_*);
+    `causes`, the failure decomposition's replays (pipeline.tasks.arm_execution), each its
+    own columns."""
 
     plant: ArmReplayParams = ArmReplayParams()
     position_tol_m: float = Field(gt=0)
     angle_tol_rad: float = Field(gt=0)
     free_box: bool = True
+    servoj: bool = False
     causes: CauseReplays | None = None
 
 
@@ -259,7 +262,10 @@ def judge(task: ArmPushingTask, res, m: dict) -> list[str]:
 def replay(task: ArmPushingTask, params: ArmReplayParams, traj: dict, x_init: np.ndarray,
            goal: np.ndarray) -> tuple[dict, dict]:
     """Replay the plan in MuJoCo from its start: per step, the joint setpoints move to the
-    plan's next knot with the step's torques as feed-forward. (metrics, states (nx, N+1))."""
+    plan's next knot with the step's torques as feed-forward (or its servoj targets). The
+    joint error is the largest over the joints at a knot, over every knot and over the end
+    knots of the steps in which a pair carries more than success.force_tol_n.
+    (metrics, states (nx, N+1))."""
     plant = PLANTS.get(params.kind).make(params, task.scene, x_init)
     h, n_box = task.horizon.h, traj["q_box"].shape[0]
     states = [plant.state()]
@@ -270,9 +276,15 @@ def replay(task: ArmPushingTask, params: ArmReplayParams, traj: dict, x_init: np
         tilt = max(tilt, plant.box_pose()[2])
     x = np.array(states).T
     q_box, v_box = x[12:12 + n_box], x[12 + n_box:]
+    joint_error = np.abs(x[:6] - traj["q"]).max(axis=0)                  # per knot
+    carrying = np.array([np.hypot(traj[f"fn_{c}"], np.linalg.norm(traj[f"ft_{c}"], axis=0))
+                         for c in range(len(task.scene.pairs))]).max(axis=0) \
+        > task.success.force_tol_n                                          # per step
     return {"final_error": float(np.linalg.norm(q_box[:, -1] - goal)),
             "final_speed": float(np.linalg.norm(v_box[:, -1])),
-            "joint_error_max_rad": float(np.abs(x[:6] - traj["q"]).max()),
+            "joint_error_max_rad": float(joint_error.max()),
+            "contact_joint_error_max_rad": float(joint_error[1:][carrying].max())
+            if carrying.any() else float("nan"),
             "box_tilt_max_rad": tilt}, x
 
 
@@ -285,7 +297,8 @@ def replay_metrics(task: ArmPushingTask, traj: dict, x_init: np.ndarray,
     m, x = replay(task, r.plant, traj, x_init, goal)
     out = {"replay_success": m["final_error"] <= tol, "replay_final_error": m["final_error"],
            "replay_final_speed": m["final_speed"],
-           "replay_joint_error_max_rad": m["joint_error_max_rad"]}
+           "replay_joint_error_max_rad": m["joint_error_max_rad"],
+           "replay_contact_joint_error_max_rad": m["contact_joint_error_max_rad"]}
     n_box = traj["q_box"].shape[0]
     geo = knot_geometry(task.scene, x[:6], x[6:12], x[12:12 + n_box], x[12 + n_box:])
     trajectories = {"replay_skeleton": geo["skeleton"], "replay_box_centre": geo["box_centre"],
@@ -296,6 +309,14 @@ def replay_metrics(task: ArmPushingTask, traj: dict, x_init: np.ndarray,
                          goal)
         out.update(replay_free_final_error=free["final_error"],
                    replay_free_box_tilt_max_rad=free["box_tilt_max_rad"])
+    if r.servoj:
+        servo, _ = replay(task, r.plant.model_copy(update={"drive": "servoj"}), traj, x_init,
+                          goal)
+        out.update(replay_servoj_success=servo["final_error"] <= tol,
+                   replay_servoj_final_error=servo["final_error"],
+                   replay_servoj_joint_error_max_rad=servo["joint_error_max_rad"],
+                   replay_servoj_contact_joint_error_max_rad=servo[
+                       "contact_joint_error_max_rad"])
     return out, trajectories
 
 
@@ -389,8 +410,10 @@ METRICS = ("solver_success", "solve_wall_time_s", "build_time_s", "box_final_err
            "impulse_consistent", "impulse_contact_fraction_min",
            "impulse_separation_speed_max_mps",
            "replay_success", "replay_final_error", "replay_final_speed",
-           "replay_joint_error_max_rad", "replay_free_final_error",
-           "replay_free_box_tilt_max_rad", *CAUSE_METRICS)
+           "replay_joint_error_max_rad", "replay_contact_joint_error_max_rad",
+           "replay_free_final_error", "replay_free_box_tilt_max_rad", "replay_servoj_success",
+           "replay_servoj_final_error", "replay_servoj_joint_error_max_rad",
+           "replay_servoj_contact_joint_error_max_rad", *CAUSE_METRICS)
 
 TASKS.register(TaskKind(name="arm_pushing", config=ArmPushingTask,
                         formulations=frozenset({"arm_cito"}), sample=sample, run=run,
