@@ -162,7 +162,7 @@ class ArmBoxPlant:
         q0, limit = self._setpoint[0], joint_limits().effort
         if self.cfg.drive == "servoj":
             self._servoj(q0, np.asarray(q_ref, float), steps)
-            self._setpoint = (np.asarray(q_ref, float), np.asarray(v_ref, float))
+            self._setpoint = (np.array(q_ref, float), np.array(v_ref, float))
             self.time_s += steps * self.model.opt.timestep
             return
         for i in range(1, steps + 1):
@@ -173,7 +173,7 @@ class ArmBoxPlant:
             self.data.ctrl[:] = np.clip(tau_ff + self._kp * err_q + self._kd * err_v,
                                         -limit, limit)
             self._mj.mj_step(self.model, self.data)
-        self._setpoint = (np.asarray(q_ref, float), np.asarray(v_ref, float))
+        self._setpoint = (np.array(q_ref, float), np.array(v_ref, float))
         self.time_s += steps * self.model.opt.timestep
 
     def _servoj(self, q0: np.ndarray, q_ref: np.ndarray, steps: int) -> None:
@@ -210,7 +210,7 @@ class ArmBoxPlant:
             self._mj.mj_step(self.model, self.data)
         self.data.qpos[self._arm_q], self.data.qvel[self._arm_v] = q_ref, v_ref
         self._mj.mj_forward(self.model, self.data)
-        self._setpoint = (np.asarray(q_ref, float), np.asarray(v_ref, float))
+        self._setpoint = (np.array(q_ref, float), np.array(v_ref, float))
         self.time_s += steps * self.model.opt.timestep
 
     def push(self, force_n: np.ndarray, torque_nm: np.ndarray, duration_s: float) -> None:

@@ -9,8 +9,8 @@ law's) bounded by `slack_max`: the complementarity rows then hold to that tolera
 sub-step buys a force at a distance with slack (a penalised slack alone let IPOPT stop at such
 a local minimum: 0.44 N at 1 cm for a slack of 5e-3).
 Given the plan's arm path instead, the arm's joints are fixed on it (positions on the line
-between knots, the step's velocity) and the torques are free (unbounded): the box and the forces are then
-the model's answer to an arm that moves as planned. Rows of the arm's state alone (the tip
+between knots, the step's velocity) and the torques are free (unbounded): the box and the
+forces are then the model's answer to an arm that moves as planned. Rows of the arm's state alone (the tip
 above the table, the links' clearance) are then constants no sub-step can change, and are
 left out: between knots the path may dip below them by tens of microns. A sub-step the solver
 does not solve ends the simulation there.

@@ -135,23 +135,22 @@ def test_a_plan_that_never_touches_the_box_leaves_it_in_every_mode(rotation):
     assert m["cause_fine_step_substeps_solved"] == 2 * task.horizon.n
 
 
-def test_servoj_holds_a_still_target_and_its_lag_grows_with_the_lookahead(rotation):
+def test_servoj_holds_a_still_target_and_lags_a_ramp_by_its_lookahead(rotation):
     """The declared servoj law, a = gain (q_target - (q + lookahead v)): gravity is the
-    joint servo's, so a still target holds; on a ramp at rate r, a longer lookahead puts the
-    joint further behind, by the difference in lookahead times r."""
+    joint servo's, so a still target holds; on a ramp at rate r the joint settles a
+    lookahead times r behind it. The ramp reuses one target array, as a caller may (the
+    plant once kept the caller's array as its setpoint, so each interval's target jumped:
+    a lag of 0.015 rad where 0.02 is the law's)."""
     task = rotation.conditions[0].task
+    params = ArmReplayParams(drive="servoj")
     x0 = arm_pushing.start_state(task)
-
-    def lag(lookahead_s: float, rate: float) -> float:
-        plant = ArmBoxPlant(task.scene, ArmReplayParams(drive="servoj", servoj={
-            "lookahead_time_s": lookahead_s}))
-        plant.reset(x0)
-        q_ref = x0[:6].copy()
-        for _ in range(40):                               # 2 s of a ramp on the base joint
-            q_ref[0] += rate * 0.05
-            plant.track(q_ref, np.zeros(6), np.zeros(6), 0.05)
-        return float(q_ref[0] - plant.state()[0]), plant.state()[:6]
-
-    _, q = lag(0.1, 0.0)
-    assert q == pytest.approx(x0[:6], abs=1e-6)
-    assert lag(0.1, 0.2)[0] - lag(0.05, 0.2)[0] == pytest.approx(0.05 * 0.2, rel=0.05)
+    plant = ArmBoxPlant(task.scene, params)
+    plant.reset(x0)
+    plant.track(x0[:6], np.zeros(6), np.zeros(6), 0.5)
+    assert plant.state()[:6] == pytest.approx(x0[:6], abs=1e-6)
+    rate, q_ref = 0.2, x0[:6].copy()
+    for _ in range(40):                                   # 2 s of a ramp on the base joint
+        q_ref[0] += rate * 0.05
+        plant.track(q_ref, np.zeros(6), np.zeros(6), 0.05)
+    lag = q_ref[0] - plant.state()[0]
+    assert lag == pytest.approx(params.servoj.lookahead_time_s * rate, rel=0.05)
