@@ -295,6 +295,9 @@ report:
       the paper's settings, today's activation form: [paper_settings_ipopt_with_ca,
                           paper_ipopt_without_ca, paper_settings_snopt_with_ca,
                           paper_snopt_without_ca]
+      the paper's setup, IPOPT's monotone barrier: [paper_monotone_ipopt_with_ca,
+                          paper_monotone_ipopt_without_ca, paper_snopt_with_ca,
+                          paper_snopt_without_ca]
       today's settings, activation as written: [paper_form_ipopt_with_ca, ipopt_without_ca,
                           paper_form_snopt_with_ca, snopt_without_ca]
       today's strict setup: [ipopt_with_ca, ipopt_without_ca, snopt_with_ca, snopt_without_ca]
