@@ -82,6 +82,7 @@ table1-strict: setup              ## Table 1's strict columns: exact-Hessian IPO
 table1-execution: setup           ## why Table 1's plans fail in MuJoCo: the paper's IPOPT columns replayed five ways, each without one cause
 	$(PY) -m pipeline run experiments/table1_execution_activation.yaml $(RUN_FLAGS)
 	$(PY) -m pipeline run experiments/table1_execution_friction.yaml $(RUN_FLAGS)
+	$(PY) -m pipeline.figures execution experiments/table1_execution_activation.yaml experiments/table1_execution_friction.yaml
 
 table1-start-faces: setup         ## Table 1's translation task with the tip starting beside a side face
 	$(PY) -m pipeline run experiments/table1_start_faces.yaml $(RUN_FLAGS)
@@ -109,6 +110,7 @@ reproduce: setup                  ## every implemented table and figure, then re
 	$(PY) -m pipeline.figures candidates experiments/contact_candidates.yaml; \
 	$(PY) -m pipeline.figures hardware $(HARDWARE); \
 	$(PY) -m pipeline.figures camera experiments/hw_camera_study.yaml; \
+	$(PY) -m pipeline.figures execution experiments/table1_execution_activation.yaml experiments/table1_execution_friction.yaml; \
 	$(PY) -m pipeline.summary $(EXPERIMENTS); \
 	echo "make reproduce: total $$(( $$(date +%s) - start )) s"
 

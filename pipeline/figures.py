@@ -5,6 +5,7 @@
     python -m pipeline.figures candidates experiments/contact_candidates.yaml
     python -m pipeline.figures hardware experiments/hw_line.yaml experiments/hw_circle.yaml ...
     python -m pipeline.figures camera experiments/hw_camera_study.yaml
+    python -m pipeline.figures execution experiments/table1_execution_activation.yaml ...
 
 Fig. 3: per controller, the distribution of compute time per control step and of tracking
 error (line: mean error per episode; eight: error at every control step). Fig. 4(a): the
@@ -13,7 +14,10 @@ active pairs against the number of contact candidates, per solver and contact ac
 Hardware (Fig. 4(b), 5, 6): per trial of the hardware experiments, the reference, the block's
 path and the pusher's (the rig's truth) and the external pushes as arrows. Camera: the
 tracking and estimation errors against the tracker's latency, one line per position noise, one
-column per controller (the grid's name before `_latency`).
+column per controller (the grid's name before `_latency`). Execution: for the first goals of
+each condition of the Table 1 execution experiments, the box's planned path, its MuJoCo
+replay's and each cause replay's (the translation task in the plane, the rotation task's
+angle against time).
 """
 from __future__ import annotations
 
@@ -203,9 +207,51 @@ def camera(yaml_path: str) -> list[Path]:
     return _save(fig, "camera")
 
 
+EXECUTION_GOALS = 3  # goals a condition in the execution figure
+CAUSE_COLOURS = {"kinematic_arm": "tab:blue", "plan_forces": "tab:green",
+                 "fine_step": "tab:orange", "fine_step_kinematic": "tab:purple",
+                 "released": "tab:brown"}
+
+
+def execution(yaml_paths: list[str]) -> list[Path]:
+    panels = [(f"{name}: {cond}, goal {i}", t) for y in yaml_paths
+              for name, per in [episodes(y)] for cond, trajs in per.items()
+              for i, t in enumerate(trajs[:EXECUTION_GOALS])]
+    cols = EXECUTION_GOALS
+    rows = max(-(-len(panels) // cols), 1)
+    fig, axes = plt.subplots(rows, cols, figsize=(4.4 * cols, 3.8 * rows), squeeze=False)
+    for ax in axes.flat[len(panels):]:
+        ax.set_visible(False)
+    for ax, (title, t) in zip(axes.flat, panels):
+        paths = [("plan", t["q_box"], "0.1", 1.6), ("MuJoCo replay", t["replay_q_box"],
+                                                    "tab:red", 1.2)]
+        paths += [(mode.replace("_", " "), t[f"cause_{mode}_q_box"], color, 0.9)
+                  for mode, color in CAUSE_COLOURS.items() if f"cause_{mode}_q_box" in t]
+        for label, q_box, color, lw in paths:
+            if q_box.shape[0] == 2:
+                ax.plot(q_box[0], q_box[1], color=color, lw=lw, label=label)
+            else:
+                ax.plot(t["time_s"], q_box[0], color=color, lw=lw, label=label)
+        goal = np.atleast_1d(t["goal"])
+        if goal.size == 2:
+            ax.plot(*goal, "k*", ms=9, label="goal")
+            ax.set_aspect("equal", adjustable="datalim")
+            ax.set_xlabel("x (m)")
+            ax.set_ylabel("y (m)")
+        else:
+            ax.axhline(goal[0], color="k", ls=":", lw=0.8, label="goal")
+            ax.set_xlabel("time (s)")
+            ax.set_ylabel("box angle (rad)")
+        ax.set_title(title, fontsize=8)
+        ax.legend(fontsize=6, loc="best")
+    fig.suptitle("Table 1 plans: the box as planned, replayed, and replayed without each cause")
+    fig.tight_layout(rect=(0, 0, 1, 1 - 0.3 / fig.get_figheight()))
+    return _save(fig, "table1_execution")
+
+
 FIGURES = {"fig3": lambda a: fig3(*a[:2]), "fig4": lambda a: fig4(a[0]),
            "candidates": lambda a: candidates(a[0]), "hardware": hardware,
-           "camera": lambda a: camera(a[0])}
+           "camera": lambda a: camera(a[0]), "execution": execution}
 
 
 def main(argv: list[str]) -> int:

@@ -126,12 +126,13 @@ def test_a_plan_that_never_touches_the_box_leaves_it_in_every_mode(rotation):
     geo = arm_pushing.knot_geometry(task.scene, traj["q"], traj["v"], traj["q_box"],
                                     traj["v_box"])
     goal = x0[12:13]
-    m = cause_metrics(task, cond.formulation, traj, geo, x0, goal)
+    m, paths = cause_metrics(task, cond.formulation, traj, geo, x0, goal)
     assert m["cause_release_knot"] == 0
     for mode in ("kinematic_arm", "plan_forces", "fine_step", "fine_step_kinematic",
                  "released"):
         assert m[f"cause_{mode}_final_error"] == pytest.approx(0.0, abs=1e-6), mode
         assert m[f"cause_{mode}_success"], mode
+        assert paths[f"cause_{mode}_q_box"].shape == traj["q_box"].shape, mode
     assert m["cause_fine_step_substeps_solved"] == 2 * task.horizon.n
 
 

@@ -69,82 +69,94 @@ def plan_wrench(traj: dict, geo: dict, n_pairs: int) -> tuple[np.ndarray, np.nda
     return force, torque
 
 
-def _final(plant: ArmBoxPlant, n_box: int) -> tuple[np.ndarray, np.ndarray]:
-    x = plant.state()
-    return x[12:12 + n_box], x[12 + n_box:]
+def _box(plant: ArmBoxPlant, n_box: int) -> np.ndarray:
+    return plant.state()[12:12 + n_box]
 
 
 def replay_kinematic(task, params: ArmReplayParams, traj: dict, x_init: np.ndarray):
-    """The box's final coordinates and velocity with the arm set along the plan."""
+    """The box's coordinates at the plan's knots (n_box, N+1) with the arm set along the
+    plan."""
     plant = ArmBoxPlant(task.scene, params)
     plant.reset(x_init)
+    n_box = traj["q_box"].shape[0]
+    path = [_box(plant, n_box)]
     for k in range(task.horizon.n):
         plant.follow(traj["q"][:, k + 1], traj["v"][:, k + 1], task.horizon.h)
-    return _final(plant, traj["q_box"].shape[0])
+        path.append(_box(plant, n_box))
+    return np.array(path).T
 
 
 def replay_plan_forces(task, params: ArmReplayParams, traj: dict, geo: dict,
                        x_init: np.ndarray):
-    """The box's final coordinates and velocity under the plan's contact wrench."""
+    """The box's coordinates at the plan's knots (n_box, N+1) under the plan's contact
+    wrench."""
     plant = ArmBoxPlant(task.scene, params, tip_contact=False)
     plant.reset(x_init)
     force, torque = plan_wrench(traj, geo, len(task.scene.pairs))
+    n_box = traj["q_box"].shape[0]
+    path = [_box(plant, n_box)]
     for k in range(task.horizon.n):
         plant.push(force[k], torque[k], task.horizon.h)
-    return _final(plant, traj["q_box"].shape[0])
+        path.append(_box(plant, n_box))
+    return np.array(path).T
 
 
 def replay_released(task, params: ArmReplayParams, traj: dict, x_init: np.ndarray):
-    """The box's final coordinates and velocity, released at the plan's state at its release
-    knot and left alone until the plan's last knot time."""
+    """The box's coordinates at the plan's knots (n_box, N+1): the plan's up to its release
+    knot, then set free there at the plan's state and left alone until the last knot."""
     plant = ArmBoxPlant(task.scene, params, tip_contact=False)
     plant.reset(x_init)
     k = release_knot(traj, len(task.scene.pairs), task.success.force_tol_n)
     plant.set_box(traj["q_box"][:, k], traj["v_box"][:, k])
-    zero = np.zeros(3)
-    if k < task.horizon.n:
-        plant.push(zero, zero, (task.horizon.n - k) * task.horizon.h)
-    return _final(plant, traj["q_box"].shape[0])
+    n_box, zero = traj["q_box"].shape[0], np.zeros(3)
+    path = [traj["q_box"][:, j] for j in range(k + 1)]
+    for _ in range(k, task.horizon.n):
+        plant.push(zero, zero, task.horizon.h)
+        path.append(_box(plant, n_box))
+    return np.array(path).T
 
 
 def replay_fine_step(task, form, cfg: CauseReplays, traj: dict, x_init: np.ndarray,
                      goal: np.ndarray, kinematic: bool):
-    """The box's final coordinates and velocity in the planner's own model at h / refine, the
-    arm under the plan's torques or (`kinematic`) on its path, and the sub-steps solved (NaN
-    coordinates if one fails)."""
+    """The box's coordinates at the plan's knots (n_box, N+1) in the planner's own model at
+    h / refine, the arm under the plan's torques or (`kinematic`) on its path (NaN after a
+    sub-step that fails), and the sub-steps solved."""
     sim = PlannerModelSim(form, task.scene, task.horizon, task.limits, cfg.refine, cfg.solver,
                           cfg.slack_max)
     states, solved, _ = sim.simulate(x_init, goal, traj["tau"],
                                      (traj["q"], traj["v"]) if kinematic else None)
     n_box = traj["q_box"].shape[0]
-    return states[12:12 + n_box, -1], states[12 + n_box:, -1], solved
+    return states[12:12 + n_box], solved
 
 
 def cause_metrics(task, form, traj: dict, geo: dict, x_init: np.ndarray,
-                  goal: np.ndarray) -> dict:
-    """The decomposition's row columns: per mode its final error (m or rad, from the goal) and
-    success (within the replay's tolerance); the release knot; the fine step's sub-steps
-    solved."""
+                  goal: np.ndarray) -> tuple[dict, dict]:
+    """The decomposition's row columns (per mode its final error, m or rad from the goal, and
+    success within the replay's tolerance; the release knot; the fine steps' sub-steps
+    solved) and its trajectories (per mode `cause_<mode>_q_box`, the box's coordinates at the
+    plan's knots)."""
     r, causes = task.replay, task.replay.causes
     tol = r.angle_tol_rad if task.scene.motion == "rotation" else r.position_tol_m
     params = r.plant.model_copy(update={"box_joints": "planned"})
     out = {"cause_release_knot": release_knot(traj, len(task.scene.pairs),
                                               task.success.force_tol_n)}
+    paths = {}
     for mode in causes.modes:
         if mode == "kinematic_arm":
-            q_box, _ = replay_kinematic(task, params, traj, x_init)
+            path = replay_kinematic(task, params, traj, x_init)
         elif mode == "plan_forces":
-            q_box, _ = replay_plan_forces(task, params, traj, geo, x_init)
+            path = replay_plan_forces(task, params, traj, geo, x_init)
         elif mode == "released":
-            q_box, _ = replay_released(task, params, traj, x_init)
+            path = replay_released(task, params, traj, x_init)
         else:
-            q_box, _, solved = replay_fine_step(task, form, causes, traj, x_init, goal,
-                                                kinematic=mode == "fine_step_kinematic")
+            path, solved = replay_fine_step(task, form, causes, traj, x_init, goal,
+                                            kinematic=mode == "fine_step_kinematic")
             out[f"cause_{mode}_substeps_solved"] = solved
-        err = float(np.linalg.norm(q_box - goal))
+        err = float(np.linalg.norm(path[:, -1] - goal))
         out[f"cause_{mode}_final_error"] = err
         out[f"cause_{mode}_success"] = bool(err <= tol)
-    return out
+        paths[f"cause_{mode}_q_box"] = path
+    return out, paths
 
 
 CAUSE_METRICS = ("cause_release_knot", "cause_fine_step_substeps_solved",

@@ -348,7 +348,9 @@ def run(condition, sample: dict, time_limit_s: float) -> TrialOutcome:
         replay_row, replayed = replay_metrics(task, traj, x_init, goal)
         metrics.update(replay_row)
         if task.replay.causes is not None:
-            metrics.update(cause_metrics(task, form, traj, geo, x_init, goal))
+            cause_row, paths = cause_metrics(task, form, traj, geo, x_init, goal)
+            metrics.update(cause_row)
+            replayed.update(paths)
     t = np.arange(task.horizon.n + 1) * task.horizon.h
     return TrialOutcome(metrics=metrics, trajectories={
         "time_s": t, **traj, **geo, **replayed, "goal": goal,
