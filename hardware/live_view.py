@@ -40,7 +40,9 @@ class LiveView:
 
     def __init__(self, url: str, recording_id: str, side_m: float):
         self.side = side_m
-        self.rec = rr.RecordingStream("stc_cip", recording_id=recording_id)
+        # its own application id: the viewer keeps one layout per id, and the live layout is
+        # not the trial recording's (pipeline.recording.application_id)
+        self.rec = rr.RecordingStream("stc_cip_hw_live", recording_id=recording_id)
         self.rec.connect_grpc(url, default_blueprint=rrb.Blueprint(rrb.Horizontal(
             rrb.Spatial2DView(origin="/", contents="world/**", name="live, world frame (m)"),
             rrb.Vertical(rrb.TimeSeriesView(origin="series/tracking_error",

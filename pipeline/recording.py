@@ -1,11 +1,81 @@
-"""Rerun recordings: the scalar-series writer the task kinds' recordings share, and reading
-recordings back into numpy (tests, figures): scalar series and line strips. Each task kind
-writes its own recordings (pipeline.tasks.pushing.recording, pipeline.tasks.arm_recording)."""
+"""Rerun recordings: what the task kinds' recordings share (the scalar-series writer, the
+trial's verdict, the application id), and reading recordings back into numpy (tests,
+figures): scalar series, line strips, the verdict. Each task kind writes its own recordings
+(pipeline.tasks.pushing.recording, pipeline.tasks.arm_recording, pipeline.tasks.hw_recording)."""
 from __future__ import annotations
 
+from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import numpy as np
+
+VERDICT = "verdict"  # the entity of the verdict's text panel
+
+
+def application_id(task_kind: str) -> str:
+    """One application id per task kind: the viewer keeps one layout per application id, so
+    recordings of two kinds opened together keep their own."""
+    return f"stc_cip_{task_kind}"
+
+
+@dataclass(frozen=True)
+class Verdict:
+    """What a trial's row says of it, for its recording: success, the failed checks' messages,
+    the solver's status, the task's metrics by name, and the task's config (its tolerances)."""
+
+    success: bool
+    reasons: tuple[str, ...] = ()
+    status: str = ""
+    metrics: dict[str, Any] = field(default_factory=dict)
+    task: Any = None
+
+    @classmethod
+    def of(cls, row: dict, metric_names, task) -> "Verdict":
+        reasons = tuple(r for r in str(row.get("failure_reason") or "").split("; ") if r)
+        return cls(bool(row.get("success")), reasons, str(row.get("status", "")),
+                   {k: row[k] for k in metric_names if k in row}, task)
+
+    def markdown(self, details: list[str] = ()) -> str:
+        """The text panel: the verdict, each failed check, `details` (the task's own lines),
+        the solver's status and the metrics."""
+        lines = [f"## {'SUCCESS' if self.success else 'FAILED'}", ""]
+        lines += [f"- failed: {r}" for r in self.reasons]
+        lines += [f"- {d}" for d in details]
+        lines += ["", f"solver status: `{self.status}`", "", "| metric | value |", "|---|---|"]
+        lines += [f"| {k} | {_show(v)} |" for k, v in self.metrics.items()]
+        return "\n".join(lines)
+
+
+def _show(v) -> str:
+    return f"{v:.4g}" if isinstance(v, float) else str(v)
+
+
+def log_verdict(rec, verdict: Verdict, details: list[str] = ()) -> None:
+    """The verdict as a markdown panel at `verdict` and as recording properties (success,
+    status, the failed checks)."""
+    import rerun as rr
+    rec.log(VERDICT, rr.TextDocument(verdict.markdown(list(details)),
+                                     media_type=rr.MediaType.MARKDOWN), static=True)
+    rec.send_property("verdict", rr.AnyValues(success=verdict.success, status=verdict.status,
+                                               failed_checks=list(verdict.reasons) or [""]))
+
+
+def read_application_id(path: Path) -> str:
+    """The application id of a recording's (first) store."""
+    import rerun.chunk as rrc
+    return rrc.RrdReader(str(path)).recordings()[0].application_id
+
+
+def read_verdict(path: Path) -> str:
+    """The verdict panel's markdown of a recording ('' without one)."""
+    for chunk in chunks(path):
+        if chunk.entity_path == f"/{VERDICT}":
+            batch = chunk.to_record_batch()
+            for name in batch.schema.names:
+                if name.endswith(":text"):
+                    return str(batch.column(name)[0].as_py()[0])
+    return ""
 
 
 def log_series(rec, entity: str, index, values: np.ndarray, names: list[str], colors,

@@ -24,6 +24,7 @@ import numpy as np
 
 from pipeline.config import Condition
 from pipeline.provenance import run_provenance, utc_now
+from pipeline.recording import Verdict
 from pipeline.sampling import trial_rng
 from solvers.registry import start_trial
 
@@ -184,7 +185,8 @@ def _keep_files(spec: TrialSpec, cond: Condition, outcome, row: dict) -> None:
     record = cond.task_kind.record
     if cond.task.record and outcome.trajectories and record is not None:
         path = recording_path(spec)
-        record(path, f"{spec.experiment}/{spec.condition_name}/{spec.trial}", outcome.trajectories)
+        record(path, f"{spec.experiment}/{spec.condition_name}/{spec.trial}", outcome.trajectories,
+               Verdict.of(row, cond.task_kind.metrics, cond.task))
         row["recording"] = path.name
     row["files_sha256"] = json.dumps({name: file_sha256(Path(spec.out_dir) / name)
                                       for name in trial_files(row)})

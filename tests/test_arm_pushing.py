@@ -324,16 +324,39 @@ def _pair_point(scene, face: str, extent: str, tip_xyz) -> np.ndarray:
                                      ca.DM(scene.box.start_xy_m), ca.DM(tip_xyz))[0]).ravel()
 
 
-def test_a_recording_holds_the_arm_the_box_and_the_forces(rotation_plan, tmp_path):
-    from pipeline.recording import chunks
+def test_a_recording_holds_the_arm_the_box_the_forces_and_the_verdict(rotation_plan, tmp_path):
+    from pipeline.recording import Verdict, chunks, read_application_id, read_verdict
     cond, _, out = rotation_plan
     path = tmp_path / "plan.rrd"
-    cond.task_kind.record(path, "test", out.trajectories)
+    verdict = Verdict.of(out.metrics, cond.task_kind.metrics, cond.task)
+    cond.task_kind.record(path, "test", out.trajectories, verdict)
     entities = {c.entity_path for c in chunks(path)}
-    for entity in ("/world/arm", "/world/box", "/world/tip", "/world/force/pair_0",
+    for entity in ("/world/arm", "/world/box", "/world/tip", "/world/force/minus_x",
                    "/world/replay/arm", "/world/replay/box", "/series/normal_force",
-                   "/series/torque"):
+                   "/series/torque", "/series/gap", "/series/active", "/series/slack/tolerance",
+                   "/series/complementarity/tolerance", "/verdict"):
         assert entity in entities, (entity, sorted(entities))
+    assert read_verdict(path).startswith("## SUCCESS")
+    assert read_application_id(path) == "stc_cip_arm_pushing"
+
+
+def test_a_failed_plans_recording_names_its_failed_checks_and_their_knots(rotation_plan,
+                                                                         tmp_path):
+    """The plan's slack raised above its tolerance over steps 4 and 5 (knots 5 and 6) and a
+    force put at a distance at step 9: the verdict says which checks fail, and where."""
+    from pipeline.recording import Verdict, read_verdict
+    cond, _, out = rotation_plan
+    traj = {k: np.array(v, copy=True) for k, v in out.trajectories.items()}
+    traj["slack"][[4, 5]] = 1.0
+    traj["phi"][0, 10], traj["fn_0"][9] = 0.05, 2.0
+    verdict = Verdict(False, ("slack 1.00e+00 > 0.0001",), "Solve_Succeeded", {}, cond.task)
+    cond.task_kind.record(tmp_path / "plan.rrd", "test", traj, verdict)
+    text = read_verdict(tmp_path / "plan.rrd")
+    assert text.startswith("## FAILED")
+    assert "- failed: slack 1.00e+00 > 0.0001" in text
+    assert "slack above 0.0001 at knots 5-6" in text
+    assert "-x: phi fn above 0.0001 m N at knot 10" in text
+    assert "-x: force out of contact at knot 10" in text
 
 
 def test_a_pair_out_of_reach_is_reported_with_its_face(tmp_path):

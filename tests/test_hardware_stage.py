@@ -19,7 +19,7 @@ from hardware.safety import Safety, SafetyLimits
 from hardware.stage import Stage, StageParams
 from pipeline.config import load_experiment
 from pipeline.tasks import hw_pushing
-from pipeline.recording import read_series
+from pipeline.recording import Verdict, read_application_id, read_series, read_verdict
 from pipeline.tasks.hw_stage import make_stage
 from pipeline.tasks.pushing.recovery import per_push_text, recoveries
 from pipeline.tasks.hw_recording import record_hardware
@@ -233,7 +233,12 @@ def test_a_short_line_against_the_simulated_rig_completes_and_tracks(tmp_path):
         np.testing.assert_allclose(st["replayed"], st["logged"], rtol=0, atol=1e-12)
     out.attachments[".mcap"].unlink()
     # its recording holds the block's path, the compute times and the tracking error
-    record_hardware(tmp_path / "trial.rrd", "test", out.trajectories)
+    record_hardware(tmp_path / "trial.rrd", "test", out.trajectories,
+                    Verdict.of(out.metrics, ("tracking_error_mean_m",), None))
+    verdict = read_verdict(tmp_path / "trial.rrd")
+    assert verdict.startswith("## SUCCESS" if m["success"] else "## FAILED")
+    assert all(reason in verdict for reason in m["failure_reason"].split("; ") if reason)
+    assert read_application_id(tmp_path / "trial.rrd") == "stc_cip_hw_pushing"
     series = read_series(tmp_path / "trial.rrd")
     assert len(series["/series/compute_time"][0]) == len(out.trajectories["step_time_s"])
     assert np.nanmax(series["/series/tracking_error"][1]) == pytest.approx(

@@ -4,7 +4,8 @@ import numpy as np
 from conftest import DATA
 from pipeline.config import load_experiment
 from formulations.pusher_slider.model import MODE_NAMES
-from pipeline.recording import read_series, read_states, read_strips
+from pipeline.recording import (read_application_id, read_series, read_states, read_strips,
+                                read_verdict)
 from pipeline.tasks.pushing.recording import blueprint, bounds, footprint
 from pipeline.runner import run_experiment
 from pipeline.store import load_table
@@ -34,6 +35,11 @@ def test_recording_matches_stored_trajectory(tmp_path):
     outlines = [footprint(x[:, k], float(traj["slider_side_m"])) for k in range(x.shape[1])]
     np.testing.assert_allclose(read_strips(tmp_path / row.recording, "/world/slider"), outlines,
                                atol=1e-6)  # float32 in the file
+    # the verdict and the kind's own application id (acceptance: the read-back)
+    verdict = read_verdict(tmp_path / row.recording)
+    assert verdict.startswith("## SUCCESS" if row.success else "## FAILED")
+    assert "final_position_error_m" in verdict and row.status in verdict
+    assert read_application_id(tmp_path / row.recording) == "stc_cip_qs_planning"
     from pipeline.tasks.qs_planning import METRICS  # what report.metrics may name
     assert set(METRICS) <= set(row.index)
     # the row agrees with the trajectory it came from

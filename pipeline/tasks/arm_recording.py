@@ -1,13 +1,20 @@
 """Rerun recordings of an arm pushing plan, with a default blueprint.
 
 Entities (scene frame = the robot's base frame, z up, m; seconds on the timeline `time`):
+- verdict: the trial's verdict (pipeline.recording.Verdict) with the knots where each plan
+  check fails;
 - world/arm (the link frames' origins joined, then the tip), world/tip (the tip sphere),
   world/box (the cube), world/force/<pair> (the force of the tip on the box at the pair's
-  point, 0.01 m per N), world/goal (the goal: the box's footprint there), per knot;
-  world/replay/arm and world/replay/box the MuJoCo replay where the trial has one;
-- series/box/position (x, y; m) or series/box/angle (rad), series/box/speed, per knot, plan and
-  replay; series/torque (N m, one line per joint), series/normal_force and
-  series/tangential_force (N, one line per pair), series/slack, per step.
+  point, scaled per recording so the largest is 8 cm long; the scale is in the arrows'
+  label), world/goal (the goal: the box's footprint there), per knot; world/replay/arm and
+  world/replay/box the MuJoCo replay where the trial has one;
+- series/box/position (x, y; m) or series/box/angle (rad), series/box/speed (m/s or rad/s),
+  per knot, plan and replay; series/gap (m, per pair, with the contact tolerance) per knot;
+  series/torque (N m, one line per joint), series/normal_force and series/tangential_force
+  (N, one line per pair), series/active (per pair, 1 while it carries force),
+  series/slack (with its tolerance) and series/complementarity (the largest phi fn, m N, with
+  its tolerance), per step: a step's value is stamped at its start and held over it.
+Pairs are named by face (`-x`, a second pair on a face `-x #2`).
 """
 from __future__ import annotations
 
@@ -18,30 +25,82 @@ import rerun as rr
 import rerun.blueprint as rrb
 
 from formulations.arm.ur3e import JOINTS
-from pipeline.recording import log_series
+from pipeline.recording import VERDICT, Verdict, application_id, log_series, log_verdict
 
-FORCE_SCALE_M_PER_N = 0.01
+LONGEST_ARROW_M = 0.08   # the largest force's arrow
 PAIR_COLORS = [[220, 60, 60], [60, 160, 60], [60, 90, 220], [200, 140, 30], [150, 60, 200],
                [40, 170, 170], [120, 120, 120], [230, 100, 160]]
 PLAN, REPLAY = [230, 140, 30], [40, 110, 220]
 
 
 def blueprint(rotation: bool) -> rrb.Blueprint:
-    box = "series/box/angle" if rotation else "series/box/position"
+    box, unit = (("series/box/angle", "rad") if rotation else ("series/box/position", "m"))
+    speed = "rad/s" if rotation else "m/s"
     return rrb.Blueprint(rrb.Horizontal(
         rrb.Spatial3DView(origin="world", name="arm and box, base frame (m)"),
-        rrb.Tabs(
-            rrb.Vertical(rrb.TimeSeriesView(origin=box, name="box " + box.rsplit("/", 1)[1]),
-                         rrb.TimeSeriesView(origin="series/box/speed", name="box speed"),
-                         name="box"),
+        rrb.Vertical(rrb.TextDocumentView(origin=VERDICT, name="verdict"), rrb.Tabs(
             rrb.Vertical(rrb.TimeSeriesView(origin="series/normal_force", name="normal force (N)"),
+                         rrb.TimeSeriesView(origin="series/gap", name="gap per pair (m)"),
+                         rrb.TimeSeriesView(origin="series/active",
+                                            name="pair carries force (1) or not (0)"),
+                         name="contact"),
+            rrb.Vertical(rrb.TimeSeriesView(origin="series/slack", name="largest slack"),
+                         rrb.TimeSeriesView(origin="series/complementarity",
+                                            name="largest phi fn (m N)"),
                          rrb.TimeSeriesView(origin="series/tangential_force",
                                             name="tangential force (N)"),
-                         rrb.TimeSeriesView(origin="series/slack", name="largest slack"),
-                         name="contact"),
+                         name="checks"),
+            rrb.Vertical(rrb.TimeSeriesView(origin=box, name=f"box {box.rsplit('/', 1)[1]} "
+                                                              f"({unit})"),
+                         rrb.TimeSeriesView(origin="series/box/speed", name=f"box speed ({speed})"),
+                         name="box"),
             rrb.Vertical(rrb.TimeSeriesView(origin="series/torque", name="joint torque (N m)"),
-                         name="arm")),
+                         name="arm")), row_shares=[1, 3]),
         column_shares=[3, 2]), collapse_panels=True)
+
+
+def pair_names(faces: list[str]) -> list[str]:
+    """Each pair by its face, a repeated face numbered (`-x`, `-x #2`)."""
+    seen: dict[str, int] = {}
+    out = []
+    for face in faces:
+        seen[face] = seen.get(face, 0) + 1
+        out.append(face if seen[face] == 1 else f"{face} #{seen[face]}")
+    return out
+
+
+def _knot_list(steps: np.ndarray) -> str:
+    """'knots 5-7, 9' for the end knots of the steps flagged in `steps` (N,)."""
+    knots = list(np.flatnonzero(steps) + 1)
+    runs, out = [], []
+    for k in knots:
+        if runs and k == runs[-1][1] + 1:
+            runs[-1][1] = k
+        else:
+            runs.append([k, k])
+    out = [f"{a}" if a == b else f"{a}-{b}" for a, b in runs]
+    return "knot" + ("s " if len(knots) > 1 else " ") + ", ".join(out)
+
+
+def check_knots(traj: dict, success) -> list[str]:
+    """Where each per-step plan check fails (the tolerances of `success`, an ArmSuccess):
+    slack, phi fn and force out of contact, by pair."""
+    phi, names = traj["phi"][:, 1:], traj.get("pair_names", [])
+    lines = []
+    slack = traj["slack"] > success.slack_tol
+    if slack.any():
+        lines.append(f"slack above {success.slack_tol:g} at {_knot_list(slack)}")
+    for c in range(phi.shape[0]):
+        name = names[c] if len(names) > c else f"pair {c}"
+        force = np.hypot(traj[f"fn_{c}"], np.linalg.norm(traj[f"ft_{c}"], axis=0))
+        comp = np.maximum(phi[c], 0.0) * traj[f"fn_{c}"] > success.complementarity_tol
+        far = (phi[c] > success.contact_tol_m) & (force > success.force_tol_n)
+        if comp.any():
+            lines.append(f"{name}: phi fn above {success.complementarity_tol:g} m N at "
+                         f"{_knot_list(comp)}")
+        if far.any():
+            lines.append(f"{name}: force out of contact at {_knot_list(far)}")
+    return lines
 
 
 def _quaternions_z(angle: np.ndarray) -> np.ndarray:
@@ -63,17 +122,25 @@ def _log_bodies(rec, prefix: str, times, skeleton: np.ndarray, centres: np.ndarr
         quaternions=_quaternions_z(angles), colors=[color] * n).partition([1] * n))
 
 
-def record_arm(path: Path, recording_id: str, traj: dict[str, np.ndarray]) -> None:
+def record_arm(path: Path, recording_id: str, traj: dict[str, np.ndarray],
+               verdict: Verdict) -> None:
     """Write a plan's trajectories (time_s, skeleton (T, 3, frames), box_centre (T, 3),
     box_angle (T,), tip_radius_m, box_side_m, q_box, v_box, tau, fn_<c>, ft_<c> (2, N),
-    pair_point (T, 3, P), pair_normal, pair_t1, slack (N,), goal; optionally replay_skeleton,
-    replay_box_centre, replay_box_angle, replay_q_box) to an .rrd file at `path`."""
+    phi (P, T), pair_point (T, 3, P), pair_normal, pair_t1, slack (N,), goal; optionally
+    replay_skeleton, replay_box_centre, replay_box_angle, replay_q_box) and its verdict (its
+    task's pairs and tolerances) to an .rrd file at `path`."""
     rotation = traj["q_box"].shape[0] == 1
-    rec = rr.RecordingStream("stc_cip", recording_id=recording_id)
+    task = verdict.task
+    rec = rr.RecordingStream(application_id("arm_pushing"), recording_id=recording_id)
     rec.save(str(path), default_blueprint=blueprint(rotation))
+    n_pairs = traj["pair_point"].shape[2]
+    names = (pair_names([p.face for p in task.scene.pairs]) if task is not None
+             else [f"pair {c}" for c in range(n_pairs)])
+    traj = {**traj, "pair_names": names}
+    log_verdict(rec, verdict, check_knots(traj, task.success) if task is not None else [])
     t = traj["time_s"]
     times = rr.TimeColumn("time", duration=t)
-    steps = rr.TimeColumn("time", duration=t[1:])  # a step's forces act at its end knot
+    steps = rr.TimeColumn("time", duration=t[:-1])  # a step's value, held over the step
     side = float(traj["box_side_m"])
     rec.log("world", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
     _log_bodies(rec, "world", times, traj["skeleton"], traj["box_centre"], traj["box_angle"],
@@ -82,15 +149,23 @@ def record_arm(path: Path, recording_id: str, traj: dict[str, np.ndarray]) -> No
     rec.send_columns("world/tip", indexes=[times], columns=rr.Points3D.columns(
         positions=traj["skeleton"][:, :, -1], radii=np.full(n, float(traj["tip_radius_m"])),
         colors=[[220, 40, 40]] * n).partition([1] * n))
-    n_pairs = traj["pair_point"].shape[2]
+    forces = []
     for c in range(n_pairs):
         ft = traj[f"ft_{c}"]
         force = (traj[f"fn_{c}"][:, None] * traj["pair_normal"][1:, :, c]
                  + ft[0][:, None] * traj["pair_t1"][1:, :, c])
         force[:, 2] += ft[1]
-        rec.send_columns(f"world/force/pair_{c}", indexes=[steps], columns=rr.Arrows3D.columns(
-            origins=traj["pair_point"][1:, :, c], vectors=FORCE_SCALE_M_PER_N * force,
-            colors=[PAIR_COLORS[c % len(PAIR_COLORS)]] * (n - 1)).partition([1] * (n - 1)))
+        forces.append(force)
+    largest = max(float(np.linalg.norm(np.array(forces), axis=-1).max(initial=0.0)), 1e-9)
+    scale = LONGEST_ARROW_M / largest                                   # m per N
+    for c, force in enumerate(forces):
+        rec.send_columns(f"world/force/{_slug(names[c])}", indexes=[steps],
+                         columns=rr.Arrows3D.columns(
+                             origins=traj["pair_point"][1:, :, c], vectors=scale * force,
+                             colors=[PAIR_COLORS[c % len(PAIR_COLORS)]] * (n - 1)
+                         ).partition([1] * (n - 1)))
+        rec.log(f"world/force/{_slug(names[c])}", rr.Arrows3D.from_fields(
+            labels=[f"{names[c]}: {1e2 * scale:.3g} cm per N"]), static=True)
     goal = traj["goal"]
     goal_centre = (np.r_[goal, traj["box_centre"][0, 2]] if not rotation
                    else traj["box_centre"][0])
@@ -114,13 +189,34 @@ def record_arm(path: Path, recording_id: str, traj: dict[str, np.ndarray]) -> No
     log_series(rec, "series/torque", steps, traj["tau"], list(JOINTS),
             PAIR_COLORS[:len(JOINTS)], True)
     colors = [PAIR_COLORS[c % len(PAIR_COLORS)] for c in range(n_pairs)]
-    names = [f"pair {c}" for c in range(n_pairs)]
-    log_series(rec, "series/normal_force", steps, np.array([traj[f"fn_{c}"] for c in range(n_pairs)]),
-            names, colors, True)
+    fn = np.array([traj[f"fn_{c}"] for c in range(n_pairs)])
+    log_series(rec, "series/normal_force", steps, fn, names, colors, True)
     log_series(rec, "series/tangential_force", steps,
-            np.array([np.abs(traj[f"ft_{c}"]).sum(axis=0) for c in range(n_pairs)]),
-            [f"|ft|_1 {name}" for name in names], colors, True)
-    log_series(rec, "series/slack", steps, traj["slack"][None], ["largest slack"], [[90, 90, 90]],
-            True)
+               np.array([np.abs(traj[f"ft_{c}"]).sum(axis=0) for c in range(n_pairs)]),
+               [f"|ft|_1 {name}" for name in names], colors, True)
+    log_series(rec, "series/gap", times, traj["phi"], names, colors, False)
+    force = np.hypot(fn, np.array([np.linalg.norm(traj[f"ft_{c}"], axis=0)
+                                   for c in range(n_pairs)]))
+    grey = [[90, 90, 90]]
+    comp = (np.maximum(traj["phi"][:, 1:], 0.0) * fn).max(axis=0)
+    log_series(rec, "series/slack/largest", steps, traj["slack"][None], ["largest slack"],
+               grey, True)
+    log_series(rec, "series/complementarity/largest", steps, comp[None],
+               ["largest phi fn (m N)"], grey, True)
+    if task is not None:
+        tols = task.success
+        log_series(rec, "series/active", steps, (force > tols.force_tol_n).astype(float),
+                   names, colors, True)
+        for entity, tol, label in (("series/gap/tolerance", tols.contact_tol_m, "contact tol"),
+                                   ("series/slack/tolerance", tols.slack_tol, "slack tol"),
+                                   ("series/complementarity/tolerance",
+                                    tols.complementarity_tol, "phi fn tol")):
+            log_series(rec, entity, times, np.full((1, n), tol), [label], [[200, 0, 0]], False)
     rec.disconnect()
+
+
+def _slug(name: str) -> str:
+    """An entity path part for a pair's name: `-x #2` -> `minus_x_2`."""
+    return (name.replace("-", "minus_").replace("+", "plus_").replace(" #", "_")
+            .replace(" ", "_"))
 

@@ -16,14 +16,17 @@ import rerun.blueprint as rrb
 
 from common.colors import COLORS
 from formulations.pusher_slider.model import footprint
-from pipeline.recording import log_series
+from pipeline.recording import VERDICT, Verdict, application_id, log_series, log_verdict
 
 SAMPLE_HZ = 50.0
 ARROW_M_PER_NS = 0.2
 
 
-def record_hardware(path: Path, recording_id: str, traj: dict[str, np.ndarray]) -> None:
-    rec = rr.RecordingStream("stc_cip", recording_id=recording_id)
+def record_hardware(path: Path, recording_id: str, traj: dict[str, np.ndarray],
+                    verdict: Verdict) -> None:
+    """Write a trial's trajectories and its verdict (the stops and their reasons among the
+    failed checks) to an .rrd file at `path`."""
+    rec = rr.RecordingStream(application_id("hw_pushing"), recording_id=recording_id)
     points = np.hstack([traj["x_ref"][:2], traj["block_true"][:2], traj["pusher_true"]])
     margin = float(traj["block_side_m"])
     lo, hi = points.min(axis=1) - margin, points.max(axis=1) + margin
@@ -31,12 +34,14 @@ def record_hardware(path: Path, recording_id: str, traj: dict[str, np.ndarray]) 
     rec.save(str(path), default_blueprint=rrb.Blueprint(rrb.Horizontal(
         rrb.Spatial2DView(origin="/", contents="world/**", name="top-down, world frame (m)",
                           visual_bounds=bounds),
-        rrb.Vertical(rrb.TimeSeriesView(origin="series/tracking_error", name="tracking error (m)"),
+        rrb.Vertical(rrb.TextDocumentView(origin=VERDICT, name="verdict"),
+                     rrb.TimeSeriesView(origin="series/tracking_error", name="tracking error (m)"),
                      rrb.TimeSeriesView(origin="series/compute_time", name="compute time (ms)"),
                      rrb.TimeSeriesView(origin="series/measurement_age",
                                         name="measurement age (ms)")),
         column_shares=[3, 2]), collapse_panels=True))
     rec.log("world", rr.Transform3D(scale=[1.0, -1.0, 1.0]), static=True)  # y up on screen
+    log_verdict(rec, verdict)
     t, block, pusher = traj["time_s"], traj["block_true"], traj["pusher_true"]
     keep = np.unique(np.searchsorted(t, np.arange(0.0, t[-1], 1.0 / SAMPLE_HZ)))
     times = rr.TimeColumn("time", duration=t[keep])

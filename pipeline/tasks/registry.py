@@ -3,7 +3,8 @@
 A kind declares its config schema (`kind: Literal[name]`, validated as the condition's
 `task:`), the formulation kinds it accepts, `sample(task, rng) -> dict` (the trial's draw,
 from `(experiment seed, trial index)` only), `run(condition, sample, time_limit_s) ->
-TrialOutcome`, `record(path, recording_id, trajectories)` (its Rerun recording, or None),
+TrialOutcome`, `record(path, recording_id, trajectories, verdict)` (its Rerun recording, with
+the trial's pipeline.recording.Verdict; or None),
 the task metrics its rows carry (what `report.metrics` may name), whether its trials are
 episodes (a condition may name an `initial_solver`), `check(condition)` for what the
 condition's parts must agree on (raise ValueError naming the keys), and `prepare(condition)`,

@@ -29,7 +29,7 @@ import rerun.blueprint as rrb
 
 from common.colors import COLORS
 from formulations.pusher_slider.model import MODE_NAMES, footprint
-from pipeline.recording import log_series
+from pipeline.recording import VERDICT, Verdict, application_id, log_series, log_verdict
 
 PUSHER_RADIUS_M = 0.004  # drawn size of the pusher
 FORCE_SCALE_M_PER_N = 0.05
@@ -74,17 +74,22 @@ def blueprint(traj: dict) -> rrb.Blueprint:
         rrb.Spatial2DView(origin="/", contents="world/**", name="top-down, world frame (m)",
                           visual_bounds=rrb.VisualBounds2D(
                               x_range=x_range, y_range=[-y_range[1], -y_range[0]])),
-        rrb.Tabs(*tabs), column_shares=[3, 2]), collapse_panels=True)
+        rrb.Vertical(rrb.TextDocumentView(origin=VERDICT, name="verdict"), rrb.Tabs(*tabs),
+                     row_shares=[1, 3]), column_shares=[3, 2]), collapse_panels=True)
 
 
-def record_pushing(path: Path, recording_id: str, traj: dict[str, np.ndarray]) -> None:
+def record_pushing(path: Path, recording_id: str, traj: dict[str, np.ndarray],
+                   verdict: Verdict) -> None:
     """Write `traj` (time_s, x_ref, x_rollout, optional x_plan, u_plan, mode_plan, mode_plant,
     slider_side_m; for episodes x_horizon (steps, 4, N+1), solve_time_s, iterations,
-    constraint_violation, pusher_velocity_world) to an .rrd file at `path`; inputs, modes,
-    commands and solver figures are per step (one fewer than the times)."""
-    rec = rr.RecordingStream("stc_cip", recording_id=recording_id)
+    constraint_violation, pusher_velocity_world) and the trial's verdict to an .rrd file at
+    `path`; inputs, modes, commands and solver figures are per step (one fewer than the
+    times)."""
+    rec = rr.RecordingStream(application_id("qs_mpc" if "x_horizon" in traj else "qs_planning"),
+                             recording_id=recording_id)
     rec.save(str(path), default_blueprint=blueprint(traj))
     rec.log("world", rr.Transform3D(scale=[1.0, -1.0, 1.0]), static=True)  # y up on screen
+    log_verdict(rec, verdict)
     t = traj["time_s"]
     side = float(traj["slider_side_m"])
     times = rr.TimeColumn("time", duration=t)
