@@ -78,6 +78,15 @@ def read_verdict(path: Path) -> str:
     return ""
 
 
+def series_view(origin: str, name: str):
+    """A time-series view that opens on the whole recording (the viewer's default is a
+    window trailing the cursor)."""
+    import rerun.blueprint as rrb
+    whole = rrb.TimeRange(start=rrb.TimeRangeBoundary.infinite(),
+                          end=rrb.TimeRangeBoundary.infinite())
+    return rrb.TimeSeriesView(origin=origin, name=name, axis_x=rrb.TimeAxis(view_range=whole))
+
+
 def log_series(rec, entity: str, index, values: np.ndarray, names: list[str], colors,
                step: bool) -> None:
     """Scalar lines `names` of one entity: values (lines, T) over `index` (a TimeColumn),

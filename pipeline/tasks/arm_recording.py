@@ -25,36 +25,43 @@ import rerun as rr
 import rerun.blueprint as rrb
 
 from formulations.arm.ur3e import JOINTS
-from pipeline.recording import VERDICT, Verdict, application_id, log_series, log_verdict
+from pipeline.recording import (VERDICT, Verdict, application_id, log_series,
+                                log_verdict, series_view)
 
 LONGEST_ARROW_M = 0.08   # the largest force's arrow
 PAIR_COLORS = [[220, 60, 60], [60, 160, 60], [60, 90, 220], [200, 140, 30], [150, 60, 200],
                [40, 170, 170], [120, 120, 120], [230, 100, 160]]
-PLAN, REPLAY = [230, 140, 30], [40, 110, 220]
+PLAN, REPLAY = [230, 140, 30], [40, 110, 220, 110]   # the replay translucent over the plan
 
 
-def blueprint(rotation: bool) -> rrb.Blueprint:
+def blueprint(rotation: bool, box_xyz: np.ndarray | None = None) -> rrb.Blueprint:
+    """The default layout; with the box's start centre `box_xyz` (m, base frame) the 3D view
+    opens looking at the arm, the table and the box from the front left, above."""
     box, unit = (("series/box/angle", "rad") if rotation else ("series/box/position", "m"))
     speed = "rad/s" if rotation else "m/s"
     return rrb.Blueprint(rrb.Horizontal(
-        rrb.Spatial3DView(origin="world", name="arm and box, base frame (m)"),
+        rrb.Spatial3DView(origin="world", name="arm and box, base frame (m)",
+                          eye_controls=None if box_xyz is None else rrb.EyeControls3D(
+                              look_target=0.5 * np.asarray(box_xyz),
+                              position=0.5 * np.asarray(box_xyz) + [-0.6, -1.1, 0.7],
+                              eye_up=[0.0, 0.0, 1.0])),
         rrb.Vertical(rrb.TextDocumentView(origin=VERDICT, name="verdict"), rrb.Tabs(
-            rrb.Vertical(rrb.TimeSeriesView(origin="series/normal_force", name="normal force (N)"),
-                         rrb.TimeSeriesView(origin="series/gap", name="gap per pair (m)"),
-                         rrb.TimeSeriesView(origin="series/active",
+            rrb.Vertical(series_view("series/normal_force", "normal force (N)"),
+                         series_view("series/gap", "gap per pair (m)"),
+                         series_view("series/active",
                                             name="pair carries force (1) or not (0)"),
                          name="contact"),
-            rrb.Vertical(rrb.TimeSeriesView(origin="series/slack", name="largest slack"),
-                         rrb.TimeSeriesView(origin="series/complementarity",
+            rrb.Vertical(series_view("series/slack", "largest slack"),
+                         series_view("series/complementarity",
                                             name="largest phi fn (m N)"),
-                         rrb.TimeSeriesView(origin="series/tangential_force",
+                         series_view("series/tangential_force",
                                             name="tangential force (N)"),
                          name="checks"),
-            rrb.Vertical(rrb.TimeSeriesView(origin=box, name=f"box {box.rsplit('/', 1)[1]} "
+            rrb.Vertical(series_view(box, f"box {box.rsplit('/', 1)[1]} "
                                                               f"({unit})"),
-                         rrb.TimeSeriesView(origin="series/box/speed", name=f"box speed ({speed})"),
+                         series_view("series/box/speed", f"box speed ({speed})"),
                          name="box"),
-            rrb.Vertical(rrb.TimeSeriesView(origin="series/torque", name="joint torque (N m)"),
+            rrb.Vertical(series_view("series/torque", "joint torque (N m)"),
                          name="arm")), row_shares=[1, 3]),
         column_shares=[3, 2]), collapse_panels=True)
 
@@ -132,7 +139,7 @@ def record_arm(path: Path, recording_id: str, traj: dict[str, np.ndarray],
     rotation = traj["q_box"].shape[0] == 1
     task = verdict.task
     rec = rr.RecordingStream(application_id("arm_pushing"), recording_id=recording_id)
-    rec.save(str(path), default_blueprint=blueprint(rotation))
+    rec.save(str(path), default_blueprint=blueprint(rotation, traj["box_centre"][0]))
     n_pairs = traj["pair_point"].shape[2]
     names = (pair_names([p.face for p in task.scene.pairs]) if task is not None
              else [f"pair {c}" for c in range(n_pairs)])
@@ -143,6 +150,7 @@ def record_arm(path: Path, recording_id: str, traj: dict[str, np.ndarray],
     steps = rr.TimeColumn("time", duration=t[:-1])  # a step's value, held over the step
     side = float(traj["box_side_m"])
     rec.log("world", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
+    _log_table(rec, traj["box_centre"][0], side, rotation)
     _log_bodies(rec, "world", times, traj["skeleton"], traj["box_centre"], traj["box_angle"],
                 side, PLAN)
     n = len(t)
@@ -213,6 +221,21 @@ def record_arm(path: Path, recording_id: str, traj: dict[str, np.ndarray],
                                     tols.complementarity_tol, "phi fn tol")):
             log_series(rec, entity, times, np.full((1, n), tol), [label], [[200, 0, 0]], False)
     rec.disconnect()
+
+
+def _log_table(rec, box_start: np.ndarray, side: float, rotation: bool) -> None:
+    """The table top (a 1.2 m square around the base and the box, at the box's foot) and, for
+    the rotation task, the box's hinge axis (a vertical line through its centre)."""
+    top = box_start[2] - side / 2
+    centre = [0.5 * box_start[0], 0.5 * box_start[1], top - 0.002]
+    rec.log("world/table", rr.Boxes3D(centers=[centre], half_sizes=[[0.6, 0.6, 0.002]],
+                                      colors=[[180, 180, 170, 90]], fill_mode="solid"),
+            static=True)
+    if rotation:
+        rec.log("world/hinge", rr.LineStrips3D([[[box_start[0], box_start[1], top],
+                                                  [box_start[0], box_start[1], top + 1.5 * side]]],
+                                                colors=[[40, 40, 40]], radii=[0.002]),
+                static=True)
 
 
 def _slug(name: str) -> str:

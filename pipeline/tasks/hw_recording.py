@@ -16,7 +16,8 @@ import rerun.blueprint as rrb
 
 from common.colors import COLORS
 from formulations.pusher_slider.model import footprint
-from pipeline.recording import VERDICT, Verdict, application_id, log_series, log_verdict
+from pipeline.recording import (VERDICT, Verdict, application_id, log_series,
+                                log_verdict, series_view)
 
 SAMPLE_HZ = 50.0
 ARROW_M_PER_NS = 0.2
@@ -35,9 +36,9 @@ def record_hardware(path: Path, recording_id: str, traj: dict[str, np.ndarray],
         rrb.Spatial2DView(origin="/", contents="world/**", name="top-down, world frame (m)",
                           visual_bounds=bounds),
         rrb.Vertical(rrb.TextDocumentView(origin=VERDICT, name="verdict"),
-                     rrb.TimeSeriesView(origin="series/tracking_error", name="tracking error (m)"),
-                     rrb.TimeSeriesView(origin="series/compute_time", name="compute time (ms)"),
-                     rrb.TimeSeriesView(origin="series/measurement_age",
+                     series_view("series/tracking_error", "tracking error (m)"),
+                     series_view("series/compute_time", "compute time (ms)"),
+                     series_view("series/measurement_age",
                                         name="measurement age (ms)")),
         column_shares=[3, 2]), collapse_panels=True))
     rec.log("world", rr.Transform3D(scale=[1.0, -1.0, 1.0]), static=True)  # y up on screen

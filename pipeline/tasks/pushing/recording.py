@@ -12,7 +12,8 @@ Entities (world frame, m, rad; seconds on the timeline `time`):
 - series/force (lines fn, ft; N), series/slip (dpy, m/s): the inputs per knot (held over it);
 - modes/<plan|plant>: the contact mode per knot by name (stick, slide left, slide right,
   separate), in a state timeline;
-- episodes also: series/command (lines vx, vy: world-frame pusher velocity, m/s),
+- episodes also: series/tracking_error (m, the plant's position from the reference's at the
+  same time), series/command (lines vx, vy: world-frame pusher velocity, m/s),
   series/solve_time (ms), series/iterations and series/violation (largest) per control step.
 
 The blueprint: the top-down view (world y up) on fixed bounds around the paths (it does not
@@ -29,7 +30,9 @@ import rerun.blueprint as rrb
 
 from common.colors import COLORS
 from formulations.pusher_slider.model import MODE_NAMES, footprint
-from pipeline.recording import VERDICT, Verdict, application_id, log_series, log_verdict
+from pipeline.recording import (VERDICT, Verdict, application_id, log_series,
+                                log_verdict, series_view)
+from pipeline.tasks.pushing.tracking import tracking_errors
 
 PUSHER_RADIUS_M = 0.004  # drawn size of the pusher
 FORCE_SCALE_M_PER_N = 0.05
@@ -48,25 +51,27 @@ def blueprint(traj: dict) -> rrb.Blueprint:
     side = float(traj["slider_side_m"])
     x_range, y_range = bounds(traj, side)
     state = rrb.Vertical(
-        rrb.TimeSeriesView(origin="series/position", name="position x, y (m)"),
-        rrb.TimeSeriesView(origin="series/heading", name="heading theta (rad)"),
-        rrb.TimeSeriesView(origin="series/contact_point", name="contact point py (m)"),
+        series_view("series/position", "position x, y (m)"),
+        series_view("series/heading", "heading theta (rad)"),
+        series_view("series/contact_point", "contact point py (m)"),
         name="state")
     contact = rrb.Vertical(
-        rrb.TimeSeriesView(origin="series/force", name="contact force fn, ft (N)"),
-        rrb.TimeSeriesView(origin="series/slip", name="slip velocity dpy (m/s)"),
+        series_view("series/force", "contact force fn, ft (N)"),
+        series_view("series/slip", "slip velocity dpy (m/s)"),
         rrb.StateTimelineView(origin="modes", name="contact mode per knot"),
         name="contact")
     tabs = [state, contact]
     if "x_horizon" in traj:
+        tabs.insert(0, rrb.Vertical(series_view("series/tracking_error",
+                                                "tracking error to the reference (m)"),
+                                    name="tracking"))
         tabs.append(rrb.Vertical(
-            rrb.TimeSeriesView(origin="series/command", name="pusher velocity command (m/s)"),
+            series_view("series/command", "pusher velocity command (m/s)"),
             name="command"))
         tabs.append(rrb.Vertical(
-            rrb.TimeSeriesView(origin="series/solve_time", name="solve time per step (ms)"),
-            rrb.TimeSeriesView(origin="series/iterations", name="solver iterations per step"),
-            rrb.TimeSeriesView(origin="series/violation",
-                               name="constraint violation per step"),
+            series_view("series/solve_time", "solve time per step (ms)"),
+            series_view("series/iterations", "solver iterations per step"),
+            series_view("series/violation", "constraint violation per step"),
             name="solver"))
     return rrb.Blueprint(rrb.Horizontal(
         # the view's own frame has y down (image convention): "world" is logged under a
@@ -114,6 +119,9 @@ def record_pushing(path: Path, recording_id: str, traj: dict[str, np.ndarray],
                          columns=rr.StateChange.columns(state=list(names)))
     if "x_horizon" in traj:
         grey = [[90, 90, 90]]
+        log_series(rec, "series/tracking_error", times,
+                   tracking_errors(traj["x_rollout"], traj["x_ref"])[None], ["tracking error"],
+                   [COLORS["plant"]], False)
         log_series(rec, "series/command", knots, traj["pusher_velocity_world"], ["vx", "vy"],
                 [[200, 60, 60], [60, 160, 60]], True)
         log_series(rec, "series/solve_time", knots, 1e3 * traj["solve_time_s"][None],
