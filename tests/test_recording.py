@@ -66,3 +66,34 @@ def test_blueprint_has_fixed_bounds_and_no_panel_without_data():
     assert not any("command" in n or "solve time" in n for n in names), names
     episode = {**plan, "x_horizon": np.zeros((4, 4, 3))}
     assert "solve time per step (ms)" in view_names(blueprint(episode).root_container)
+
+
+def test_a_hardware_recording_keeps_the_live_views_steps_and_the_misses(tmp_path):
+    """A hand-made trial of four control steps, the third late and its solve failed, the
+    phase changing from approach to track: the recording holds the misses, the commands, the
+    phase changes, the estimate and the verdict's stop."""
+    from pipeline.recording import Verdict, chunks, read_application_id, read_verdict
+    from pipeline.tasks.hw_recording import record_hardware
+    t = np.linspace(0.0, 0.3, 10)
+    steps = np.array([0.0, 0.1, 0.2, 0.3])
+    traj = {"time_s": t, "x_ref": np.zeros((4, 10)), "block_true": np.zeros((4, 10)),
+            "pusher_true": np.zeros((2, 10)), "pushes": np.zeros((0, 5)),
+            "step_time_s": steps, "compute_time_s": np.full(4, 0.01),
+            "measurement_age_s": np.full(4, 0.02), "block_side_m": np.array(0.1),
+            "step_phase": np.array(["approach", "track", "track", "track"]),
+            "step_deadline_missed": np.array([0.0, 0.0, 1.0, 0.0]),
+            "step_solve_failed": np.array([0.0, 0.0, 1.0, 0.0]),
+            "step_estimate": np.zeros((4, 4)), "step_command": np.ones((2, 4)),
+            "step_reference": np.c_[np.full((4, 1), np.nan), np.zeros((4, 3))]}
+    row = {"success": False, "status": "stopped", "tracking_error_mean_m": 0.01,
+           "failure_reason": "stopped: solver: 5 failed solves in a row"}
+    path = tmp_path / "trial.rrd"
+    record_hardware(path, "test", traj, Verdict.of(row, ("tracking_error_mean_m",), None))
+    series = read_series(path)
+    np.testing.assert_array_equal(series["/series/misses/deadline"][1][:, 0], [0, 0, 1, 0])
+    np.testing.assert_array_equal(series["/series/misses/solve"][1][:, 0], [0, 0, 1, 0])
+    assert series["/series/command"][1].shape == (4, 2)
+    entities = {c.entity_path for c in chunks(path)}
+    assert {"/phase", "/world/estimate", "/world/reference_now"} <= entities
+    assert "failed: stopped: solver: 5 failed solves in a row" in read_verdict(path)
+    assert read_application_id(path) == "stc_cip_hw_pushing"

@@ -230,7 +230,7 @@ def _outcome(task: HwPushingTask, log, truth: dict, link: RigLink, known: bool) 
                     "pusher_true": truth["pusher"].T, "pushes": truth["pushes"],
                     "step_time_s": st["t"] - origin if len(st["t"]) else np.zeros(0),
                     "compute_time_s": st["compute_s"], "measurement_age_s": st["age_s"],
-                    "block_side_m": np.array(task.slider.side)}
+                    "block_side_m": np.array(task.slider.side), **_step_series(st)}
     return TrialOutcome(metrics=metrics, trajectories=trajectories)
 
 
@@ -243,6 +243,25 @@ def failed_solves(statuses: np.ndarray, ok: np.ndarray) -> tuple[str, int]:
     order = sorted(zip(counts, names), key=lambda c: (-c[0], c[1]))
     runs = np.diff(np.flatnonzero(np.r_[True, np.asarray(ok, bool), True])) - 1
     return ", ".join(f"{n} {c}" for c, n in order), int(runs.max(initial=0))
+
+
+def _step_series(st: dict) -> dict[str, np.ndarray]:
+    """What the live view shows of each control step, for the recording: the phase, whether
+    the step solved, missed its deadline or failed its solve, the state estimate (4, steps;
+    world frame, m, rad), the reference's pose now (4, steps; NaN off track) and the pusher
+    velocity sent (2, steps; m/s)."""
+    n = len(st["t"])
+
+    def stacked(key: str, rows: int) -> np.ndarray:
+        return np.array(st[key], float).reshape(n, rows).T if n else np.zeros((rows, 0))
+    solved = st["solved"].astype(bool) if n else np.zeros(0, bool)
+    return {"step_phase": st["phase"].astype(str) if n else np.zeros(0, str),
+            "step_deadline_missed": (solved & ~st["deadline_met"].astype(bool)).astype(float)
+            if n else np.zeros(0),
+            "step_solve_failed": (solved & ~st["solve_ok"].astype(bool)).astype(float)
+            if n else np.zeros(0),
+            "step_estimate": stacked("x", 4), "step_reference": stacked("x_ref", 4),
+            "step_command": stacked("v", 2)}
 
 
 def _mean(a: np.ndarray) -> float:

@@ -1,10 +1,15 @@
 """The Rerun recording of a hardware trial (task kind hw_pushing).
 
 Entities (world frame, m; rig seconds from the rig's start on the timeline `time`):
-world/block (the block's footprint, the rig's truth, at 50 Hz), world/pusher (a disc),
-world/reference and world/path (the reference and the block's path), world/pushes (the external
-pushes as arrows, 0.2 m per N s); series/tracking_error (m), series/compute_time (ms per
-control step) and series/measurement_age (ms), per control step.
+verdict (the trial's verdict: the stop and its reason among the failed checks);
+world/block (the block's footprint, the rig's truth, at 50 Hz), world/estimate (the stage's
+estimate of the block's centre), world/reference_now (where the reference is at each control
+step), world/pusher (a disc), world/reference and world/path (the reference and the block's
+path), world/pushes (the external pushes as arrows, 0.2 m per N s); phase (the stage's phase,
+a text log at each change); series/tracking_error (m); per control step series/compute_time
+(ms, with the control period), series/measurement_age (ms), series/command (vx, vy sent,
+m/s), series/deadline_missed and series/solve_failed (1 at a step that missed its deadline or
+failed its solve).
 """
 from __future__ import annotations
 
@@ -37,9 +42,12 @@ def record_hardware(path: Path, recording_id: str, traj: dict[str, np.ndarray],
                           visual_bounds=bounds),
         rrb.Vertical(rrb.TextDocumentView(origin=VERDICT, name="verdict"),
                      series_view("series/tracking_error", "tracking error (m)"),
-                     series_view("series/compute_time", "compute time (ms)"),
-                     series_view("series/measurement_age",
-                                        name="measurement age (ms)")),
+                     rrb.Tabs(series_view("series/compute_time", "compute time (ms)"),
+                              series_view("series/misses",
+                                          "deadline missed / solve failed (1 at a step)"),
+                              series_view("series/command", "pusher command (m/s)"),
+                              series_view("series/measurement_age", "measurement age (ms)"),
+                              rrb.TextLogView(origin="phase", name="phase"))),
         column_shares=[3, 2]), collapse_panels=True))
     rec.log("world", rr.Transform3D(scale=[1.0, -1.0, 1.0]), static=True)  # y up on screen
     log_verdict(rec, verdict)
@@ -71,3 +79,31 @@ def record_hardware(path: Path, recording_id: str, traj: dict[str, np.ndarray],
     err = np.hypot(*(block[:2, keep] - traj["x_ref"][:2, keep]))
     log_series(rec, "series/tracking_error", times, err[None], ["tracking error"],
                [COLORS["plant"]], False)
+    if len(traj.get("step_phase", ())):
+        _log_steps(rec, steps, traj)
+
+
+def _log_steps(rec, steps, traj: dict[str, np.ndarray]) -> None:
+    """What the live view shows of each control step (pipeline.tasks.hw_pushing's step
+    series)."""
+    log_series(rec, "series/misses/deadline", steps, traj["step_deadline_missed"][None],
+               ["deadline missed"], [[220, 40, 40]], True)
+    log_series(rec, "series/misses/solve", steps, traj["step_solve_failed"][None],
+               ["solve failed"], [[120, 40, 160]], True)
+    log_series(rec, "series/command", steps, traj["step_command"], ["vx", "vy"],
+               [[200, 60, 60], [60, 160, 60]], True)
+    t, phase = traj["step_time_s"], traj["step_phase"]
+    for k in np.flatnonzero(np.r_[True, phase[1:] != phase[:-1]]):
+        rec.set_time("time", duration=float(t[k]))
+        rec.log("phase", rr.TextLog(str(phase[k])))
+    rec.send_columns("world/estimate", indexes=[steps], columns=rr.Points2D.columns(
+        positions=traj["step_estimate"][:2].T).partition([1] * len(t)))
+    rec.log("world/estimate", rr.Points2D.from_fields(radii=0.003, colors=[[40, 110, 220]]),
+            static=True)
+    on_track = np.isfinite(traj["step_reference"][0])
+    rec.send_columns("world/reference_now", indexes=[rr.TimeColumn("time", duration=t[on_track])],
+                     columns=rr.Points2D.columns(positions=traj["step_reference"][:2, on_track].T
+                                                 ).partition([1] * int(on_track.sum())))
+    rec.log("world/reference_now", rr.Points2D.from_fields(radii=0.004,
+                                                           colors=[COLORS["reference"]]),
+            static=True)
