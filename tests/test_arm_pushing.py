@@ -334,7 +334,7 @@ def test_a_recording_holds_the_arm_the_box_the_forces_and_the_verdict(rotation_p
     for entity in ("/world/arm", "/world/box", "/world/tip", "/world/force/minus_x",
                    "/world/replay/arm", "/world/replay/box", "/series/normal_force",
                    "/series/torque", "/series/gap", "/series/active", "/series/slack/tolerance",
-                   "/series/complementarity/tolerance", "/verdict"):
+                   "/series/complementarity/tolerance", "/series/slack/friction", "/verdict"):
         assert entity in entities, (entity, sorted(entities))
     assert read_verdict(path).startswith("## SUCCESS")
     assert read_application_id(path) == "stc_cip_arm_pushing"
@@ -354,7 +354,7 @@ def test_a_failed_plans_recording_names_its_failed_checks_and_their_knots(rotati
     text = read_verdict(tmp_path / "plan.rrd")
     assert text.startswith("## FAILED")
     assert "- failed: slack 1.00e+00 > 0.0001" in text
-    assert "slack above 0.0001 at knots 5-6" in text
+    assert "pair slack above 0.0001 at knots 5-6" in text
     assert "-x: phi fn above 0.0001 m N at knot 10" in text
     assert "-x: force out of contact at knot 10" in text
 
@@ -529,3 +529,26 @@ def test_a_plan_whose_tip_enters_the_box_fails_on_penetration(translation):
     assert arm_pushing.judge(task, solved, clean) == []
     reasons = arm_pushing.judge(task, solved, {**clean, "penetration_max": 1.0})
     assert reasons == ["tip inside the box by 1.00e+00 of its half side > 1e-06"]
+
+
+def test_a_translation_recording_holds_each_pairs_activation_trigger(translation, tmp_path):
+    """n^T d per pair, by face: the -x face's inward normal is +x, so its trigger is the goal's
+    x less the box's; the +x face's is the opposite."""
+    from pipeline.recording import Verdict, read_series
+    cond = translation.condition("ipopt_with_ca")
+    x0, traj = free_motion(cond.task)
+    traj.update(arm_pushing.knot_geometry(cond.task.scene, traj["q"], traj["v"], traj["q_box"],
+                                          traj["v_box"]))
+    n = cond.task.horizon.n
+    goal = np.array([0.8, 0.1])
+    traj.update(time_s=np.arange(n + 1) * cond.task.horizon.h, goal=goal,
+                box_side_m=np.array(cond.task.scene.box.side_m),
+                tip_radius_m=np.array(cond.task.scene.tip.radius_m), slack=np.zeros(n),
+                friction_slack=np.zeros(4 * n))
+    cond.task_kind.record(tmp_path / "plan.rrd", "test", traj,
+                          Verdict(True, (), "Solve_Succeeded", {}, cond.task))
+    _, trigger = read_series(tmp_path / "plan.rrd")["/series/trigger"]
+    faces = [p.face for p in cond.task.scene.pairs]
+    dx = goal[0] - traj["q_box"][0]
+    np.testing.assert_allclose(trigger[:, faces.index("-x")], dx, atol=1e-6)
+    np.testing.assert_allclose(trigger[:, faces.index("+x")], -dx, atol=1e-6)

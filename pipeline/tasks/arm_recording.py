@@ -12,8 +12,11 @@ Entities (scene frame = the robot's base frame, z up, m; seconds on the timeline
   per knot, plan and replay; series/gap (m, per pair, with the contact tolerance) per knot;
   series/torque (N m, one line per joint), series/normal_force and series/tangential_force
   (N, one line per pair), series/active (per pair, 1 while it carries force),
-  series/slack (with its tolerance) and series/complementarity (the largest phi fn, m N, with
-  its tolerance), per step: a step's value is stamped at its start and held over it.
+  series/slack (the largest of the pairs' and of the friction law's, with their tolerance)
+  and series/complementarity (the largest phi fn, m N, with its tolerance), per step: a step's
+  value is stamped at its start and held over it; series/trigger (n^T d per pair, m: the
+  activation (5) trigger, the pair's inward normal against the way to the goal; translation)
+  per knot.
 Pairs are named by face (`-x`, a second pair on a face `-x #2`).
 """
 from __future__ import annotations
@@ -89,14 +92,24 @@ def _knot_list(steps: np.ndarray) -> str:
     return "knot" + ("s " if len(knots) > 1 else " ") + ", ".join(out)
 
 
+def friction_slack(traj: dict) -> np.ndarray:
+    """The friction law's largest slack per step (N,): one a pair a stage, stored stage by
+    stage (0 where the law has none)."""
+    n = traj["tau"].shape[1]
+    raw = np.asarray(traj.get("friction_slack", np.zeros(0)), float)
+    return raw.reshape(n, -1).max(axis=1) if raw.size else np.zeros(n)
+
+
 def check_knots(traj: dict, success) -> list[str]:
     """Where each per-step plan check fails (the tolerances of `success`, an ArmSuccess):
-    slack, phi fn and force out of contact, by pair."""
+    the pairs' and the friction law's slacks, phi fn and force out of contact, by pair."""
     phi, names = traj["phi"][:, 1:], traj.get("pair_names", [])
     lines = []
-    slack = traj["slack"] > success.slack_tol
-    if slack.any():
-        lines.append(f"slack above {success.slack_tol:g} at {_knot_list(slack)}")
+    for family, values in (("pair slack", traj["slack"]),
+                           ("friction-law slack", friction_slack(traj))):
+        above = values > success.slack_tol
+        if above.any():
+            lines.append(f"{family} above {success.slack_tol:g} at {_knot_list(above)}")
     for c in range(phi.shape[0]):
         name = names[c] if len(names) > c else f"pair {c}"
         force = np.hypot(traj[f"fn_{c}"], np.linalg.norm(traj[f"ft_{c}"], axis=0))
@@ -207,8 +220,14 @@ def record_arm(path: Path, recording_id: str, traj: dict[str, np.ndarray],
                                    for c in range(n_pairs)]))
     grey = [[90, 90, 90]]
     comp = (np.maximum(traj["phi"][:, 1:], 0.0) * fn).max(axis=0)
-    log_series(rec, "series/slack/largest", steps, traj["slack"][None], ["largest slack"],
+    log_series(rec, "series/slack/pairs", steps, traj["slack"][None], ["largest pair slack"],
                grey, True)
+    log_series(rec, "series/slack/friction", steps, friction_slack(traj)[None],
+               ["largest friction-law slack"], [[150, 90, 40]], True)
+    if not rotation:
+        towards = np.einsum("tic,it->ct", traj["pair_normal"][:, :2, :],
+                            traj["goal"][:, None] - traj["q_box"])
+        log_series(rec, "series/trigger", times, towards, names, colors, False)
     log_series(rec, "series/complementarity/largest", steps, comp[None],
                ["largest phi fn (m N)"], grey, True)
     if task is not None:
