@@ -20,7 +20,7 @@ EXP ?= qs_planning
 RUN_FLAGS ?=
 BENCH_FLAGS ?=
 
-.PHONY: setup test test-all qs-planning fig3 fig3-h003 fig3-mujoco fig4 tracking-at-speed table1 table1-strict table1-execution table1-start-faces table1-stage-solver candidates hardware-sim hardware-camera reproduce report reference bench view check clean
+.PHONY: setup test test-all qs-planning fig3 fig3-h003 fig3-mujoco fig4 tracking-at-speed table1 table1-strict table1-execution table1-start-faces table1-stage-solver candidates hardware-sim hardware-camera reproduce report reference bench view screenshots check clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -126,6 +126,10 @@ bench: setup                      ## speed figures, side by side in one run
 
 view: setup                       ## open the recordings of one experiment: make view EXP=qs_planning
 	$(VENV)/bin/rerun results/$(EXP)/*.rrd
+
+screenshots: setup                ## docs/screenshots/: each recording kind's default layout in the Rerun web viewer (headless Chromium)
+	cd tools/screenshots && npm ci --no-audit --no-fund --silent
+	$(PY) tools/screenshots/take.py
 
 clean:                            ## remove fresh results (keeps results/reference)
 	find results -mindepth 1 -maxdepth 1 ! -name reference ! -name README.md -exec rm -rf {} +
