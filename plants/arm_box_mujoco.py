@@ -134,6 +134,11 @@ class ArmBoxPlant:
         self._box_joint = self.model.joint("box" if cfg.box_joints == "free" else
                                            ("box_angle" if scene.motion == "rotation" else "box_x"))
         self._box_body = self.model.body("box").id
+        # -1 where the compiler dropped the geom (no pair names it: a model without the tip's
+        # contact)
+        self._tip_geom, self._box_geom = (mujoco.mj_name2id(
+            self.model, mujoco.mjtObj.mjOBJ_GEOM, name) for name in ("tip", "box"))
+        self._impulse = np.zeros(3)
         self._kp = self._kd = np.zeros(6)
         self._setpoint = (np.zeros(6), np.zeros(6))
         self.time_s = 0.0
@@ -173,6 +178,7 @@ class ArmBoxPlant:
             self.data.ctrl[:] = np.clip(tau_ff + self._kp * err_q + self._kd * err_v,
                                         -limit, limit)
             self._mj.mj_step(self.model, self.data)
+            self._impulse += self.model.opt.timestep * self.tip_force()
         self._setpoint = (np.array(q_ref, float), np.array(v_ref, float))
         self.time_s += steps * self.model.opt.timestep
 
@@ -195,6 +201,7 @@ class ArmBoxPlant:
             tau = mass[arm] @ accel + self.data.qfrc_bias[self._arm_v]
             self.data.ctrl[:] = np.clip(tau, -limit, limit)
             self._mj.mj_step2(self.model, self.data)
+            self._impulse += dt * self.tip_force()
 
     def follow(self, q_ref: np.ndarray, v_ref: np.ndarray, duration_s: float) -> None:
         """The arm's joints set, at every simulation step, on the line from the last setpoint
@@ -208,6 +215,7 @@ class ArmBoxPlant:
             self.data.qpos[self._arm_q] = (1 - s) * q0 + s * np.asarray(q_ref, float)
             self.data.qvel[self._arm_v] = v_ref
             self._mj.mj_step(self.model, self.data)
+            self._impulse += self.model.opt.timestep * self.tip_force()
         self.data.qpos[self._arm_q], self.data.qvel[self._arm_v] = q_ref, v_ref
         self._mj.mj_forward(self.model, self.data)
         self._setpoint = (np.array(q_ref, float), np.array(v_ref, float))
@@ -236,6 +244,26 @@ class ArmBoxPlant:
         self.data.qpos[j.qposadr[0]:j.qposadr[0] + n] = np.asarray(q_box, float) - start
         self.data.qvel[j.dofadr[0]:j.dofadr[0] + n] = v_box
         self._mj.mj_forward(self.model, self.data)
+
+    def tip_force(self) -> np.ndarray:
+        """The force of the tip on the box now (3,, N, world frame), from MuJoCo's contacts."""
+        total, f6 = np.zeros(3), np.zeros(6)
+        if self._tip_geom < 0:
+            return total
+        for i in range(self.data.ncon):
+            c = self.data.contact[i]
+            pair = (c.geom1, c.geom2)
+            if pair not in ((self._tip_geom, self._box_geom), (self._box_geom, self._tip_geom)):
+                continue
+            self._mj.mj_contactForce(self.model, self.data, i, f6)
+            world = c.frame.reshape(3, 3).T @ f6[:3]   # on geom2, along geom1 -> geom2
+            total += world if c.geom2 == self._box_geom else -world
+        return total
+
+    def take_impulse(self) -> np.ndarray:
+        """The tip's impulse on the box (3,, N s, world frame) since the last call."""
+        out, self._impulse = self._impulse, np.zeros(3)
+        return out
 
     def state(self) -> np.ndarray:
         d, j = self.data, self._box_joint

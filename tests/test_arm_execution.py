@@ -155,3 +155,28 @@ def test_servoj_holds_a_still_target_and_lags_a_ramp_by_its_lookahead(rotation):
         plant.track(q_ref, np.zeros(6), np.zeros(6), 0.05)
     lag = q_ref[0] - plant.state()[0]
     assert lag == pytest.approx(params.servoj.lookahead_time_s * rate, rel=0.05)
+
+
+def test_the_tips_impulse_on_a_free_sliding_box_is_its_momentum(translation):
+    """The kinematic arm pushes the box 3 cm along +x over 0.2 s on a frictionless table: the
+    tip's impulse MuJoCo reports (take_impulse) is the box's momentum."""
+    from formulations.arm.geometry import inverse_kinematics
+    task = translation.conditions[0].task
+    scene = task.scene.model_copy(update={"box": task.scene.box.model_copy(
+        update={"mu_ground": 0.0})})
+    x0 = arm_pushing.start_state(task)
+    start = np.array(scene.arm.start.tip_xyz_m)
+    plant = ArmBoxPlant(scene, ArmReplayParams())
+    plant.reset(x0)
+    q, h = x0[:6], 0.02
+    for k in range(1, 11):
+        q_next, miss = inverse_kinematics(scene, start + [0.004 * k, 0.0, 0.0],
+                                          scene.arm.start.tool_axis, q)
+        assert miss < 1e-6
+        plant.follow(q_next, (q_next - q) / h, h)
+        q = q_next
+    impulse = plant.take_impulse()
+    momentum = scene.box.mass_kg * plant.state()[14]
+    assert momentum > 0.01                           # it was pushed
+    assert impulse[0] == pytest.approx(momentum, rel=0.02)
+    assert np.abs(plant.take_impulse()).max() == 0.0   # taken: the next starts from zero

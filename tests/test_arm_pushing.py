@@ -334,7 +334,8 @@ def test_a_recording_holds_the_arm_the_box_the_forces_and_the_verdict(rotation_p
     for entity in ("/world/arm", "/world/box", "/world/tip", "/world/force/minus_x",
                    "/world/replay/arm", "/world/replay/box", "/series/normal_force",
                    "/series/torque", "/series/gap", "/series/active", "/series/slack/tolerance",
-                   "/series/complementarity/tolerance", "/series/slack/friction", "/verdict"):
+                   "/series/complementarity/tolerance", "/series/slack/friction",
+                   "/series/contact_force/plan", "/series/contact_force/replay", "/verdict"):
         assert entity in entities, (entity, sorted(entities))
     assert read_verdict(path).startswith("## SUCCESS")
     assert read_application_id(path) == "stc_cip_arm_pushing"

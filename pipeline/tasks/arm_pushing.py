@@ -265,14 +265,16 @@ def replay(task: ArmPushingTask, params: ArmReplayParams, traj: dict, x_init: np
     plan's next knot with the step's torques as feed-forward (or its servoj targets). The
     joint error is the largest over the joints at a knot, over every knot and over the end
     knots of the steps in which a pair carries more than success.force_tol_n.
-    (metrics, states (nx, N+1))."""
+    (metrics with the tip's mean force on the box per step, `contact_force` (3, N; N, world
+    frame), states (nx, N+1))."""
     plant = PLANTS.get(params.kind).make(params, task.scene, x_init)
     h, n_box = task.horizon.h, traj["q_box"].shape[0]
-    states = [plant.state()]
+    states, forces = [plant.state()], []
     tilt = 0.0
     for k in range(task.horizon.n):
         plant.track(traj["q"][:, k + 1], traj["v"][:, k + 1], traj["tau"][:, k], h)
         states.append(plant.state())
+        forces.append(plant.take_impulse() / h)
         tilt = max(tilt, plant.box_pose()[2])
     x = np.array(states).T
     q_box, v_box = x[12:12 + n_box], x[12 + n_box:]
@@ -285,7 +287,7 @@ def replay(task: ArmPushingTask, params: ArmReplayParams, traj: dict, x_init: np
             "joint_error_max_rad": float(joint_error.max()),
             "contact_joint_error_max_rad": float(joint_error[1:][carrying].max())
             if carrying.any() else float("nan"),
-            "box_tilt_max_rad": tilt}, x
+            "box_tilt_max_rad": tilt, "contact_force": np.array(forces).T}, x
 
 
 def replay_metrics(task: ArmPushingTask, traj: dict, x_init: np.ndarray,
@@ -303,7 +305,7 @@ def replay_metrics(task: ArmPushingTask, traj: dict, x_init: np.ndarray,
     geo = knot_geometry(task.scene, x[:6], x[6:12], x[12:12 + n_box], x[12 + n_box:])
     trajectories = {"replay_skeleton": geo["skeleton"], "replay_box_centre": geo["box_centre"],
                     "replay_box_angle": geo["box_angle"], "replay_q_box": x[12:12 + n_box],
-                    "replay_v_box": x[12 + n_box:]}
+                    "replay_v_box": x[12 + n_box:], "replay_contact_force": m["contact_force"]}
     if r.free_box:
         free, _ = replay(task, r.plant.model_copy(update={"box_joints": "free"}), traj, x_init,
                          goal)

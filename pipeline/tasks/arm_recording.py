@@ -10,8 +10,9 @@ Entities (scene frame = the robot's base frame, z up, m; seconds on the timeline
   world/replay/box the MuJoCo replay where the trial has one;
 - series/box/position (x, y; m) or series/box/angle (rad), series/box/speed (m/s or rad/s),
   per knot, plan and replay; series/gap (m, per pair, with the contact tolerance) per knot;
-  series/torque (N m, one line per joint), series/normal_force and series/tangential_force
-  (N, one line per pair), series/active (per pair, 1 while it carries force),
+  series/torque (N m, one line per joint), series/contact_force (N: the tip's total force on
+  the box, the plan's and the replay's mean over the step), series/normal_force and
+  series/tangential_force (N, one line per pair), series/active (per pair, 1 while it carries force),
   series/slack (the largest of the pairs' and of the friction law's, with their tolerance)
   and series/complementarity (the largest phi fn, m N, with its tolerance), per step: a step's
   value is stamped at its start and held over it; series/trigger (n^T d per pair, m: the
@@ -49,7 +50,9 @@ def blueprint(rotation: bool, box_xyz: np.ndarray | None = None) -> rrb.Blueprin
                               position=0.5 * np.asarray(box_xyz) + [-0.6, -1.1, 0.7],
                               eye_up=[0.0, 0.0, 1.0])),
         rrb.Vertical(rrb.TextDocumentView(origin=VERDICT, name="verdict"), rrb.Tabs(
-            rrb.Vertical(series_view("series/normal_force", "normal force (N)"),
+            rrb.Vertical(series_view("series/contact_force",
+                                     "the tip's force on the box, plan and replay (N)"),
+                         series_view("series/normal_force", "normal force (N)"),
                          series_view("series/gap", "gap per pair (m)"),
                          series_view("series/active",
                                             name="pair carries force (1) or not (0)"),
@@ -216,6 +219,12 @@ def record_arm(path: Path, recording_id: str, traj: dict[str, np.ndarray],
                np.array([np.abs(traj[f"ft_{c}"]).sum(axis=0) for c in range(n_pairs)]),
                [f"|ft|_1 {name}" for name in names], colors, True)
     log_series(rec, "series/gap", times, traj["phi"], names, colors, False)
+    log_series(rec, "series/contact_force/plan", steps,
+               np.linalg.norm(np.sum(forces, axis=0), axis=1)[None], ["plan"], [PLAN], True)
+    if "replay_contact_force" in traj:
+        log_series(rec, "series/contact_force/replay", steps,
+                   np.linalg.norm(traj["replay_contact_force"], axis=0)[None], ["MuJoCo replay"],
+                   [REPLAY[:3]], True)
     force = np.hypot(fn, np.array([np.linalg.norm(traj[f"ft_{c}"], axis=0)
                                    for c in range(n_pairs)]))
     grey = [[90, 90, 90]]
