@@ -93,6 +93,7 @@ def test_a_hardware_recording_keeps_the_live_views_steps_and_the_misses(tmp_path
     np.testing.assert_array_equal(series["/series/misses/deadline"][1][:, 0], [0, 0, 1, 0])
     np.testing.assert_array_equal(series["/series/misses/solve"][1][:, 0], [0, 0, 1, 0])
     assert series["/series/command"][1].shape == (4, 2)
+    assert len(series["/series/compute_time/step"][0]) == 4
     entities = {c.entity_path for c in chunks(path)}
     assert {"/phase", "/world/estimate", "/world/reference_now"} <= entities
     assert "failed: stopped: solver: 5 failed solves in a row" in read_verdict(path)

@@ -7,7 +7,7 @@ estimate of the block's centre), world/reference_now (where the reference is at 
 step), world/pusher (a disc), world/reference and world/path (the reference and the block's
 path), world/pushes (the external pushes as arrows, 0.2 m per N s); phase (the stage's phase,
 a text log at each change); series/tracking_error (m); per control step series/compute_time
-(ms, with the control period), series/measurement_age (ms), series/command (vx, vy sent,
+(ms, with the control period, the step's deadline), series/measurement_age (ms), series/command (vx, vy sent,
 m/s), series/deadline_missed and series/solve_failed (1 at a step that missed its deadline or
 failed its solve).
 """
@@ -72,8 +72,13 @@ def record_hardware(path: Path, recording_id: str, traj: dict[str, np.ndarray],
                                             colors=[[220, 40, 40]]), static=True)
     steps = rr.TimeColumn("time", duration=traj["step_time_s"])
     grey = [[90, 90, 90]]
-    log_series(rec, "series/compute_time", steps, 1e3 * traj["compute_time_s"][None],
+    log_series(rec, "series/compute_time/step", steps, 1e3 * traj["compute_time_s"][None],
                ["compute time"], grey, True)
+    stage = getattr(verdict.task, "stage", None)
+    if stage is not None and len(traj["step_time_s"]):  # the deadline: one control period
+        log_series(rec, "series/compute_time/period", steps,
+                   np.full((1, len(traj["step_time_s"])), 1e3 * stage.period_s),
+                   ["control period"], [[200, 0, 0]], True)
     log_series(rec, "series/measurement_age", steps, 1e3 * traj["measurement_age_s"][None],
                ["measurement age"], grey, True)
     err = np.hypot(*(block[:2, keep] - traj["x_ref"][:2, keep]))

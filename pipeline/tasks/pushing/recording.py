@@ -13,7 +13,7 @@ Entities (world frame, m, rad; seconds on the timeline `time`):
 - modes/<plan|plant>: the contact mode per knot by name (stick, slide left, slide right,
   separate), in a state timeline;
 - episodes also: series/tracking_error (m, the plant's position from the reference's at the
-  same time), series/command (lines vx, vy: world-frame pusher velocity, m/s),
+  same time, with the episode's final error tolerance), series/command (lines vx, vy: world-frame pusher velocity, m/s),
   series/solve_time (ms), series/iterations and series/violation (largest) per control step.
 
 The blueprint: the top-down view (world y up) on fixed bounds around the paths (it does not
@@ -119,9 +119,14 @@ def record_pushing(path: Path, recording_id: str, traj: dict[str, np.ndarray],
                          columns=rr.StateChange.columns(state=list(names)))
     if "x_horizon" in traj:
         grey = [[90, 90, 90]]
-        log_series(rec, "series/tracking_error", times,
+        log_series(rec, "series/tracking_error/plant", times,
                    tracking_errors(traj["x_rollout"], traj["x_ref"])[None], ["tracking error"],
                    [COLORS["plant"]], False)
+        success = getattr(verdict.task, "success", None)
+        if success is not None:  # the episode's final error tolerance
+            log_series(rec, "series/tracking_error/final_tolerance", times,
+                       np.full((1, len(t)), success.final_error_m), ["final error tolerance"],
+                       [[200, 0, 0]], False)
         log_series(rec, "series/command", knots, traj["pusher_velocity_world"], ["vx", "vy"],
                 [[200, 60, 60], [60, 160, 60]], True)
         log_series(rec, "series/solve_time", knots, 1e3 * traj["solve_time_s"][None],
