@@ -98,3 +98,21 @@ def test_a_hardware_recording_keeps_the_live_views_steps_and_the_misses(tmp_path
     assert {"/phase", "/world/estimate", "/world/reference_now"} <= entities
     assert "failed: stopped: solver: 5 failed solves in a row" in read_verdict(path)
     assert read_application_id(path) == "stc_cip_hw_pushing"
+
+
+def test_an_episode_recording_holds_its_verdict_and_tracking_error(tmp_path):
+    """The closed-loop kind's read-back: its own application id, the verdict, and the tracking
+    error to the reference with the episode's final error tolerance."""
+    from pipeline.recording import read_application_id, read_verdict
+    from pipeline.tasks.pushing.tracking import tracking_errors
+    exp = load_experiment(DATA / "mpc_small.yaml")
+    run_experiment(exp, tmp_path, only="nlp_stc", trial=0, quiet=True)
+    row = load_table(tmp_path).iloc[0]
+    path, traj = tmp_path / row.recording, np.load(tmp_path / row.trajectory_file)
+    assert read_application_id(path) == "stc_cip_qs_mpc"
+    assert read_verdict(path).startswith("## SUCCESS" if row.success else "## FAILED")
+    series = read_series(path)
+    np.testing.assert_allclose(series["/series/tracking_error/plant"][1][:, 0],
+                               tracking_errors(traj["x_rollout"], traj["x_ref"]), atol=1e-9)
+    tol = series["/series/tracking_error/final_tolerance"][1][:, 0]
+    assert np.all(tol == exp.conditions[0].task.success.final_error_m)
