@@ -11,14 +11,25 @@ from pipeline.runner import run_experiment
 from pipeline.store import TABLE
 
 
-@pytest.fixture(scope="module")
-def runs(tmp_path_factory):
-    """Two runs of the probe experiment (ok, raises, hangs): fresh and reference roots."""
+def _two_runs(tmp_path_factory, only: str):
+    """Two runs of the probe experiment's `only` conditions: fresh and reference roots."""
     root = tmp_path_factory.mktemp("diff")
     exp = load_experiment(DATA / "probe.yaml")
     for name in ("fresh", "ref"):
-        run_experiment(exp, root / name / "probe", only="[ohr]*", quiet=True)
+        run_experiment(exp, root / name / "probe", only=only, quiet=True)
     return root
+
+
+@pytest.fixture(scope="module")
+def runs(tmp_path_factory):
+    """ok and raises, fresh and reference."""
+    return _two_runs(tmp_path_factory, "[or]*")
+
+
+@pytest.fixture(scope="module")
+def runs_with_hangs(tmp_path_factory):
+    """ok, raises and hangs (each hang waits for its time limit), fresh and reference."""
+    return _two_runs(tmp_path_factory, "[ohr]*")
 
 
 def diff(runs, capsys, *extra) -> tuple[int, str]:
@@ -28,8 +39,8 @@ def diff(runs, capsys, *extra) -> tuple[int, str]:
 
 
 @pytest.mark.slow  # real time or a long run: make test-slow
-def test_two_runs_agree_apart_from_times_and_timeouts(runs, capsys):
-    code, out = diff(runs, capsys)
+def test_two_runs_agree_apart_from_times_and_timeouts(runs_with_hangs, capsys):
+    code, out = diff(runs_with_hangs, capsys)
     assert code == 0, out
     assert "compared 6 trials" in out and "0 differ" in out
     assert "hangs trial 0: fresh timeout, reference timeout" in out  # listed apart
