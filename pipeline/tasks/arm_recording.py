@@ -8,11 +8,13 @@ Entities (scene frame = the robot's base frame, z up, m; seconds on the timeline
   point, scaled per recording so the largest is 8 cm long; the scale is in the arrows'
   label), world/goal (the goal: the box's footprint there), per knot; world/replay/arm and
   world/replay/box the MuJoCo replay where the trial has one;
-- series/box/position (x, y; m) or series/box/angle (rad), series/box/speed (m/s or rad/s),
-  per knot, plan and replay; series/gap (m, per pair, with the contact tolerance) per knot;
-  series/torque (N m, one line per joint), series/contact_force (N: the tip's total force on
+- series/box/position (x, y; m) or series/box/angle (rad), with the goal's tolerance band,
+  and series/box/speed (m/s or rad/s), per knot, plan and replay; series/gap (m, per pair,
+  with the contact tolerance) per knot;
+- series/torque (N m, one line per joint), series/contact_force (N: the tip's total force on
   the box, the plan's and the replay's mean over the step), series/normal_force and
-  series/tangential_force (N, one line per pair), series/active (per pair, 1 while it carries force),
+  series/tangential_force (N, one line per pair), series/active (per pair, 1 while it
+  carries force; pairs/<pair> the same as a state timeline, active or inactive),
   series/slack (the largest of the pairs' and of the friction law's, with their tolerance)
   and series/complementarity (the largest phi fn, m N, with its tolerance), per step: a step's
   value is stamped at its start and held over it; series/trigger (n^T d per pair, m: the
@@ -54,8 +56,8 @@ def blueprint(rotation: bool, box_xyz: np.ndarray | None = None) -> rrb.Blueprin
                                      "the tip's force on the box, plan and replay (N)"),
                          series_view("series/normal_force", "normal force (N)"),
                          series_view("series/gap", "gap per pair (m)"),
-                         series_view("series/active",
-                                            name="pair carries force (1) or not (0)"),
+                         rrb.StateTimelineView(origin="pairs",
+                                               name="pair active (carries force) per step"),
                          name="contact"),
             rrb.Vertical(series_view("series/slack", "largest slack"),
                          series_view("series/complementarity",
@@ -202,6 +204,15 @@ def record_arm(path: Path, recording_id: str, traj: dict[str, np.ndarray],
         _log_bodies(rec, "world/replay", times, traj["replay_skeleton"],
                     traj["replay_box_centre"], traj["replay_box_angle"], side, REPLAY)
         sources.append(("replay", traj["replay_q_box"], traj["replay_v_box"], REPLAY))
+    goal_tol = (None if task is None else
+                task.success.angle_tol_rad if rotation else task.success.position_tol_m)
+    if goal_tol is not None:  # the goal and its tolerance band, per coordinate
+        band = np.concatenate([[g - goal_tol, g + goal_tol] for g in np.atleast_1d(goal)])
+        labels = [f"{axis} goal {side}" for axis in (("angle",) if rotation else ("x", "y"))
+                  for side in ("- tol", "+ tol")]
+        log_series(rec, f"series/box/{'angle' if rotation else 'position'}/goal", times,
+                   np.repeat(band[:, None], n, axis=1), labels, [[200, 0, 0]] * len(labels),
+                   False)
     for name, q_box, v_box, color in sources:
         if rotation:
             log_series(rec, f"series/box/angle/{name}", times, q_box, [name], [color], False)
@@ -243,6 +254,11 @@ def record_arm(path: Path, recording_id: str, traj: dict[str, np.ndarray],
         tols = task.success
         log_series(rec, "series/active", steps, (force > tols.force_tol_n).astype(float),
                    names, colors, True)
+        for c, name in enumerate(names):
+            rec.send_columns(f"pairs/{_slug(name)}", indexes=[steps],
+                             columns=rr.StateChange.columns(state=[
+                                 "active" if a else "inactive"
+                                 for a in force[c] > tols.force_tol_n]))
         for entity, tol, label in (("series/gap/tolerance", tols.contact_tol_m, "contact tol"),
                                    ("series/slack/tolerance", tols.slack_tol, "slack tol"),
                                    ("series/complementarity/tolerance",
