@@ -59,7 +59,7 @@ def blueprint(rotation: bool, box_xyz: np.ndarray | None = None) -> rrb.Blueprin
                          rrb.StateTimelineView(origin="pairs",
                                                name="pair active (carries force) per step"),
                          name="contact"),
-            rrb.Vertical(series_view("series/slack", "largest slack"),
+            rrb.Vertical(series_view("series/slack", "largest slack (a pair's: m N)"),
                          series_view("series/complementarity",
                                             name="largest phi fn (m N)"),
                          series_view("series/tangential_force",
