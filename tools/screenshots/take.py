@@ -9,6 +9,8 @@ versions of package-lock.json, the WebGL renderer). Usage: python tools/screensh
 """
 from __future__ import annotations
 
+import os
+import signal
 import socket
 import subprocess
 import sys
@@ -58,8 +60,10 @@ def recording(shot: str) -> Path:
 
 def photograph(rrd: Path, png: Path) -> None:
     web, grpc = free_port(), free_port()
+    # its own process group: `rerun` is a wrapper that starts the viewer's binary as a child,
+    # and terminating the wrapper alone left the binary serving (and spinning) after the shot
     server = subprocess.Popen([str(RERUN), "--serve-web", "--web-viewer-port", str(web),
-                               "--port", str(grpc), str(rrd)],
+                               "--port", str(grpc), str(rrd)], start_new_session=True,
                               stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     try:
         wait_for(web)
@@ -68,7 +72,7 @@ def photograph(rrd: Path, png: Path) -> None:
         url = f"http://127.0.0.1:{web}/?url={source}&renderer=webgl"
         subprocess.run(["node", str(HERE / "shoot.js"), url, str(png)], check=True)
     finally:
-        server.terminate()
+        os.killpg(server.pid, signal.SIGTERM)
         server.wait(timeout=10)
 
 
