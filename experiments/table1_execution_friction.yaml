@@ -29,7 +29,7 @@ task:
                                   options: {print_level: 0}}}
 report:
   baseline: paper_ipopt_cc
-  layout: null
+  layout: execution                # the decomposition's table (pipeline.tasks.arm_execution_layout)
   setups: null
   pairs: [[paper_ipopt_stc, paper_ipopt_cc]]
   metrics: [replay_success, replay_final_error, replay_contact_joint_error_max_rad,

@@ -180,3 +180,24 @@ def test_the_tips_impulse_on_a_free_sliding_box_is_its_momentum(translation):
     assert momentum > 0.01                           # it was pushed
     assert impulse[0] == pytest.approx(momentum, rel=0.02)
     assert np.abs(plant.take_impulse()).max() == 0.0   # taken: the next starts from zero
+
+
+def test_the_execution_layout_gives_each_replays_error_share_and_successes(translation):
+    """Two plans, the replay 0.2 m and 0.1 m off; the plan-forces replay 0.05 m and 0.05 m
+    (it removes 1 - 0.05 / 0.15 of the mean error, and reaches the 2 cm goal with neither);
+    a fine step that finished one plan only is compared on that plan."""
+    import pandas as pd
+
+    from pipeline.tasks.arm_execution_layout import execution_layout
+    cond = translation.conditions[0]
+    df = pd.DataFrame({
+        "condition": [cond.name] * 2, "success": [True, False], "cause_release_knot": [6, 8],
+        "replay_final_error": [0.2, 0.1], "replay_success": [False, False],
+        "cause_plan_forces_final_error": [0.05, 0.05],
+        "cause_plan_forces_success": [False, False],
+        "cause_fine_step_final_error": [0.01, np.nan], "cause_fine_step_success": [True, False]})
+    text = "\n".join(execution_layout(df, translation))
+    assert "(2 plans, 1 pass every check; release knot median 7 of 20)" in text
+    assert "| MuJoCo replay (PD law) | 0.15 |  | 0 of 2 | 0 of 1 |" in text
+    assert "| plan forces | 0.05 | 67% | 0 of 2 | 0 of 1 |" in text
+    assert "| fine step | 0.01 | 95% | 1 of 2 | 1 of 1 |" in text    # 1 - 0.01 / 0.2

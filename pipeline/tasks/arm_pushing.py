@@ -26,6 +26,7 @@ from common.schema import Range, Strict
 from plants.arm_box_mujoco import ArmReplayParams
 from plants.registry import PLANTS
 from pipeline.tasks.arm_execution import CAUSE_METRICS, CauseReplays, cause_metrics
+from pipeline.tasks.arm_execution_layout import execution_layout
 from pipeline.tasks.arm_impulses import ImpulseCheck, impulse_metrics
 from pipeline.tasks.arm_recording import record_arm
 from pipeline.tasks.arm_table1_layout import table1_layout
@@ -423,4 +424,4 @@ TASKS.register(TaskKind(name="arm_pushing", config=ArmPushingTask,
                         formulations=frozenset({"arm_cito"}), sample=sample, run=run,
                         metrics=METRICS, record=record_arm, check=check,
                         prepare=prepare, compute_bound=True,
-                        layouts=(("table1", table1_layout),)))
+                        layouts=(("table1", table1_layout), ("execution", execution_layout))))
