@@ -178,7 +178,7 @@ class ArmBoxPlant:
             self.data.ctrl[:] = np.clip(tau_ff + self._kp * err_q + self._kd * err_v,
                                         -limit, limit)
             self._mj.mj_step(self.model, self.data)
-            self._impulse += self.model.opt.timestep * self.tip_force()
+            self._measure()
         self._setpoint = (np.array(q_ref, float), np.array(v_ref, float))
         self.time_s += steps * self.model.opt.timestep
 
@@ -201,7 +201,7 @@ class ArmBoxPlant:
             tau = mass[arm] @ accel + self.data.qfrc_bias[self._arm_v]
             self.data.ctrl[:] = np.clip(tau, -limit, limit)
             self._mj.mj_step2(self.model, self.data)
-            self._impulse += dt * self.tip_force()
+            self._measure()
 
     def follow(self, q_ref: np.ndarray, v_ref: np.ndarray, duration_s: float) -> None:
         """The arm's joints set, at every simulation step, on the line from the last setpoint
@@ -215,7 +215,7 @@ class ArmBoxPlant:
             self.data.qpos[self._arm_q] = (1 - s) * q0 + s * np.asarray(q_ref, float)
             self.data.qvel[self._arm_v] = v_ref
             self._mj.mj_step(self.model, self.data)
-            self._impulse += self.model.opt.timestep * self.tip_force()
+            self._measure()
         self.data.qpos[self._arm_q], self.data.qvel[self._arm_v] = q_ref, v_ref
         self._mj.mj_forward(self.model, self.data)
         self._setpoint = (np.array(q_ref, float), np.array(v_ref, float))
@@ -259,6 +259,10 @@ class ArmBoxPlant:
             world = c.frame.reshape(3, 3).T @ f6[:3]   # on geom2, along geom1 -> geom2
             total += world if c.geom2 == self._box_geom else -world
         return total
+
+    def _measure(self) -> None:
+        """Add the simulation step's share of the tip's impulse on the box."""
+        self._impulse += self.model.opt.timestep * self.tip_force()
 
     def take_impulse(self) -> np.ndarray:
         """The tip's impulse on the box (3,, N s, world frame) since the last call."""

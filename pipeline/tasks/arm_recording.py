@@ -87,7 +87,7 @@ def pair_names(faces: list[str]) -> list[str]:
 def _knot_list(steps: np.ndarray) -> str:
     """'knots 5-7, 9' for the end knots of the steps flagged in `steps` (N,)."""
     knots = list(np.flatnonzero(steps) + 1)
-    runs, out = [], []
+    runs = []
     for k in knots:
         if runs and k == runs[-1][1] + 1:
             runs[-1][1] = k
@@ -105,10 +105,11 @@ def friction_slack(traj: dict) -> np.ndarray:
     return raw.reshape(n, -1).max(axis=1) if raw.size else np.zeros(n)
 
 
-def check_knots(traj: dict, success) -> list[str]:
+def check_knots(traj: dict, success, names: list[str]) -> list[str]:
     """Where each per-step plan check fails (the tolerances of `success`, an ArmSuccess):
-    the pairs' and the friction law's slacks, phi fn and force out of contact, by pair."""
-    phi, names = traj["phi"][:, 1:], traj.get("pair_names", [])
+    the pairs' and the friction law's slacks, phi fn and force out of contact, by pair
+    (`names`)."""
+    phi = traj["phi"][:, 1:]
     lines = []
     for family, values in (("pair slack", traj["slack"]),
                            ("friction-law slack", friction_slack(traj))):
@@ -116,7 +117,7 @@ def check_knots(traj: dict, success) -> list[str]:
         if above.any():
             lines.append(f"{family} above {success.slack_tol:g} at {_knot_list(above)}")
     for c in range(phi.shape[0]):
-        name = names[c] if len(names) > c else f"pair {c}"
+        name = names[c]
         force = np.hypot(traj[f"fn_{c}"], np.linalg.norm(traj[f"ft_{c}"], axis=0))
         comp = np.maximum(phi[c], 0.0) * traj[f"fn_{c}"] > success.complementarity_tol
         far = (phi[c] > success.contact_tol_m) & (force > success.force_tol_n)
@@ -161,8 +162,7 @@ def record_arm(path: Path, recording_id: str, traj: dict[str, np.ndarray],
     n_pairs = traj["pair_point"].shape[2]
     names = (pair_names([p.face for p in task.scene.pairs]) if task is not None
              else [f"pair {c}" for c in range(n_pairs)])
-    traj = {**traj, "pair_names": names}
-    log_verdict(rec, verdict, check_knots(traj, task.success) if task is not None else [])
+    log_verdict(rec, verdict, check_knots(traj, task.success, names) if task is not None else [])
     t = traj["time_s"]
     times = rr.TimeColumn("time", duration=t)
     steps = rr.TimeColumn("time", duration=t[:-1])  # a step's value, held over the step
