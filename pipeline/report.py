@@ -1,4 +1,9 @@
-"""Tables from stored rows alone: Markdown, CSV and LaTeX, with a provenance header.
+"""Tables from stored rows alone: Markdown, CSV and LaTeX.
+
+table.md opens with the paper's layout (the experiment's setups and its task kind's layout)
+where the experiment declares one, then the declared metrics per condition, the paired tests
+and the failure reasons, and ends with how the rows were made. The full condition table is
+table.csv and table.tex.
 
 Per condition, as the paper's Table 1: average / min / max time over successful runs and the
 success rate; plus the median over successful runs, the shifted geometric mean over all runs
@@ -101,6 +106,18 @@ def condition_table(df: pd.DataFrame, exp: Experiment) -> pd.DataFrame:
     return pd.DataFrame(out)
 
 
+DECLARED = ("condition", "trials", "success_rate", "time_avg_s", "time_median_s",
+            "iterations_median")
+
+
+def declared_table(table: pd.DataFrame, exp: Experiment) -> pd.DataFrame:
+    """The condition table narrowed to what the experiment declares: success, time and
+    iterations, each of `report.metrics` as its mean, and the paper's figures."""
+    cols = [*DECLARED, *(f"{m}_mean" for m in exp.report.metrics),
+            *(c for c in table.columns if c.startswith("paper_"))]
+    return table.reindex(columns=cols)
+
+
 def task_kind_layout(df: pd.DataFrame, exp: Experiment, heading: str = "##") -> list[str]:
     """The report layout `report.layout` names, from its conditions' task kind (none for
     'rows')."""
@@ -108,6 +125,13 @@ def task_kind_layout(df: pd.DataFrame, exp: Experiment, heading: str = "##") -> 
         return []
     layouts = {name: draw for c in exp.conditions for name, draw in c.task_kind.layouts}
     return layouts[exp.report.layout](df, exp, heading)
+
+
+def paper_layout(df: pd.DataFrame, exp: Experiment, heading: str = "##") -> list[str]:
+    """The experiment's own layouts from result rows: its setups (the paper's table several
+    ways) and its task kind's `report.layout`; none for an experiment that declares neither."""
+    lines = setups_layout(df, exp, heading=heading) if exp.report.setups is not None else []
+    return lines + task_kind_layout(df, exp, heading)
 
 
 def paired_tests(df: pd.DataFrame, exp: Experiment) -> list[str]:
@@ -127,12 +151,12 @@ def paired_tests(df: pd.DataFrame, exp: Experiment) -> list[str]:
     return lines + [""]
 
 
-def provenance_header(df: pd.DataFrame, exp: Experiment, skipped: dict) -> list[str]:
+def provenance(df: pd.DataFrame, exp: Experiment, skipped: dict) -> list[str]:
+    """How the rows were made and what the statistics are, as bullets."""
     first = df.iloc[0]
     versions = ", ".join(f"{c.removeprefix('version_')} {first[c]}" for c in df.columns
                          if c.startswith("version_") and first[c] != "absent")
-    lines = [f"# {exp.name}", "", exp.description.strip(), "",
-             f"- rows: {len(df)}; seed {exp.seed}; time limit {exp.time_limit_s} s per trial",
+    lines = [f"- rows: {len(df)}; seed {exp.seed}; time limit {exp.time_limit_s} s per trial",
              f"- code: git {', '.join(sorted(df.git_commit.unique()))}",
              f"- CPU: {', '.join(sorted(df.cpu_model.unique()))}; executor: "
              f"{', '.join(sorted(df.executor.unique()))}",
@@ -190,16 +214,20 @@ def write_report(exp: Experiment, out_dir: Path) -> tuple[Path, str]:
     table = condition_table(df, exp)
     failures = df[~df.success.astype(bool)].groupby("condition").failure_reason.agg(
         lambda s: s.str.split(";").str[0].value_counts().head(3).to_dict())
-    lines = provenance_header(df, exp, skipped) + ["", _markdown(table), ""]
+    made = provenance(df, exp, skipped)
     df, _ = results_only(df)
-    if exp.report.setups is not None:
-        lines += setups_layout(df, exp)
-    lines += task_kind_layout(df, exp)
+    lines = [f"# {exp.name}", "", exp.description.strip(), ""]
+    lines += paper_layout(df, exp)
+    lines += ["## The declared metrics", "", _markdown(declared_table(table, exp)), ""]
     lines += paired_tests(df, exp)
     if len(failures):
         lines += ["## Most common failure reasons", ""]
         lines += [f"- `{c}`: " + "; ".join(f"{k} ({v}x)" for k, v in r.items())
                   for c, r in failures.items()]
+        lines.append("")
+    lines += ["## How these rows were made", "", *made,
+              f"- every statistic of every condition ({len(table.columns)} columns): "
+              "`table.csv`, `table.tex`"]
     text = "\n".join(lines) + "\n"
     md = out_dir / "table.md"
     written = {out_dir / "table.csv": lambda p: table.to_csv(p, index=False),

@@ -10,12 +10,9 @@ import numpy as np
 
 from pipeline.cli import RESULTS
 from pipeline.config import load_experiment
-from pipeline.report import condition_table, results_only, task_kind_layout, write_report
-from pipeline.setups import setups_layout
+from pipeline.report import (condition_table, declared_table, paper_layout, results_only,
+                             write_report)
 from pipeline.store import ResultsMissing, UnreadableResults, load_table
-
-SHOWN = ("condition", "trials", "success_rate", "time_avg_s", "time_min_s", "time_max_s",
-         "time_median_s", "time_sgm_all_s", "iterations_median")
 
 
 def _cell(v) -> str:
@@ -25,6 +22,8 @@ def _cell(v) -> str:
 
 
 def section(yaml_path: str) -> list[str]:
+    """One experiment's part of REPORT.md: its paper layout where it declares one, then its
+    declared metrics per condition, with links to its full table and figures."""
     exp = load_experiment(yaml_path)
     out_dir = RESULTS / exp.name
     lines = [f"## {exp.name}", "", f"Definition: `{yaml_path}`. " + exp.description.strip(), ""]
@@ -36,23 +35,18 @@ def section(yaml_path: str) -> list[str]:
         print(f"error: {exc}", file=sys.stderr)
         return lines + [f"Not reported: {exc}", ""]
     rows = load_table(out_dir)
-    table = condition_table(rows, exp)
+    table = declared_table(condition_table(rows, exp), exp)
     rows, _ = results_only(rows)
-    paper_cols = [c for c in table.columns if c.startswith("paper_")]
-    cols = list(SHOWN) + [f"{m}_mean" for m in exp.report.metrics] + paper_cols
     figures = [f for f in exp.report.figures if (RESULTS / f).exists()]
     lines += [f"Full table with statistics and provenance: [{md.relative_to(RESULTS)}]"
               f"({md.relative_to(RESULTS)}) (also `.csv`, `.tex`)." +
-              "".join(f" Figure: [{f}]({f})." for f in figures), "",
-              "| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
-    for _, r in table.iterrows():
-        lines.append("| " + " | ".join(_cell(r.get(c, "")) for c in cols) + " |")
+              "".join(f" Figure: [{f}]({f})." for f in figures), ""]
     if exp.report.paper_note:
-        lines += ["", f"Paper: {exp.report.paper_note.strip()}"]
-    if exp.report.setups is not None:
-        lines += [""] + setups_layout(rows, exp, heading="###")
-    layout = task_kind_layout(rows, exp, heading="###")
-    lines += [""] + layout if layout else []
+        lines += [f"Paper: {exp.report.paper_note.strip()}", ""]
+    layout = paper_layout(rows, exp, heading="###")
+    lines += layout + [""] if layout else []
+    lines += ["| " + " | ".join(table.columns) + " |", "|" + "---|" * len(table.columns)]
+    lines += ["| " + " | ".join(_cell(v) for v in r) + " |" for r in table.itertuples(index=False)]
     return lines + [""]
 
 

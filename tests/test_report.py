@@ -14,6 +14,41 @@ def test_report_files(tmp_path):
     assert "stc_smooth-ipopt" in text and "git " in text and "shift 0.01 s" in text
 
 
+def test_table_md_opens_with_the_papers_layout_and_ends_with_the_provenance(tmp_path):
+    """table.md leads with the paper's table (report.setups), then the declared metrics; the
+    full condition table is only in table.csv and table.tex."""
+    text = (DATA / "qs_small.yaml").read_text().replace("report: {baseline: cc-ipopt}", """
+report:
+  baseline: cc-ipopt
+  metrics: [mode_agreement]
+  setups:
+    columns: [STC, CC]
+    paper_figures: [stc_smooth-ipopt, cc-ipopt]
+    rows:
+      ours: [stc_smooth-ipopt, cc-ipopt]
+    claims:
+      - {claim: "STC is faster", better: STC, than: CC, faster: true}
+  paper:
+    stc_smooth-ipopt: {time_avg_s: 1.0, success_rate: 0.9}
+    cc-ipopt: {time_avg_s: 2.0, success_rate: 0.5}
+""")
+    (tmp_path / "exp.yaml").write_text(text)
+    exp = load_experiment(tmp_path / "exp.yaml")
+    run_experiment(exp, tmp_path / "fresh", trials=1, quiet=True)
+    _, md = write_report(exp, tmp_path / "fresh")
+    headings = [line for line in md.splitlines() if line.startswith("## ")]
+    assert headings[0].startswith("## The paper's table")
+    assert headings.index("## The declared metrics") < headings.index("## How these rows were made")
+    assert headings[-1] == "## How these rows were made"
+    declared = md.split("## The declared metrics")[1].split("\n\n")[1]
+    assert declared.splitlines()[0] == ("| condition | trials | success_rate | time_avg_s | "
+                                        "time_median_s | iterations_median | "
+                                        "mode_agreement_mean | paper_time_avg_s | "
+                                        "paper_success_rate |")
+    assert "success_ci_low" not in md
+    assert "success_ci_low" in (tmp_path / "fresh" / "table.csv").read_text()
+
+
 def test_table1_layout_gives_converged_and_successful_times_with_the_papers_figures():
     """The paper's layout: times over solver-converged runs beside the paper's, and over
     successful runs; the rates in percent."""
