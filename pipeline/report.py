@@ -178,8 +178,6 @@ def provenance(df: pd.DataFrame, exp: Experiment, skipped: dict) -> list[str]:
     if skipped:
         lines.append("- skipped (unavailable here): " +
                      "; ".join(f"`{k}` ({v})" for k, v in skipped.items()))
-    if exp.report.paper_note:
-        lines.append(f"- paper: {exp.report.paper_note.strip()}")
     return lines
 
 
@@ -217,6 +215,8 @@ def write_report(exp: Experiment, out_dir: Path) -> tuple[Path, str]:
     made = provenance(df, exp, skipped)
     df, _ = results_only(df)
     lines = [f"# {exp.name}", "", exp.description.strip(), ""]
+    if exp.report.paper_note:
+        lines += [f"The paper: {exp.report.paper_note.strip()}", ""]
     lines += paper_layout(df, exp)
     lines += ["## The declared metrics", "", _markdown(declared_table(table, exp)), ""]
     lines += paired_tests(df, exp)
