@@ -129,6 +129,22 @@ def test_the_kept_form_relaxes_the_off_stc_by_the_slack(translation):
     assert _feasible(b, {"fn": 1.0, "s": 1.0})
 
 
+def test_the_gap_rate_forbids_a_force_across_a_gap_that_closes_in_its_step(translation):
+    """With `gap_rate` a force needs the gap closed at both of its step's knots; without it the
+    stage has no such row, and (2e) alone allows a force across a gap that closes at the end."""
+    from formulations.arm.cito import add_gap_rate, stage_template
+    for phi_start, slack, ok in ((0.03, 0.0, False), (0.0, 0.0, True), (0.03, 0.03, True)):
+        b = NlpBuilder()
+        f, s = b.var("fn", 1), b.var("s", 1)
+        add_gap_rate(b, f, ca.DM(phi_start), ca.DM(0.0), s)
+        assert _feasible(b, {"fn": 1.0, "s": slack}) is ok
+    cond = translation.condition("ipopt_with_ca")
+    task, form = cond.task, cond.formulation
+    rows = [stage_template(form.model_copy(update={"gap_rate": g}), task.scene, task.horizon,
+                           task.limits).g.numel() for g in (False, True)]
+    assert rows[1] - rows[0] == len(task.scene.pairs)
+
+
 def test_stc_friction_on_a_tangent_basis_puts_the_force_on_the_slip_vertex():
     """Slipping along +t1: the force on the body is mu fn along +t1 and nothing else."""
     mu, fn = 0.6, 2.0

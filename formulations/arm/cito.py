@@ -20,7 +20,8 @@ counts as active. With `activation.complementarity: replaced` the pairs follow t
 text instead: (2e) is replaced by the on-STCs (5a), (6a), the off-STCs (5b), (6b) are hard, and
 a pair whose triggers are all zero is free of any complementarity row. The tip's centre stays outside the box grown by the tip radius, the link
 frames above the table, the box at its goal at the last knot with its speed (the norm of
-its velocity) within a bound.
+its velocity) within a bound. With `gap_rate` a force also needs the gap not to close over its
+step: fn_{k+1} (phi_k - phi_{k+1}) <= s, the pair's slack.
 
 The explicit form (`gaps: explicit`) writes the same equations for a stage-structured solver:
 knot k+1's velocities are a stage variable v_next, x_{k+1} = (q_k + h v_next, v_next) is the
@@ -89,6 +90,11 @@ class ArmCitoFormulation(Strict):
         "stage variables tied to the arm's state by equality rows (p = FK(q), v_tip = J(q) v): "
         "the same NLP lifted, every contact, clearance and friction row then reads them "
         "instead of repeating the arm's kinematics; guessed at the start state"))
+    gap_rate: bool = Field(False, description=(
+        "beside (2e), per pair and step the gap-rate complementarity fn_{k+1} (phi_k - "
+        "phi_{k+1}) <= s: a force acts over a step only if the gap does not close during it, "
+        "i.e. the tip and the face are in contact at both of its knots and move together, "
+        "not across a gap that closes at the step's end (the same slack as (2e))"))
     gaps: Literal["implicit", "explicit"] = Field("implicit", description=(
         "'implicit': backward Euler on the states of both knots, as (2b); 'explicit': the "
         "same equations with the next knot's velocities a stage variable v_next, the next "
@@ -246,6 +252,9 @@ def _add_stage(b: NlpBuilder, cfg: ArmCitoFormulation, scene: ArmScene, h: float
         on_box += _box_generalised_force(scene, qb1, point, force)
         phi = geo.pair_distance(scene, pair, tip_centre(), qb1)
         b.at_least(phi)                                   # (2d)
+        if cfg.gap_rate:
+            add_gap_rate(b, fn, geo.pair_distance(scene, pair, geo.tip(scene, q0)[0], qb0),
+                         phi, slack)
         if cfg.activation.complementarity == "replaced" and cfg.activation.triggered:
             _add_activation_as_written(b, cfg.activation, normal, goal, qb1, start_box, scene,
                                        phi, fn, slack)
@@ -270,6 +279,13 @@ def _add_stage(b: NlpBuilder, cfg: ArmCitoFormulation, scene: ArmScene, h: float
         b.at_least(geo.frame_position(scene, link.frame, q1)[2] - scene.table_height_m
                    - link.clearance_m)
     b.cost += cfg.velocity_weight * (ca.sumsqr(v1) + ca.sumsqr(vb1))
+
+
+def add_gap_rate(b: NlpBuilder, fn, phi_start, phi_end, slack) -> None:
+    """The gap rate's complementarity of one pair over one step: fn (phi_start - phi_end) <=
+    slack, with phi (m) at the step's knots and fn (N) the force the step carries. Beside (2e)
+    (phi_end fn <= slack, phi >= 0) it leaves a force only to a step whose gap stays closed."""
+    b.at_most(fn * (phi_start - phi_end) - slack)
 
 
 def _split(x, n_arm: int, n_box: int):
@@ -356,6 +372,8 @@ def label(cfg: ArmCitoFormulation) -> str:
         parts.append("as-written")
     if cfg.tip_variables:
         parts.append("tip-variables")
+    if cfg.gap_rate:
+        parts.append("gap-rate")
     if cfg.gaps == "explicit":
         parts.append("explicit")
     if cfg.slack_homotopy:
