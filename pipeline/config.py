@@ -324,7 +324,9 @@ def _read_raw(path: Path, seen: tuple[Path, ...] = ()) -> dict:
     what differs; lists are replaced, a variant that
     names `conditions` or `grids` replaces the base's whole set of both, one that names
     `condition_changes` changes the named conditions only, `drop_conditions` drops the
-    named ones and `keep_conditions` drops all others). The base's `report.figures` stay the base's: they are drawn from its own rows.
+    named ones and `keep_conditions` drops all others; a variant that replaces the conditions
+    drops the base's three selectors with them). The base's `report.figures` stay the base's:
+    they are drawn from its own rows.
     """
     try:
         raw = yaml.load(path.read_text(encoding="utf-8"), Loader=_Loader)
@@ -359,13 +361,16 @@ def _read_raw(path: Path, seen: tuple[Path, ...] = ()) -> dict:
         base["report"].pop("figures", None)
     inherited = None
     if "conditions" in raw or "grids" in raw:
-        base.pop("conditions", None)
-        base.pop("grids", None)
+        for key in ("conditions", "grids", *SELECTORS):  # the base's selectors name the
+            base.pop(key, None)                         # base's conditions, gone here
         inherited = copy.deepcopy(base.get("report"))
     merged = _deep_merge(base, raw)
     if isinstance(inherited, dict):
         merged[INHERITED_REPORT] = inherited
     return merged
+
+
+SELECTORS = ("condition_changes", "drop_conditions", "keep_conditions")
 
 
 def _rebase_data_files(node: Any, named_in: Path, read_from: Path) -> Any:

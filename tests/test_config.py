@@ -1,4 +1,5 @@
 """Config errors name the file, the key path and what was expected; grids expand."""
+import json
 import sys
 from pathlib import Path
 import textwrap
@@ -260,6 +261,23 @@ def test_a_variant_keeps_only_named_conditions(tmp_path):
     assert [c.name for c in load_experiment(variant).conditions] == [kept]
     wrong = write(tmp_path, "extends: base.yaml\nname: w\nkeep_conditions: [nope]\n", "w.yaml")
     assert any("keep_conditions: no condition named 'nope'" in e for e in errors_of(wrong))
+
+
+def test_a_variant_of_a_selecting_base_that_replaces_the_conditions_loads(tmp_path):
+    """Regression: a base's keep_conditions was applied to its variant's own conditions, so a
+    variant of table1_execution_activation.yaml naming its own conditions was refused
+    ("keep_conditions: no condition named ..."); the base's selectors go with its conditions,
+    and a variant that keeps the base's conditions still inherits them."""
+    write(tmp_path, (DATA / "mpc_small.yaml").read_text(), "base.yaml")
+    first = load_experiment(tmp_path / "base.yaml").conditions[0]
+    write(tmp_path, f"extends: base.yaml\nname: kept\nkeep_conditions: [{first.name}]\n",
+          "kept.yaml")
+    own = first.model_dump(mode="json", exclude={"task"}) | {"name": "mine"}
+    variant = write(tmp_path, "extends: kept.yaml\nname: own\nreport: {baseline: mine}\n"
+                              f"conditions: [{json.dumps(own)}]\n", "own.yaml")
+    assert [c.name for c in load_experiment(variant).conditions] == ["mine"]
+    inherits = write(tmp_path, "extends: kept.yaml\nname: same\n", "same.yaml")
+    assert [c.name for c in load_experiment(inherits).conditions] == [first.name]
 
 
 def test_a_variant_in_another_folder_finds_its_bases_data_files(tmp_path):
