@@ -94,9 +94,10 @@ candidates: setup                 ## time and success against the number of cont
 	$(PY) -m pipeline run experiments/contact_candidates.yaml $(RUN_FLAGS)
 	$(PY) -m pipeline.figures candidates experiments/contact_candidates.yaml
 
-hardware-sim: setup               ## the hardware trials against the simulated rig, in real time (Fig. 4(b), 5, 6; results/hardware.png)
+hardware-sim: setup               ## the hardware trials against the simulated rig, in real time (Fig. 4(b), 5, 6; results/fig5.png, fig6.png)
 	@for f in $(HARDWARE); do $(PY) -m pipeline run $$f $(RUN_FLAGS) || exit 1; done
-	$(PY) -m pipeline.figures hardware $(HARDWARE)
+	$(PY) -m pipeline.figures paths fig5 experiments/hw_line.yaml experiments/hw_circle.yaml
+	$(PY) -m pipeline.figures paths fig6 experiments/hw_letters.yaml
 
 hardware-camera: setup            ## tracking error against the tracker's latency and noise (a grid, the simulated rig)
 	$(PY) -m pipeline run experiments/hw_camera_study.yaml $(RUN_FLAGS)
@@ -108,7 +109,8 @@ reproduce: setup                  ## every implemented table and figure, then re
 	$(PY) -m pipeline.figures fig3 experiments/fig3_line.yaml experiments/fig3_eight.yaml; \
 	$(PY) -m pipeline.figures fig4 experiments/fig3_eight.yaml; \
 	$(PY) -m pipeline.figures candidates experiments/contact_candidates.yaml; \
-	$(PY) -m pipeline.figures hardware $(HARDWARE); \
+	$(PY) -m pipeline.figures paths fig5 experiments/hw_line.yaml experiments/hw_circle.yaml; \
+	$(PY) -m pipeline.figures paths fig6 experiments/hw_letters.yaml; \
 	$(PY) -m pipeline.figures camera experiments/hw_camera_study.yaml; \
 	$(PY) -m pipeline.figures execution experiments/table1_execution_activation.yaml experiments/table1_execution_friction.yaml; \
 	$(PY) -m pipeline.summary $(EXPERIMENTS); \

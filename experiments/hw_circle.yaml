@@ -130,6 +130,9 @@ conditions:
     task: {rig: {sim: {profile: {pushes: *pushes}}}}
 
 report:
-  figures: [hardware.png]   # drawn from these rows by `make reproduce`
+  figures: [fig5.png]   # drawn from these rows by `make reproduce`
+  # the figure's panels: the paper's controller (IPOPT) beside the project's tracking
+  # variant in its second form, each shape once (declared 2026-12-24 with the figure)
+  compare: [[nlp_stc, nlp_stc_track_c], [nlp_stc_pushed, nlp_stc_track_c_pushed]]
   paper:
     nlp_stc: {tracking_error_mean_m: 0.019, compute_time_mean_s: 0.0255}

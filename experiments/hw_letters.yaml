@@ -175,7 +175,10 @@ conditions:
            success: {tracking_error_mean_m: 0.0310}}
 
 report:
-  figures: [hardware.png]   # drawn from these rows by `make reproduce`
+  figures: [fig6.png]   # drawn from these rows by `make reproduce`
+  # the figure's panels: the paper's controller (IPOPT) beside the project's tracking
+  # variant in its second form, each shape once (declared 2026-12-24 with the figure)
+  compare: [[nlp_stc_n, nlp_stc_track_c_n], [nlp_stc_e, nlp_stc_track_c_e], [nlp_stc_u, nlp_stc_track_c_u]]
   paper:
     nlp_stc_n: {tracking_error_mean_m: 0.0313, compute_time_mean_s: 0.017}
     nlp_stc_e: {tracking_error_mean_m: 0.0332, compute_time_mean_s: 0.017}

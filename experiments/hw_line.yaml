@@ -135,7 +135,10 @@ conditions:
     initial_solver: *ipopt_warm
 
 report:
-  figures: [hardware.png]   # drawn from these rows by `make reproduce`
+  figures: [fig5.png]   # drawn from these rows by `make reproduce`
+  # the figure's panels: the paper's controller (IPOPT) beside the project's tracking
+  # variant in its second form, each shape once (declared 2026-12-24 with the figure)
+  compare: [[nlp_stc, nlp_stc_track_c]]
   metrics: [tracking_error_mean_m, tracking_error_max_m, path_error_mean_m, compute_time_mean_s,
             compute_time_p99_s, control_rate_hz, deadline_misses, measurement_age_mean_s,
             estimation_error_mean_m, recovery_time_max_s]

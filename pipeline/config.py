@@ -171,6 +171,9 @@ class ReportConfig(Strict):
     figures: list[str] = Field(
         [], description="the figures (files under results/) drawn from this experiment's "
                         "rows, linked from results/REPORT.md")
+    compare: list[tuple[str, str]] = Field(
+        [], description="(the paper's controller, the project's best) per panel of the "
+                        "experiment's paths in the paper's layout (pipeline.figures paths)")
     paper: dict[str, dict[str, float]] = {}
     paper_note: str = ""
     setups: Setups | None = None
@@ -196,10 +199,12 @@ class Experiment(Strict):
         if self.report.baseline is not None and self.report.baseline not in names:
             raise ValueError(f"report.baseline {self.report.baseline!r} names no condition; "
                              f"conditions: {', '.join(names)}")
-        unpaired = sorted({n for pair in self.report.pairs for n in pair} - set(names))
-        if unpaired:
-            raise ValueError(f"report.pairs names {', '.join(map(repr, unpaired))}, not among "
-                             f"the conditions: {', '.join(names)}")
+        for key in ("pairs", "compare"):
+            unpaired = sorted({n for pair in getattr(self.report, key) for n in pair}
+                              - set(names))
+            if unpaired:
+                raise ValueError(f"report.{key} names {', '.join(map(repr, unpaired))}, not "
+                                 f"among the conditions: {', '.join(names)}")
         unknown = sorted(set(self.report.paper) - set(names))
         if unknown:
             raise ValueError(f"report.paper names {', '.join(map(repr, unknown))}, not among "
@@ -416,14 +421,16 @@ INHERITED_REPORT = "__inherited_report__"  # the base's report, where a variant 
 
 def _prune_inherited_report(raw: dict, names: set[str]) -> None:
     """Drop from the report what the base declared about conditions the variant no longer
-    has (its conditions replaced): pairs, paper figures, setups and a baseline naming them.
+    has (its conditions replaced): pairs, compared pairs, paper figures, setups and a
+    baseline naming them.
     What the variant itself declares stays, and is checked as usual."""
     inherited, report = raw.pop(INHERITED_REPORT, None), raw.get("report")
     if not isinstance(inherited, dict) or not isinstance(report, dict):
         return
-    if isinstance(report.get("pairs"), list):
-        report["pairs"] = [p for p in report["pairs"] if not (
-            p in (inherited.get("pairs") or []) and isinstance(p, list) and set(p) - names)]
+    for key in ("pairs", "compare"):
+        if isinstance(report.get(key), list):
+            report[key] = [p for p in report[key] if not (
+                p in (inherited.get(key) or []) and isinstance(p, list) and set(p) - names)]
     if isinstance(report.get("paper"), dict):
         report["paper"] = {k: v for k, v in report["paper"].items()
                            if k in names or (inherited.get("paper") or {}).get(k) != v}
@@ -438,8 +445,8 @@ def _prune_inherited_report(raw: dict, names: set[str]) -> None:
 
 def _drop_conditions(conditions: list, raw: dict, names: Any, where: str,
                      errors: list[str]) -> list:
-    """The conditions less the `names` a variant drops, and the report's pairs and paper
-    figures that name them."""
+    """The conditions less the `names` a variant drops, and the report's pairs, compared pairs
+    and paper figures that name them."""
     if names is None:
         return conditions
     known = [c.get("name") if isinstance(c, dict) else None for c in conditions]
@@ -452,8 +459,9 @@ def _drop_conditions(conditions: list, raw: dict, names: Any, where: str,
                           f"{', '.join(str(k) for k in known if k is not None)}")
     report = raw.get("report")
     if isinstance(report, dict):
-        if isinstance(report.get("pairs"), list):
-            report["pairs"] = [p for p in report["pairs"]
+        for key in ("pairs", "compare"):
+            if isinstance(report.get(key), list):
+                report[key] = [p for p in report[key]
                                if not (isinstance(p, list) and set(p) & set(names))]
         if isinstance(report.get("paper"), dict):
             report["paper"] = {k: v for k, v in report["paper"].items() if k not in names}

@@ -3,7 +3,7 @@
     python -m pipeline.figures fig3 experiments/fig3_line.yaml experiments/fig3_eight.yaml
     python -m pipeline.figures fig4 experiments/fig3_eight.yaml
     python -m pipeline.figures candidates experiments/contact_candidates.yaml
-    python -m pipeline.figures hardware experiments/hw_line.yaml experiments/hw_circle.yaml ...
+    python -m pipeline.figures paths fig5 experiments/hw_line.yaml experiments/hw_circle.yaml
     python -m pipeline.figures camera experiments/hw_camera_study.yaml
     python -m pipeline.figures execution experiments/table1_execution_activation.yaml ...
 
@@ -11,8 +11,10 @@ Fig. 3: per controller, the distribution of compute time per control step and of
 error (line: mean error per episode; eight: error at every control step). Fig. 4(a): the
 eight's reference and executed paths per controller. Candidates: success rate, solve time and
 active pairs against the number of contact candidates, per solver and contact activation.
-Hardware (Fig. 4(b), 5, 6): per trial of the hardware experiments, the reference, the block's
-path and the pusher's (the rig's truth) and the external pushes as arrows. Camera: the
+Paths (Fig. 4(b), 5, 6): each shape of the hardware trials once, the reference and the block's
+path (the rig's truth) under the paper's controller and the project's best
+(`report.compare`), external pushes as arrows, and every trial's panel (with the pusher's path)
+as a file of its own. Camera: the
 tracking and estimation errors against the tracker's latency, one line per position noise, one
 column per controller (the grid's name before `_latency`). Execution: for the first goals of
 each condition of the Table 1 execution experiments, the box's planned path, its MuJoCo
@@ -151,30 +153,84 @@ def candidates(yaml_path: str) -> list[Path]:
     return _save(fig, "candidates")
 
 
-def hardware(yaml_paths: list[str]) -> list[Path]:
-    panels = [(f"{name}: {cond}", t) for y in yaml_paths
-              for name, per in [episodes(y)] for cond, trajs in per.items() for t in trajs[:1]]
-    cols = min(max(len(panels), 1), 3)
-    rows = -(-len(panels) // cols) if panels else 1
-    fig, axes = plt.subplots(rows, cols, figsize=(4.2 * cols, 4.2 * rows), squeeze=False)
+PATH_COLOURS = ("tab:orange", "tab:blue")   # the paper's controller, the project's best
+
+
+def _trial_path(ax, t: dict, colour: str, label: str, row) -> None:
+    """One trial's block path (the rig's truth, mm) on `ax`, an x where a safety stop ended it,
+    its pushes as arrows."""
+    block = 1e3 * np.asarray(t["block_true"][:2])
+    stopped = bool(row.get("stops")) if row is not None else False
+    error = row.get("tracking_error_mean_m") if row is not None else None
+    text = label + (f", {1e3 * error:.1f} mm mean" if error is not None and np.isfinite(error)
+                    else "") + (", stopped" if stopped else "")
+    ax.plot(*block, color=colour, lw=1.1, label=text)
+    if stopped and block.shape[1]:
+        ax.plot(*block[:, -1], "x", color=colour, ms=9, mew=2)
+    for push in np.atleast_2d(t["pushes"]):  # [t, x, y, impulse x, impulse y]
+        if push.size:
+            tip = 1e3 * push[1:3]
+            ax.annotate("", xy=tip, xytext=tip - 200 * push[3:5],
+                        arrowprops={"color": "tab:red", "width": 1.5, "headwidth": 6})
+
+
+def _paths_panel(ax, name: str, rows, trajs: dict, pair) -> None:
+    """One shape: its reference, and the block's path under each controller of `pair`."""
+    first = trajs.get(pair[0]) or trajs.get(pair[1])
+    ax.plot(*(1e3 * np.asarray(first["x_ref"][:2])), color="0.45", lw=2.2, alpha=0.5,
+            label="reference")
+    for cond, colour in zip(pair, PATH_COLOURS):
+        if cond in trajs:
+            _trial_path(ax, trajs[cond], colour, cond, rows.get(cond))
+    ax.set_title(f"{name}: {pair[0]} and {pair[1]}", fontsize=9)
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_xlabel("x (mm)")
+    ax.set_ylabel("y (mm)")
+    ax.legend(loc="best", fontsize=7)
+
+
+def paths(argv: list[str]) -> list[Path]:
+    """The hardware trials in the paper's layout: `paths NAME EXPERIMENT.yaml ...` draws one
+    panel per `report.compare` pair of each experiment (the paper's controller beside the
+    project's best, each shape once) into results/NAME.png/pdf, and every trial of those
+    experiments as a panel of its own into results/NAME/<experiment>__<condition>.png."""
+    name, yaml_paths = argv[0], argv[1:]
+    panels, written = [], []
+    (RESULTS / name).mkdir(parents=True, exist_ok=True)
+    for y in yaml_paths:
+        exp = load_experiment(y)
+        table = load_table(RESULTS / exp.name)
+        rows = {r["condition"]: r for r in table.to_dict("records")}
+        exp_name, per = episodes(y)
+        trajs = {c: ts[0] for c, ts in per.items() if ts}
+        panels += [(exp_name, rows, trajs, pair) for pair in exp.report.compare]
+        for cond, t in trajs.items():
+            fig, ax = plt.subplots(figsize=(5.0, 4.6), layout="constrained")
+            ax.plot(*(1e3 * np.asarray(t["x_ref"][:2])), color="0.45", lw=2.2, alpha=0.5,
+                    label="reference")
+            _trial_path(ax, t, PATH_COLOURS[1], cond, rows.get(cond))
+            ax.plot(*(1e3 * np.asarray(t["pusher_true"][:2])), color="0.2", lw=0.5,
+                    label="pusher")
+            ax.set_title(f"{exp_name}: {cond}", fontsize=9)
+            ax.set_aspect("equal", adjustable="datalim")
+            ax.set(xlabel="x (mm)", ylabel="y (mm)")
+            ax.legend(loc="best", fontsize=7)
+            path = RESULTS / name / f"{exp_name}__{cond}.png"
+            fig.savefig(path, dpi=120)
+            plt.close(fig)
+            written.append(path)
+    if not panels:
+        raise ValueError(f"{', '.join(yaml_paths)}: no report.compare pair has a stored trial")
+    cols = min(len(panels), 3)
+    fig, axes = plt.subplots(-(-len(panels) // cols), cols, figsize=(4.6 * cols,
+                             4.4 * -(-len(panels) // cols)), squeeze=False, layout="constrained")
     for ax in axes.flat[len(panels):]:
         ax.set_visible(False)
-    for ax, (title, t) in zip(axes.flat, panels):
-        ax.plot(*t["x_ref"][:2], color="0.2", lw=1.0, label="reference")
-        ax.plot(*t["block_true"][:2], color="tab:blue", lw=1.0, label="block")
-        ax.plot(*t["pusher_true"][:2], color="tab:orange", lw=0.6, label="pusher")
-        for push in np.atleast_2d(t["pushes"]):  # [t, x, y, impulse x, impulse y]
-            if push.size:
-                ax.annotate("", xy=push[1:3], xytext=push[1:3] - 0.2 * push[3:5],
-                            arrowprops={"color": "tab:red", "width": 1.5, "headwidth": 6})
-        ax.set_title(title, fontsize=9)
-        ax.set_aspect("equal", adjustable="datalim")  # a line's panel keeps some height
-        ax.set_xlabel("x (m)")
-        ax.set_ylabel("y (m)")
-        ax.legend(loc="best", fontsize=7)
-    fig.suptitle("hardware trials against the simulated rig: reference, block, pusher, pushes")
-    fig.tight_layout(rect=(0, 0, 1, 1 - 0.3 / fig.get_figheight()))  # the title above the panels
-    return _save(fig, "hardware")
+    for ax, panel in zip(axes.flat, panels):
+        _paths_panel(ax, *panel)
+    fig.suptitle("the block's path (the rig's truth) under the paper's controller and the "
+                 "project's best; x: a safety stop; red: an external push")
+    return _save(fig, name) + written
 
 
 def camera(yaml_path: str) -> list[Path]:
@@ -250,8 +306,8 @@ def execution(yaml_paths: list[str]) -> list[Path]:
 
 
 FIGURES = {"fig3": lambda a: fig3(*a[:2]), "fig4": lambda a: fig4(a[0]),
-           "candidates": lambda a: candidates(a[0]), "hardware": hardware,
-           "camera": lambda a: camera(a[0]), "execution": execution}
+           "candidates": lambda a: candidates(a[0]),
+           "camera": lambda a: camera(a[0]), "execution": execution, "paths": paths}
 
 
 def main(argv: list[str]) -> int:
