@@ -12,6 +12,7 @@ EXPERIMENTS := experiments/qs_planning.yaml experiments/fig3_line.yaml experimen
                experiments/table1_friction.yaml experiments/table1_start_faces.yaml \
                experiments/table1_stage_solver.yaml experiments/table1_execution_activation.yaml \
                experiments/table1_execution_friction.yaml \
+               experiments/table1_gap_rate_activation.yaml experiments/table1_gap_rate_friction.yaml \
                experiments/contact_candidates.yaml experiments/hw_line.yaml \
                experiments/hw_circle.yaml experiments/hw_letters.yaml \
                experiments/hw_camera_study.yaml
@@ -79,9 +80,11 @@ table1-strict: setup              ## Table 1's strict columns: exact-Hessian IPO
 	$(PY) -m pipeline run experiments/table1_friction.yaml --only '[!p]*' $(RUN_FLAGS) || exit 1; \
 	echo "make table1-strict: total $$(( $$(date +%s) - start )) s"
 
-table1-execution: setup           ## why Table 1's plans fail in MuJoCo: the paper's IPOPT columns replayed five ways, each without one cause
+table1-execution: setup           ## why Table 1's plans fail in MuJoCo: the paper's IPOPT columns replayed five ways, each without one cause; the gap-rate variant
 	$(PY) -m pipeline run experiments/table1_execution_activation.yaml $(RUN_FLAGS)
 	$(PY) -m pipeline run experiments/table1_execution_friction.yaml $(RUN_FLAGS)
+	$(PY) -m pipeline run experiments/table1_gap_rate_activation.yaml $(RUN_FLAGS)
+	$(PY) -m pipeline run experiments/table1_gap_rate_friction.yaml $(RUN_FLAGS)
 	$(PY) -m pipeline.figures execution experiments/table1_execution_activation.yaml experiments/table1_execution_friction.yaml
 
 table1-start-faces: setup         ## Table 1's translation task with the tip starting beside a side face
