@@ -168,8 +168,9 @@ def provenance(df: pd.DataFrame, exp: Experiment, skipped: dict) -> list[str]:
              f"shift {exp.report.time_shift_s} s",
              f"- task metrics ({', '.join(exp.report.metrics) or 'none'}): mean, min and max over "
              f"all trials of the condition",
-             f"- success: 95% Wilson interval; paired tests vs baseline "
-             f"`{exp.report.baseline}`: exact McNemar (success), Wilcoxon signed-rank (time)"]
+             "- success: 95% Wilson interval" + (
+                 f"; paired tests vs baseline `{exp.report.baseline}`: exact McNemar "
+                 "(success), Wilcoxon signed-rank (time)" if exp.report.baseline else "")]
     retried = int(df.status.isin(RETRIED).sum())
     if retried:
         lines.append(f"- {retried} rows are no result (a trial killed from outside it, starved "

@@ -14,6 +14,16 @@ def test_report_files(tmp_path):
     assert "stc_smooth-ipopt" in text and "git " in text and "shift 0.01 s" in text
 
 
+def test_an_experiment_without_a_baseline_names_none(tmp_path):
+    """Regression: the provenance said "paired tests vs baseline `None`"."""
+    (tmp_path / "exp.yaml").write_text((DATA / "qs_small.yaml").read_text().replace(
+        "report: {baseline: cc-ipopt}", ""))
+    exp = load_experiment(tmp_path / "exp.yaml")
+    run_experiment(exp, tmp_path / "fresh", trials=1, quiet=True)
+    _, md = write_report(exp, tmp_path / "fresh")
+    assert "- success: 95% Wilson interval\n" in md and "None" not in md
+
+
 def test_table_md_opens_with_the_papers_layout_and_ends_with_the_provenance(tmp_path):
     """table.md leads with the paper's table (report.setups), then the declared metrics; the
     full condition table is only in table.csv and table.tex."""
