@@ -13,6 +13,8 @@ EXPERIMENTS := experiments/qs_planning.yaml experiments/fig3_line.yaml experimen
                experiments/table1_stage_solver.yaml experiments/table1_execution_activation.yaml \
                experiments/table1_execution_friction.yaml \
                experiments/table1_gap_rate_activation.yaml experiments/table1_gap_rate_friction.yaml \
+               experiments/table1_closed_loop_activation.yaml \
+               experiments/table1_closed_loop_friction.yaml \
                experiments/contact_candidates.yaml experiments/hw_line.yaml \
                experiments/hw_circle.yaml experiments/hw_letters.yaml \
                experiments/hw_camera_study.yaml
@@ -21,7 +23,7 @@ EXP ?= qs_planning
 RUN_FLAGS ?=
 BENCH_FLAGS ?=
 
-.PHONY: setup test test-all qs-planning fig3 fig3-h003 fig3-mujoco fig4 tracking-at-speed table1 table1-strict table1-execution table1-start-faces table1-stage-solver candidates hardware-sim hardware-camera reproduce report reference bench view screenshots check clean
+.PHONY: setup test test-all qs-planning fig3 fig3-h003 fig3-mujoco fig4 tracking-at-speed table1 table1-strict table1-execution table1-closed-loop table1-start-faces table1-stage-solver candidates hardware-sim hardware-camera reproduce report reference bench view screenshots check clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -86,6 +88,10 @@ table1-execution: setup           ## why Table 1's plans fail in MuJoCo: the pap
 	$(PY) -m pipeline run experiments/table1_gap_rate_activation.yaml $(RUN_FLAGS)
 	$(PY) -m pipeline run experiments/table1_gap_rate_friction.yaml $(RUN_FLAGS)
 	$(PY) -m pipeline.figures execution experiments/table1_execution_activation.yaml experiments/table1_execution_friction.yaml
+
+table1-closed-loop: setup         ## Table 1's gap-rate plans executed in MuJoCo closed loop: a shrinking-horizon re-plan at every knot
+	$(PY) -m pipeline run experiments/table1_closed_loop_activation.yaml $(RUN_FLAGS)
+	$(PY) -m pipeline run experiments/table1_closed_loop_friction.yaml $(RUN_FLAGS)
 
 table1-start-faces: setup         ## Table 1's translation task with the tip starting beside a side face
 	$(PY) -m pipeline run experiments/table1_start_faces.yaml $(RUN_FLAGS)

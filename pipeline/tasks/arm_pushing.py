@@ -11,6 +11,7 @@ also reports the plan's impulse consistency (pipeline.tasks.arm_impulses), not p
 """
 from __future__ import annotations
 
+import time
 from typing import Literal
 
 import casadi as ca
@@ -25,6 +26,8 @@ from formulations.arm.scene import ArmScene
 from common.schema import Range, Strict
 from plants.arm_box_mujoco import ArmReplayParams
 from plants.registry import PLANTS
+from pipeline.tasks.arm_closed_loop import CLOSED_LOOP_METRICS, ClosedLoop, closed_loop
+from pipeline.tasks.arm_closed_loop_layout import closed_loop_layout
 from pipeline.tasks.arm_execution import CAUSE_METRICS, CauseReplays, cause_metrics
 from pipeline.tasks.arm_execution_layout import execution_layout
 from pipeline.tasks.arm_impulses import ImpulseCheck, impulse_metrics
@@ -70,7 +73,8 @@ class ArmReplay(Strict):
     `free_box` also replays it with a free box (its errors are extra columns), `servoj` with
     the arm driven as a UR controller's servoj drives it (plant.servoj; columns replay_servoj_*);
     `causes`, the failure decomposition's replays (pipeline.tasks.arm_execution), each its
-    own columns."""
+    own columns; `closed_loop`, the plan executed with re-plans from the measured state
+    (pipeline.tasks.arm_closed_loop)."""
 
     plant: ArmReplayParams = ArmReplayParams()
     position_tol_m: float = Field(gt=0)
@@ -78,6 +82,7 @@ class ArmReplay(Strict):
     free_box: bool = True
     servoj: bool = False
     causes: CauseReplays | None = None
+    closed_loop: ClosedLoop | None = None
 
 
 class ArmPushingTask(Strict):
@@ -324,6 +329,7 @@ def replay_metrics(task: ArmPushingTask, traj: dict, x_init: np.ndarray,
 
 
 def run(condition, sample: dict, time_limit_s: float) -> TrialOutcome:
+    deadline = time.monotonic() + time_limit_s
     task = condition.task
     x_init, goal = start_state(task), goal_of(task, sample)
     form, cfg = condition.formulation, condition.solver
@@ -354,6 +360,11 @@ def run(condition, sample: dict, time_limit_s: float) -> TrialOutcome:
             cause_row, paths = cause_metrics(task, form, traj, geo, x_init, goal)
             metrics.update(cause_row)
             replayed.update(paths)
+        if task.replay.closed_loop is not None:
+            loop_row, x = closed_loop(task, condition, problem, res.solution, x_init, goal,
+                                      deadline)
+            metrics.update(loop_row)
+            replayed["closed_loop_q_box"] = x[12:12 + len(goal)]
     t = np.arange(task.horizon.n + 1) * task.horizon.h
     return TrialOutcome(metrics=metrics, trajectories={
         "time_s": t, **traj, **geo, **replayed, "goal": goal,
@@ -418,10 +429,11 @@ METRICS = ("solver_success", "solve_wall_time_s", "build_time_s", "box_final_err
            "replay_joint_error_max_rad", "replay_contact_joint_error_max_rad",
            "replay_free_final_error", "replay_free_box_tilt_max_rad", "replay_servoj_success",
            "replay_servoj_final_error", "replay_servoj_joint_error_max_rad",
-           "replay_servoj_contact_joint_error_max_rad", *CAUSE_METRICS)
+           "replay_servoj_contact_joint_error_max_rad", *CAUSE_METRICS, *CLOSED_LOOP_METRICS)
 
 TASKS.register(TaskKind(name="arm_pushing", config=ArmPushingTask,
                         formulations=frozenset({"arm_cito"}), sample=sample, run=run,
                         metrics=METRICS, record=record_arm, check=check,
                         prepare=prepare, compute_bound=True,
-                        layouts=(("table1", table1_layout), ("execution", execution_layout))))
+                        layouts=(("table1", table1_layout), ("execution", execution_layout),
+                                 ("closed_loop", closed_loop_layout))))

@@ -1,0 +1,120 @@
+"""Closed-loop execution of an arm plan (pipeline.tasks.arm_closed_loop) on a short rotation
+horizon: the remaining knots' guess, a re-plan from the measured state, and the re-plans left
+out near the trial's time limit."""
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from formulations.arm.cito import build, plan
+from pipeline.config import load_experiment
+from pipeline.tasks import arm_pushing
+from pipeline.tasks.arm_closed_loop import ClosedLoop, closed_loop, remaining_guess
+from solvers.registry import get_solver
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+@pytest.fixture(scope="module")
+def still():
+    """The rotation task over 4 knots with the goal at the start, its plan solved (the arm
+    holds still) and the condition with symbolic derivatives (no compilation)."""
+    cond = load_experiment(ROOT / "experiments" / "table1_gap_rate_friction.yaml").conditions[0]
+    task = cond.task
+    task = task.model_copy(update={
+        "horizon": task.horizon.model_copy(update={"n": 4}),
+        "replay": task.replay.model_copy(update={"closed_loop": ClosedLoop(
+            every_knots=2, replan_time_limit_s=60.0, margin_s=0.0)})})
+    cond = cond.model_copy(update={"task": task, "solver": cond.solver.model_copy(
+        update={"derivatives": "symbolic"})})
+    x0 = arm_pushing.start_state(task)
+    goal = x0[12:13].copy()
+    problem = build(cond.formulation, task.scene, task.horizon, task.limits, x0, goal)
+    res = get_solver(cond.solver.name).solve(problem, cond.solver, 60.0)
+    assert res.success, res.status
+    return cond, problem, res.solution, x0, goal
+
+
+def test_the_remaining_guess_is_the_plans_tail_from_the_measured_state(still):
+    cond, problem, solution, x0, goal = still
+    task = cond.task
+    measured = x0 + 1e-3
+    rest = build(cond.formulation, task.scene, task.horizon.model_copy(update={"n": 2}),
+                 task.limits, measured, goal)
+    w = rest.encode(remaining_guess(problem, solution, 2, measured))
+    tail, whole = plan(rest, w), plan(problem, solution)
+    assert tail["q"].shape == (6, 3)
+    assert tail["q"][:, 0] == pytest.approx(measured[:6])
+    assert tail["q"][:, 1:] == pytest.approx(whole["q"][:, 3:])
+    assert tail["tau"] == pytest.approx(whole["tau"][:, 2:])
+    assert tail["fn_0"] == pytest.approx(whole["fn_0"][2:])
+
+
+def test_a_replan_from_the_measured_state_keeps_the_box_at_its_goal(still):
+    cond, problem, solution, x0, goal = still
+    m, x = closed_loop(cond.task, cond, problem, solution, x0, goal, time.monotonic() + 600)
+    assert (m["closed_loop_replans"], m["closed_loop_replans_failed"],
+            m["closed_loop_replans_cut"]) == (1, 0, 0)
+    assert m["closed_loop_success"]
+    assert m["closed_loop_final_error"] < 1e-3
+    assert m["closed_loop_replan_time_median_s"] > 0
+    assert x.shape == (x0.size, cond.task.horizon.n + 1)
+
+
+def test_no_replan_past_the_trials_time_limit_and_the_plan_runs_open_loop(still):
+    cond, problem, solution, x0, goal = still
+    m, x = closed_loop(cond.task, cond, problem, solution, x0, goal, time.monotonic())
+    assert (m["closed_loop_replans"], m["closed_loop_replans_cut"]) == (0, 1)
+    assert np.isnan(m["closed_loop_replan_time_median_s"])
+    traj = plan(problem, solution)
+    open_loop, x_open = arm_pushing.replay(cond.task, cond.task.replay.plant, traj, x0, goal)
+    assert x == pytest.approx(x_open)
+
+
+def test_until_release_no_replan_once_the_plan_carries_no_more_force(still):
+    """The still plan carries no force, so its release is at knot 0: no re-plan at all."""
+    cond, problem, solution, x0, goal = still
+    replay = cond.task.replay
+    task = cond.task.model_copy(update={"replay": replay.model_copy(update={
+        "closed_loop": replay.closed_loop.model_copy(update={"until_release": True})})})
+    m, _ = closed_loop(task, cond, problem, solution, x0, goal, time.monotonic() + 600)
+    assert (m["closed_loop_replans"], m["closed_loop_replans_cut"]) == (0, 0)
+
+
+def test_the_remaining_guess_slices_a_variable_repeated_within_a_stage():
+    """The friction law's slack appears once per pair in every stage (the translation task
+    has four pairs): its tail starts at the stage, not at the occurrence."""
+    trans = load_experiment(ROOT / "experiments" / "table1_gap_rate_activation.yaml")
+    c = trans.conditions[0]
+    task = c.task.model_copy(update={"horizon": c.task.horizon.model_copy(update={"n": 3})})
+    x0 = arm_pushing.start_state(task)
+    goal = x0[12:14] + 0.1
+    problem = build(c.formulation, task.scene, task.horizon, task.limits, x0, goal)
+    w = np.arange(problem.w0.size, dtype=float)
+    cols = problem.var_columns["slack"]
+    per_stage = cols.shape[1] // 3
+    assert per_stage == len(task.scene.pairs)
+    rest = remaining_guess(problem, w, 1, x0)
+    assert rest["slack"] == pytest.approx(w[cols[:, per_stage:]])
+    assert rest["tau"] == pytest.approx(w[problem.var_columns["tau"][:, 1:]])
+
+
+def test_the_closed_loop_layout_counts_goals_reached_open_and_closed_loop():
+    """Two plans, one passing: open loop reaches neither, closed loop both; 20 re-plans of
+    which 2 not solved; one trial's re-plans all within the 0.05 s budget, the other's none."""
+    import pandas as pd
+
+    from pipeline.tasks.arm_closed_loop_layout import closed_loop_layout
+    exp = load_experiment(ROOT / "experiments" / "table1_closed_loop_friction.yaml")
+    cond = exp.conditions[0]
+    df = pd.DataFrame({
+        "condition": [cond.name] * 2, "success": [True, False],
+        "replay_success": [False, False], "replay_final_error": [0.2, 0.1],
+        "closed_loop_success": [True, True], "closed_loop_final_error": [0.01, 0.03],
+        "closed_loop_replans": [10, 10], "closed_loop_replans_failed": [2, 0],
+        "closed_loop_replan_time_median_s": [0.2, 0.4],
+        "closed_loop_replan_time_max_s": [1.0, 3.0], "closed_loop_replans_in_budget": [1.0, 0.0]})
+    text = "\n".join(closed_loop_layout(df, exp))
+    assert (f"| {cond.name} | 2 (1) | 0 | 0 | 0.15 | 2 | 1 | 0.02 | 10.0 | 10% | 0.30 / 3.00 "
+            "| 50% (0.05) |") in text
