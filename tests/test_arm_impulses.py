@@ -18,7 +18,8 @@ def test_the_contact_fraction_reads_the_gap_as_linear_over_the_step(start, end, 
         pytest.approx(fraction)
 
 
-def _push(gap_start: float, box_speed: float, tip_step_m: float, h: float = 0.05):
+def _push(gap_start: float, box_speed: float, tip_step_m: float, h: float = 0.05,
+          position_update: str = "backward_euler", tip_end_speed: float = 0.0):
     """One pair on the -x face (inward normal +x), two steps: no force, then 25.5 N over a
     step whose gap closes from `gap_start` to 0, the tip moving `tip_step_m` along +x and the
     box at `box_speed` (m/s) at its end."""
@@ -27,8 +28,10 @@ def _push(gap_start: float, box_speed: float, tip_step_m: float, h: float = 0.05
     tip = np.array([[0.0, 0.0, 0.1], [0.0, 0.0, 0.1], [tip_step_m, 0.0, 0.1]])
     geo = {"phi": np.array([[0.05, gap_start, 0.0]]), "skeleton": tip[:, :, None],
            "pair_normal": np.tile(np.array([1.0, 0.0, 0.0])[None, :, None], (3, 1, 1)),
-           "pair_point": np.zeros((3, 3, 1)), "box_centre": np.zeros((3, 3))}
-    return impulse_metrics(ImpulseCheck(), SUCCESS, h, traj, geo, ["-x"], rotation=False)
+           "pair_point": np.zeros((3, 3, 1)), "box_centre": np.zeros((3, 3)),
+           "separation": np.array([[0.0, 0.0, box_speed - tip_end_speed]])}
+    return impulse_metrics(ImpulseCheck(), SUCCESS, h, traj, geo, ["-x"], rotation=False,
+                           position_update=position_update)
 
 
 def test_a_force_across_a_closing_gap_with_the_box_outrunning_the_tip_is_named():
@@ -48,3 +51,19 @@ def test_a_push_in_contact_with_the_box_at_the_tips_speed_is_consistent():
     assert m["impulse_consistent"] and m["impulse_violation"] == ""
     assert m["impulse_contact_fraction_min"] == 1.0
     assert m["impulse_separation_speed_max_mps"] == pytest.approx(0.0, abs=1e-12)
+
+
+def test_under_the_trapezoidal_rule_a_box_thrown_at_twice_the_tips_mean_speed_is_named():
+    """The box from rest to 0.8 m/s over a step in contact, the tip 2 cm on (a mean 0.4 m/s,
+    the box's own mean under the trapezoidal rule) and 0.4 m/s at the step's end: an elastic
+    throw, the box leaving the tip at 0.4 m/s; with the tip at 0.8 m/s at the end it is
+    consistent."""
+    thrown = _push(gap_start=0.0, box_speed=0.8, tip_step_m=0.02,
+                   position_update="trapezoidal", tip_end_speed=0.4)
+    assert not thrown["impulse_consistent"]
+    assert thrown["impulse_separation_speed_max_mps"] == pytest.approx(0.4)
+    assert "leaves at 0.8 m/s along the push, the tip follows at 0.4 m/s" in \
+        thrown["impulse_violation"]
+    pushed = _push(gap_start=0.0, box_speed=0.8, tip_step_m=0.02,
+                   position_update="trapezoidal", tip_end_speed=0.8)
+    assert pushed["impulse_consistent"]

@@ -21,7 +21,11 @@ text instead: (2e) is replaced by the on-STCs (5a), (6a), the off-STCs (5b), (6b
 a pair whose triggers are all zero is free of any complementarity row. The tip's centre stays outside the box grown by the tip radius, the link
 frames above the table, the box at its goal at the last knot with its speed (the norm of
 its velocity) within a bound. With `gap_rate` a force also needs the gap not to close over its
-step: fn_{k+1} (phi_k - phi_{k+1}) <= s, the pair's slack.
+step: fn_{k+1} (phi_k - phi_{k+1}) <= s, the pair's slack. With `position_update: trapezoidal`
+every position update (the arm's joints and the box's) is q_{k+1} = q_k + h (v_k + v_{k+1}) / 2:
+under a constant deceleration (Coulomb's support friction) the box's slide is then Coulomb's
+distance, where backward Euler's falls h v0 / 2 short from the speed v0; the arm's follows the
+same rule so that a tip and a face moving together stay together.
 
 The explicit form (`gaps: explicit`) writes the same equations for a stage-structured solver:
 knot k+1's velocities are a stage variable v_next, x_{k+1} = (q_k + h v_next, v_next) is the
@@ -94,7 +98,16 @@ class ArmCitoFormulation(Strict):
         "beside (2e), per pair and step the gap-rate complementarity fn_{k+1} (phi_k - "
         "phi_{k+1}) <= s: a force acts over a step only if the gap does not close during it, "
         "i.e. the tip and the face are in contact at both of its knots and move together, "
-        "not across a gap that closes at the step's end (the same slack as (2e))"))
+        "not across a gap that closes at the step's end (the same slack as (2e)); under "
+        "`position_update: trapezoidal`, whose end velocities are not the step's displacement "
+        "rate, also fn_{k+1} n . (v_point - v_tip)_{k+1} <= s: no force on a box whose point "
+        "leaves the tip at the step's end (an elastic throw)"))
+    position_update: Literal["backward_euler", "trapezoidal"] = Field(
+        "backward_euler", description=(
+            "every position update (arm and box): backward Euler as (2b), q_{k+1} = q_k + h "
+            "v_{k+1}, or the trapezoidal rule q_{k+1} = q_k + h (v_k + v_{k+1}) / 2, under "
+            "which the box's slide at a constant deceleration is Coulomb's distance (backward "
+            "Euler's is h v0 / 2 short); the velocities keep backward Euler's dynamics"))
     gaps: Literal["implicit", "explicit"] = Field("implicit", description=(
         "'implicit': backward Euler on the states of both knots, as (2b); 'explicit': the "
         "same equations with the next knot's velocities a stage variable v_next, the next "
@@ -173,12 +186,12 @@ def stage_template(cfg: ArmCitoFormulation, scene: ArmScene, horizon: ArmHorizon
         _add_stage(b, cfg, scene, h, limits, x_k, _split(x_next, n_arm, n_box), x_init, goal,
                    slack_scale)
     else:
-        q0, _, qb0, _ = _split(x_k, n_arm, n_box)
+        q0, v0, qb0, vb0 = _split(x_k, n_arm, n_box)
         v_lb, v_ub = x_lb[n_arm:2 * n_arm], x_ub[n_arm:2 * n_arm]
         v_next = b.var("v_next", n_arm + n_box, lb=np.r_[v_lb, np.full(n_box, -np.inf)],
                        ub=np.r_[v_ub, np.full(n_box, np.inf)])
         v1, vb1 = v_next[:n_arm], v_next[n_arm:]
-        q1, qb1 = q0 + h * v1, qb0 + h * vb1
+        q1, qb1 = q0 + displacement(cfg, h, v0, v1), qb0 + displacement(cfg, h, vb0, vb1)
         _add_stage(b, cfg, scene, h, limits, x_k, (q1, v1, qb1, vb1), x_init, goal,
                    slack_scale)
         x_next = b.var("x", x_lb.size, lb=x_lb, ub=x_ub)
@@ -252,9 +265,12 @@ def _add_stage(b: NlpBuilder, cfg: ArmCitoFormulation, scene: ArmScene, h: float
         on_box += _box_generalised_force(scene, qb1, point, force)
         phi = geo.pair_distance(scene, pair, tip_centre(), qb1)
         b.at_least(phi)                                   # (2d)
+        slip_velocity = v_tip - geo.box_point_velocity(scene, qb1, vb1, point)
         if cfg.gap_rate:
             add_gap_rate(b, fn, geo.pair_distance(scene, pair, geo.tip(scene, q0)[0], qb0),
                          phi, slack)
+            if cfg.position_update == "trapezoidal":
+                b.at_most(fn * -ca.dot(normal, slip_velocity) - slack)   # no force separating
         if cfg.activation.complementarity == "replaced" and cfg.activation.triggered:
             _add_activation_as_written(b, cfg.activation, normal, goal, qb1, start_box, scene,
                                        phi, fn, slack)
@@ -262,16 +278,15 @@ def _add_stage(b: NlpBuilder, cfg: ArmCitoFormulation, scene: ArmScene, h: float
             b.at_most(phi * fn - slack)                   # (2e)
             _add_activation(b, cfg.activation, normal, goal, qb1, start_box, scene, phi, fn,
                             slack)
-        slip_velocity = v_tip - geo.box_point_velocity(scene, qb1, vb1, point)
         add_friction(b, fn, [ft_plus[0], ft_plus[1]], [ft_minus[0], ft_minus[1]],
                      [ca.dot(t1, slip_velocity), ca.dot(t2, slip_velocity)], mu, cfg.friction,
                      slack_scale)
     if implicit:
-        b.equal(q1 - q0 - h * v1, tag="arm_position")
+        b.equal(q1 - q0 - displacement(cfg, h, v0, v1), tag="arm_position")
     b.equal(dynamics().inverse_dynamics(q1, v1, (v1 - v0) / h) - tau - j_tip.T @ on_tip,
             tag="arm_dynamics")
     if implicit:
-        b.equal(qb1 - qb0 - h * vb1, tag="box_position")
+        b.equal(qb1 - qb0 - displacement(cfg, h, vb0, vb1), tag="box_position")
     b.equal(_box_mass_matrix(scene) @ (vb1 - vb0) / h - on_box, tag="box_dynamics")
     b.at_least(geo.box_exterior(scene, tip_centre(), qb1))
     b.at_least(p_tip[2] - scene.table_height_m - scene.tip.radius_m)
@@ -279,6 +294,12 @@ def _add_stage(b: NlpBuilder, cfg: ArmCitoFormulation, scene: ArmScene, h: float
         b.at_least(geo.frame_position(scene, link.frame, q1)[2] - scene.table_height_m
                    - link.clearance_m)
     b.cost += cfg.velocity_weight * (ca.sumsqr(v1) + ca.sumsqr(vb1))
+
+
+def displacement(cfg: ArmCitoFormulation, h: float, v_start, v_end):
+    """A coordinate's displacement over one step of h (s) from its velocities at the step's
+    knots (rad/s, m/s), by cfg.position_update."""
+    return h * v_end if cfg.position_update == "backward_euler" else 0.5 * h * (v_start + v_end)
 
 
 def add_gap_rate(b: NlpBuilder, fn, phi_start, phi_end, slack) -> None:
@@ -374,6 +395,8 @@ def label(cfg: ArmCitoFormulation) -> str:
         parts.append("tip-variables")
     if cfg.gap_rate:
         parts.append("gap-rate")
+    if cfg.position_update == "trapezoidal":
+        parts.append("trapezoidal")
     if cfg.gaps == "explicit":
         parts.append("explicit")
     if cfg.slack_homotopy:

@@ -186,15 +186,19 @@ SKELETON = ("base_link", "shoulder_link", "upper_arm_link", "forearm_link", "wri
 def knot_function(scene: ArmScene) -> ca.Function:
     """Numeric geometry of one knot: (q, v, q_box, v_box) -> tip (3,), skeleton (3, 9) (the
     SKELETON frames' origins, then the tip), and per pair (columns) phi (1, P), slip along
-    (t1, t2) (2, P), point (3, P), inward normal (3, P), t1 (3, P); box exterior measure."""
+    (t1, t2) (2, P), point (3, P), inward normal (3, P), t1 (3, P); box exterior measure; per
+    pair the separation speed n . (v_point - v_tip) (1, P, m/s: the box's point leaving the
+    tip along the push)."""
     q, v = ca.SX.sym("q", len(JOINTS)), ca.SX.sym("v", len(JOINTS))
     q_box, v_box = ca.SX.sym("q_box", box_dofs(scene)), ca.SX.sym("v_box", box_dofs(scene))
     p_tip, j_tip = tip(scene, q)
     v_tip = j_tip @ v
     cols = {"phi": [], "slip": [], "point": [], "normal": [], "t1": []}
+    separation = []
     for pair in scene.pairs:
         point, normal, t1, t2 = pair_frame(scene, pair, q_box, p_tip)
         rel = v_tip - box_point_velocity(scene, q_box, v_box, point)
+        separation.append(-ca.dot(normal, rel))
         cols["phi"].append(pair_distance(scene, pair, p_tip, q_box))
         cols["slip"].append(ca.vertcat(ca.dot(t1, rel), ca.dot(t2, rel)))
         cols["point"].append(point)
@@ -202,7 +206,7 @@ def knot_function(scene: ArmScene) -> ca.Function:
         cols["t1"].append(t1)
     skeleton = ca.horzcat(*[frame_position(scene, f, q) for f in SKELETON], p_tip)
     outs = [p_tip, skeleton] + [ca.horzcat(*cols[k]) for k in cols] + [
-        box_exterior(scene, p_tip, q_box)]
+        box_exterior(scene, p_tip, q_box), ca.horzcat(*separation)]
     return ca.Function("knot_geometry", [q, v, q_box, v_box], outs,
                        ["q", "v", "q_box", "v_box"],
-                       ["tip", "skeleton", *cols, "exterior"])
+                       ["tip", "skeleton", *cols, "exterior", "separation"])

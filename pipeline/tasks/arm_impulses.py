@@ -1,17 +1,20 @@
 """Whether each step's contact force is one the step can deliver: a Table 1 plan's impulse
 consistency (a metric beside the plan checks, not part of success).
 
-A plan's force at knot k acts over the step from knot k-1 to k (backward Euler: positions move
-at the knot's velocity, constant over the step, so a pair's gap is read as linear in time
-over the step). While a pair carries more than `success.force_tol_n` over a step:
+A plan's force at knot k acts over the step from knot k-1 to k (a pair's gap is read as linear
+in time over the step). While a pair carries more than `success.force_tol_n` over a step:
 
 - it is in contact (gap within `success.contact_tol_m`) for at least `contact_fraction_min`
   of the step: a force across a gap that closes only at the step's end is allowed by the
   discretisation, not by a rigid tip;
 - the box's point at the pair leaves along the push no faster than the tip follows it:
   n . (v_point - v_tip) <= `separation_speed_tol_mps` at the step's end, with n the face's
-  inward normal, v_tip the tip's displacement over the step divided by h, and v_point the
-  box's planned velocity at the pair's point (world frame, m/s).
+  inward normal, v_point the box's planned velocity at the pair's point and v_tip the tip's
+  (world frame, m/s): under backward Euler, whose positions move at the end knot's velocity
+  over the step, the tip's displacement over the step divided by h; under the trapezoidal
+  rule (formulation.position_update), whose displacement is the mean of the two knots'
+  velocities, the tip's velocity at the end knot (geo['separation']), so that a box that
+  leaves at twice the tip's mean speed (an elastic throw the rule allows) is named.
 """
 from __future__ import annotations
 
@@ -56,7 +59,8 @@ def point_velocity(traj: dict, geo: dict, rotation: bool) -> np.ndarray:
 
 
 def impulse_metrics(check: ImpulseCheck, success, h: float, traj: dict, geo: dict,
-                    pair_faces: list[str], rotation: bool) -> dict:
+                    pair_faces: list[str], rotation: bool,
+                    position_update: str = "backward_euler") -> dict:
     """The plan's least contact fraction and largest separation speed over its force-carrying
     pair-steps (1 and 0 when no pair carries force), whether both hold, and the worst
     violation (its step, pair, fraction and speeds) as text."""
@@ -69,8 +73,10 @@ def impulse_metrics(check: ImpulseCheck, success, h: float, traj: dict, geo: dic
     tip = geo["skeleton"][:, :, -1]                                          # (N + 1, 3)
     v_tip = np.diff(tip, axis=0) / h                                         # (N, 3)
     normal = geo["pair_normal"][1:]                                          # (N, 3, P)
-    leave = np.einsum("nip,nip->pn", normal,
-                      point_velocity(traj, geo, rotation) - v_tip[:, :, None])
+    box_along = np.einsum("nip,nip->pn", normal, point_velocity(traj, geo, rotation))
+    tip_along = (np.einsum("nip,ni->pn", normal, v_tip) if position_update == "backward_euler"
+                 else box_along - geo["separation"][:, 1:])                  # (P, N)
+    leave = box_along - tip_along
     bad = carrying & ((fraction < check.contact_fraction_min)
                       | (leave > check.separation_speed_tol_mps))
     out = {"impulse_contact_fraction_min": float(fraction[carrying].min(initial=1.0)),
@@ -79,7 +85,7 @@ def impulse_metrics(check: ImpulseCheck, success, h: float, traj: dict, geo: dic
     if bad.any():
         worst = np.where(bad, (1.0 - fraction) + np.maximum(leave, 0.0), -np.inf)
         c, k = np.unravel_index(np.argmax(worst), worst.shape)
-        along = float(normal[k, :, c] @ v_tip[k])
+        along = float(tip_along[c, k])
         out["impulse_violation"] = (
             f"pair {c} ({pair_faces[c]} face), step {k}-{k + 1}: {float(np.hypot(fn[c, k], np.hypot(*ft[c, :, k]))):.3g} N "
             f"in contact {100 * fraction[c, k]:.0f}% of the step (gap {phi[c, k]:.3g} m at its "

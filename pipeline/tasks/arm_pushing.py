@@ -181,7 +181,7 @@ def cone_violation(tip, box_centre, box_angle, half: float, force, mu: float) ->
 def knot_geometry(scene: ArmScene, q, v, q_box, v_box) -> dict[str, np.ndarray]:
     """Per knot (T of them): 'skeleton' (T, 3, frames), 'phi' (P, T), 'slip' (P, 2, T),
     'pair_point', 'pair_normal', 'pair_t1' (T, 3, P), 'exterior' (T,), 'box_centre' (T, 3),
-    'box_angle' (T,)."""
+    'box_angle' (T,), 'separation' (P, T: n . (v_point - v_tip), m/s)."""
     n_pairs, n = len(scene.pairs), q.shape[1]
     out = knot_function(scene).map(n)(q, v, q_box, v_box)
     arr = [np.asarray(o) for o in out]
@@ -196,7 +196,8 @@ def knot_geometry(scene: ArmScene, q, v, q_box, v_box) -> dict[str, np.ndarray]:
     return {"skeleton": per_knot(arr[1], 3), "phi": arr[2].reshape(n_pairs, n, order="F"),
             "slip": per_knot(arr[3], 2).transpose(2, 1, 0), "pair_point": per_knot(arr[4], 3),
             "pair_normal": per_knot(arr[5], 3), "pair_t1": per_knot(arr[6], 3),
-            "exterior": arr[7].ravel(), "box_centre": centre,
+            "exterior": arr[7].ravel(), "separation": arr[8].reshape(n_pairs, n, order="F"),
+            "box_centre": centre,
             "box_angle": q_box[0] if rotation else np.zeros(n)}
 
 
@@ -342,7 +343,7 @@ def run(condition, sample: dict, time_limit_s: float) -> TrialOutcome:
     reasons = judge(task, res, m)
     impulses = impulse_metrics(task.impulses, task.success, task.horizon.h, traj, geo,
                                [p.face for p in task.scene.pairs],
-                               task.scene.motion == "rotation")
+                               task.scene.motion == "rotation", form.position_update)
     unit = "rad" if task.scene.motion == "rotation" else "m"
     metrics = {
         **solve_columns(res, reasons),
