@@ -13,6 +13,8 @@ EXPERIMENTS := experiments/qs_planning.yaml experiments/fig3_line.yaml experimen
                experiments/table1_stage_solver.yaml experiments/table1_execution_activation.yaml \
                experiments/table1_execution_friction.yaml \
                experiments/table1_gap_rate_activation.yaml experiments/table1_gap_rate_friction.yaml \
+               experiments/table1_trapezoidal_activation.yaml \
+               experiments/table1_trapezoidal_friction.yaml \
                experiments/table1_closed_loop_activation.yaml \
                experiments/table1_closed_loop_friction.yaml \
                experiments/contact_candidates.yaml experiments/hw_line.yaml \
@@ -23,7 +25,7 @@ EXP ?= qs_planning
 RUN_FLAGS ?=
 BENCH_FLAGS ?=
 
-.PHONY: setup test test-all qs-planning fig3 fig3-h003 fig3-mujoco fig4 tracking-at-speed table1 table1-strict table1-execution table1-closed-loop table1-start-faces table1-stage-solver candidates hardware-sim hardware-camera reproduce report reference bench view screenshots check clean
+.PHONY: setup test test-all qs-planning fig3 fig3-h003 fig3-mujoco fig4 tracking-at-speed table1 table1-strict table1-execution table1-start-faces table1-stage-solver candidates hardware-sim hardware-camera reproduce report reference bench view screenshots check clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -82,16 +84,12 @@ table1-strict: setup              ## Table 1's strict columns: exact-Hessian IPO
 	$(PY) -m pipeline run experiments/table1_friction.yaml --only '[!p]*' $(RUN_FLAGS) || exit 1; \
 	echo "make table1-strict: total $$(( $$(date +%s) - start )) s"
 
-table1-execution: setup           ## why Table 1's plans fail in MuJoCo: the paper's IPOPT columns replayed five ways, each without one cause; the gap-rate variant
-	$(PY) -m pipeline run experiments/table1_execution_activation.yaml $(RUN_FLAGS)
-	$(PY) -m pipeline run experiments/table1_execution_friction.yaml $(RUN_FLAGS)
-	$(PY) -m pipeline run experiments/table1_gap_rate_activation.yaml $(RUN_FLAGS)
-	$(PY) -m pipeline run experiments/table1_gap_rate_friction.yaml $(RUN_FLAGS)
+table1-execution: setup           ## why Table 1's plans fail in MuJoCo (the paper's IPOPT columns replayed five ways, each without one cause); plans that execute: the gap-rate and trapezoidal variants, closed loop; the three-way table
+	@for half in activation friction; do \
+	  for f in execution gap_rate trapezoidal closed_loop; do \
+	    $(PY) -m pipeline run experiments/table1_$${f}_$${half}.yaml $(RUN_FLAGS) || exit 1; done; done
 	$(PY) -m pipeline.figures execution experiments/table1_execution_activation.yaml experiments/table1_execution_friction.yaml
-
-table1-closed-loop: setup         ## Table 1's gap-rate plans executed in MuJoCo closed loop: a shrinking-horizon re-plan at every knot
-	$(PY) -m pipeline run experiments/table1_closed_loop_activation.yaml $(RUN_FLAGS)
-	$(PY) -m pipeline run experiments/table1_closed_loop_friction.yaml $(RUN_FLAGS)
+	$(PY) -m pipeline.figures ways experiments/table1_contact_activation.yaml experiments/table1_gap_rate_activation.yaml experiments/table1_closed_loop_activation.yaml experiments/table1_friction.yaml experiments/table1_gap_rate_friction.yaml experiments/table1_closed_loop_friction.yaml
 
 table1-start-faces: setup         ## Table 1's translation task with the tip starting beside a side face
 	$(PY) -m pipeline run experiments/table1_start_faces.yaml $(RUN_FLAGS)
@@ -122,6 +120,7 @@ reproduce: setup                  ## every implemented table and figure, then re
 	$(PY) -m pipeline.figures paths fig6 experiments/hw_letters.yaml; \
 	$(PY) -m pipeline.figures camera experiments/hw_camera_study.yaml; \
 	$(PY) -m pipeline.figures execution experiments/table1_execution_activation.yaml experiments/table1_execution_friction.yaml; \
+	$(PY) -m pipeline.figures ways experiments/table1_contact_activation.yaml experiments/table1_gap_rate_activation.yaml experiments/table1_closed_loop_activation.yaml experiments/table1_friction.yaml experiments/table1_gap_rate_friction.yaml experiments/table1_closed_loop_friction.yaml; \
 	$(PY) -m pipeline.summary $(EXPERIMENTS); \
 	echo "make reproduce: total $$(( $$(date +%s) - start )) s"
 

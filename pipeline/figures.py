@@ -6,6 +6,7 @@
     python -m pipeline.figures paths fig5 experiments/hw_line.yaml experiments/hw_circle.yaml
     python -m pipeline.figures camera experiments/hw_camera_study.yaml
     python -m pipeline.figures execution experiments/table1_execution_activation.yaml ...
+    python -m pipeline.figures ways TODAY.yaml VARIANT.yaml CLOSED.yaml [TODAY.yaml ...]
 
 Fig. 3: per controller, the distribution of compute time per control step and of tracking
 error (line: mean error per episode; eight: error at every control step). Fig. 4(a): the
@@ -19,7 +20,10 @@ tracking and estimation errors against the tracker's latency, one line per posit
 column per controller (the grid's name before `_latency`). Execution: for the first goals of
 each condition of the Table 1 execution experiments, the box's planned path, its MuJoCo
 replay's and each cause replay's (the translation task in the plane, the rotation task's
-angle against time).
+angle against time). Ways: per Table 1 column, the goals its plans reach in MuJoCo open loop
+(today's plans, the variant's) and closed loop (pipeline.tasks.arm_execution_ways), from each
+experiment's fresh rows or, where it has none, its shipped reference; also as
+results/table1_ways.md.
 """
 from __future__ import annotations
 
@@ -32,10 +36,13 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
 
-from pipeline.cli import RESULTS  # noqa: E402
+from pipeline.cli import REFERENCE, RESULTS  # noqa: E402
 from pipeline.config import load_experiment  # noqa: E402
-from pipeline.store import load_table  # noqa: E402
+from pipeline.store import ResultsMissing, load_table  # noqa: E402
+from pipeline.tasks.arm_execution_ways import WAYS, ways_markdown  # noqa: E402
+from pipeline.tasks.arm_execution_ways import ways as execution_ways  # noqa: E402
 from pipeline.tasks.pushing.tracking import control_step_times, tracking_errors  # noqa: E402
 
 
@@ -305,9 +312,44 @@ def execution(yaml_paths: list[str]) -> list[Path]:
     return _save(fig, "table1_execution")
 
 
+def stored_rows(exp) -> pd.DataFrame:
+    """An experiment's fresh rows, or its shipped reference's where it has no fresh run."""
+    try:
+        return load_table(RESULTS / exp.name)
+    except ResultsMissing:
+        return load_table(REFERENCE / exp.name)
+
+
+def ways(yaml_paths: list[str]) -> list[Path]:
+    if not yaml_paths or len(yaml_paths) % 3:
+        raise SystemExit("ways: give the experiments in threes: today's, the variant's, the "
+                         "closed loop's (one three per Table 1 half)")
+    tables = []
+    for i in range(0, len(yaml_paths), 3):
+        exps = [load_experiment(y) for y in yaml_paths[i:i + 3]]
+        tables.append((exps[0].name, execution_ways(*(x for e in exps
+                                                       for x in (e, stored_rows(e))))))
+    (RESULTS / "table1_ways.md").write_text("\n".join(ways_markdown(tables)))
+    rows = [r for _, t in tables for r in t]
+    fig, ax = plt.subplots(figsize=(1.9 * max(len(rows), 2) + 2, 3.8))
+    x = np.arange(len(rows))
+    for j, (key, label) in enumerate(WAYS):
+        share = [100 * r[key][0] / max(r[key][1], 1) for r in rows]
+        ax.bar(x + (j - 1) * 0.27, share, 0.27, label=label)
+    ax.set_xticks(x, [r["condition"] for r in rows], rotation=15, fontsize=8)
+    ax.set_ylabel("goals reached in MuJoCo (%)")
+    ax.set_ylim(0, 100)
+    ax.legend(fontsize=8)
+    ax.set_title("Table 1's columns executed open loop (today's plans, the variant's) and "
+                 "closed loop", fontsize=9)
+    fig.tight_layout()
+    return [RESULTS / "table1_ways.md", *_save(fig, "table1_ways")]
+
+
 FIGURES = {"fig3": lambda a: fig3(*a[:2]), "fig4": lambda a: fig4(a[0]),
            "candidates": lambda a: candidates(a[0]),
-           "camera": lambda a: camera(a[0]), "execution": execution, "paths": paths}
+           "camera": lambda a: camera(a[0]), "execution": execution, "paths": paths,
+           "ways": ways}
 
 
 def main(argv: list[str]) -> int:

@@ -1,0 +1,77 @@
+"""Each Table 1 column executed three ways in MuJoCo: open loop with today's plans, open loop
+with the variant's plans (a physically valid model), and closed loop with the variant's
+(pipeline.tasks.arm_closed_loop). Per column the goals reached within the replay's tolerance
+over all goals and over the plans that pass every check (each way's own plans), and the mean
+final error.
+
+A variant condition is paired with today's condition whose formulation and solver are its own
+with the variant's model options at their defaults (`VARIANT_OPTIONS`), and with the
+closed-loop experiment's condition of its own name.
+"""
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+VARIANT_OPTIONS = ("gap_rate", "position_update")
+
+
+def today_of(variant_condition, today_conditions):
+    """Today's condition the variant's is made from (None if there is none)."""
+    defaults = {k: type(variant_condition.formulation).model_fields[k].default
+                for k in VARIANT_OPTIONS}
+    base = variant_condition.formulation.model_copy(update=defaults)
+    return next((c for c in today_conditions if c.formulation == base
+                 and c.solver == variant_condition.solver), None)
+
+
+def _way(rows: pd.DataFrame, prefix: str) -> tuple[int, int, int, int, float]:
+    """(goals reached, goals, of the passing plans reached, passing plans, mean error)."""
+    hit = rows[f"{prefix}_success"].eq(True).to_numpy()
+    ok = rows.success.astype(bool).to_numpy()
+    return (int(hit.sum()), len(rows), int((hit & ok).sum()), int(ok.sum()),
+            float(np.nanmean(rows[f"{prefix}_final_error"].to_numpy(float))))
+
+
+def ways(today, today_rows: pd.DataFrame, variant, variant_rows: pd.DataFrame, closed,
+         closed_rows: pd.DataFrame) -> list[dict]:
+    """Per variant condition with a counterpart in both: its name, today's condition and the
+    three ways' figures (`_way`), each over the trials all three experiments ran."""
+    out = []
+    for c in variant.conditions:
+        base = today_of(c, today.conditions)
+        if base is None or c.name not in {k.name for k in closed.conditions}:
+            continue
+        parts = [today_rows[today_rows.condition == base.name],
+                 variant_rows[variant_rows.condition == c.name],
+                 closed_rows[closed_rows.condition == c.name]]
+        trials = set.intersection(*(set(p.trial) for p in parts))
+        if not trials:
+            continue
+        t, v, cl = (p[p.trial.isin(trials)] for p in parts)
+        out.append({"condition": c.name, "today": base.name,
+                    "open_today": _way(t, "replay"), "open_variant": _way(v, "replay"),
+                    "closed_loop": _way(cl, "closed_loop")})
+    return out
+
+
+WAYS = (("open_today", "open loop, today's plans"), ("open_variant", "open loop, variant"),
+        ("closed_loop", "closed loop, variant"))
+
+
+def ways_markdown(tables: list[tuple[str, list[dict]]]) -> list[str]:
+    """The three-way table, one block of rows per half (title, `ways` output)."""
+    lines = ["# Table 1's columns executed in MuJoCo three ways", "",
+             "Goals reached within the replay's tolerance of all goals, then of the plans "
+             "that pass every check (each way's own plans); the mean final error (m or rad).",
+             "", "| half | column (today's) | " + " | ".join(
+                 f"{label}: reached | of passing | error" for _, label in WAYS) + " |",
+             "|---|---|" + "---|---|---|" * len(WAYS)]
+    for title, rows in tables:
+        for r in rows:
+            cells = [title, f"{r['condition']} ({r['today']})"]
+            for key, _ in WAYS:
+                hit, n, hit_ok, ok, err = r[key]
+                cells += [f"{hit} of {n}", f"{hit_ok} of {ok}", f"{err:.3g}"]
+            lines.append("| " + " | ".join(cells) + " |")
+    return lines + [""]
