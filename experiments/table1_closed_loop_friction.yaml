@@ -7,6 +7,11 @@
 # re-planning every 5 knots reached 2 of 4 goals, every knot 3 of 4 (open loop 1 of 4); a
 # re-plan over the last knot alone was solved in none of the 4 trials, so none is made
 # (min_knots 2). The box stays on its hinge within reach, so re-plans go on to the end.
+# accept: checked (a re-plan replaces the plan in force only if its plan passes the task's plan
+# checks) set 2026-12-24 after the first full run of both halves at 8d32fd7, which took every
+# re-plan the solver solved: CC friction's re-plans, solved with slack, spun the box by up to
+# 13.7 rad (38 of 100 goals more than 0.5 rad off; STC's none); a controller should not
+# execute a plan its own checks reject. Every column of both halves rerun.
 extends: table1_gap_rate_friction.yaml
 name: table1_closed_loop_friction
 description: >
@@ -16,7 +21,8 @@ task:
   replay:
     servoj: false
     causes: null
-    closed_loop: {every_knots: 1, min_knots: 2, until_release: false, replan_time_limit_s: 10.0}
+    closed_loop: {every_knots: 1, min_knots: 2, until_release: false, replan_time_limit_s: 10.0,
+                 accept: checked}
 report:
   layout: closed_loop
   metrics: [replay_success, replay_final_error, closed_loop_success, closed_loop_final_error,

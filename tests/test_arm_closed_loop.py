@@ -10,10 +10,19 @@ import pytest
 from formulations.arm.cito import build, plan
 from pipeline.config import load_experiment
 from pipeline.tasks import arm_pushing
-from pipeline.tasks.arm_closed_loop import ClosedLoop, closed_loop, remaining_guess
+from functools import partial
+
+from pipeline.tasks.arm_closed_loop import ClosedLoop, remaining_guess
+from pipeline.tasks.arm_closed_loop import closed_loop as run_closed_loop
 from solvers.registry import get_solver
 
 ROOT = Path(__file__).resolve().parents[1]
+
+
+def closed_loop(task, cond, problem, solution, x0, goal, deadline):
+    """The closed loop with the task's own plan checks."""
+    return run_closed_loop(task, cond, problem, solution, x0, goal, deadline,
+                           partial(arm_pushing.plan_reasons, task, goal))
 
 
 @pytest.fixture(scope="module")
@@ -102,7 +111,7 @@ def test_the_remaining_guess_slices_a_variable_repeated_within_a_stage():
 
 def test_the_closed_loop_layout_counts_goals_reached_open_and_closed_loop():
     """Two plans, one passing: open loop reaches neither, closed loop both; 20 re-plans of
-    which 2 not solved; one trial's re-plans all within the 0.05 s budget, the other's none."""
+    which 2 not solved and 1 rejected; one trial's re-plans all within the 0.05 s budget, the other's none."""
     import pandas as pd
 
     from pipeline.tasks.arm_closed_loop_layout import closed_loop_layout
@@ -113,8 +122,25 @@ def test_the_closed_loop_layout_counts_goals_reached_open_and_closed_loop():
         "replay_success": [False, False], "replay_final_error": [0.2, 0.1],
         "closed_loop_success": [True, True], "closed_loop_final_error": [0.01, 0.03],
         "closed_loop_replans": [10, 10], "closed_loop_replans_failed": [2, 0],
+        "closed_loop_replans_rejected": [1, 0],
         "closed_loop_replan_time_median_s": [0.2, 0.4],
         "closed_loop_replan_time_max_s": [1.0, 3.0], "closed_loop_replans_in_budget": [1.0, 0.0]})
     text = "\n".join(closed_loop_layout(df, exp))
-    assert (f"| {cond.name} | 2 (1) | 0 | 0 | 0.15 | 2 | 1 | 0.02 | 10.0 | 10% | 0.30 / 3.00 "
-            "| 50% (0.05) |") in text
+    assert (f"| {cond.name} | 2 (1) | 0 | 0 | 0.15 | 2 | 1 | 0.02 | 10.0 | 10% | 5% | "
+            "0.30 / 3.00 | 50% (0.05) |") in text
+
+
+def test_a_checked_closed_loop_keeps_the_plan_when_the_replan_fails_the_checks(still):
+    """A force tolerance no interior-point solve meets (1e-12 N out of contact): the re-plan is
+    solved, its plan rejected, and the plan in force runs as open loop."""
+    cond, problem, solution, x0, goal = still
+    replay = cond.task.replay
+    task = cond.task.model_copy(update={
+        "success": cond.task.success.model_copy(update={"force_tol_n": 1e-12}),
+        "replay": replay.model_copy(update={
+            "closed_loop": replay.closed_loop.model_copy(update={"accept": "checked"})})})
+    m, x = closed_loop(task, cond, problem, solution, x0, goal, time.monotonic() + 600)
+    assert (m["closed_loop_replans"], m["closed_loop_replans_failed"],
+            m["closed_loop_replans_rejected"]) == (1, 0, 1)
+    _, x_open = arm_pushing.replay(task, task.replay.plant, plan(problem, solution), x0, goal)
+    assert x == pytest.approx(x_open)

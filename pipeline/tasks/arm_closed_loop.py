@@ -3,14 +3,16 @@ tracked as in the open-loop replay (the same plant, task.replay.plant), and ever
 `every_knots` knots the NLP is re-solved from the measured state over the knots that remain (a
 shrinking horizon: the same formulation, goal and last knot time), started from the current
 plan's remaining knots with the measured state at its first; a re-plan that the solver does not
-solve leaves the current plan in force. The simulation waits while the solver runs; each
+solve (or, with `accept: checked`, whose plan fails the task's plan checks) leaves the current
+plan in force. The simulation waits while the solver runs; each
 re-plan's solve time is reported beside the budget a real arm would give it, the time between
 re-plans (every_knots * h).
 
 Columns: `closed_loop_success` and `closed_loop_final_error` (m or rad from the goal at the
 plan's last knot time, judged by the replay's tolerances), `closed_loop_replans` (solves
 started), `closed_loop_replans_failed` (not solved: the plan kept), `closed_loop_replans_cut`
-(re-plans left out because the trial's own time limit was near), the re-plans' solve time
+(re-plans left out because the trial's own time limit was near), `closed_loop_replans_rejected`
+(solved, but failing the plan checks, with `accept: checked`), the re-plans' solve time
 median and max (s) and `closed_loop_replans_in_budget` (the share solved within the budget).
 In the translation task the box leaves the arm's reach once it is thrown, so feedback can
 correct the push only until the release: `until_release` stops re-planning at the release knot
@@ -20,6 +22,7 @@ of the plan in force (the knot after its last step with a force), and
 from __future__ import annotations
 
 import time
+from typing import Callable, Literal
 
 import numpy as np
 from pydantic import Field
@@ -38,6 +41,10 @@ class ClosedLoop(Strict):
     min_knots: int = Field(2, gt=0, description="no re-plan with fewer knots left")
     until_release: bool = Field(False, description=(
         "no re-plan from the release knot of the plan in force on"))
+    accept: Literal["solved", "checked"] = Field("solved", description=(
+        "which re-plans replace the plan in force: those the solver solves, or only those "
+        "whose plans also pass the task's plan checks (slacks, phantom forces, Coulomb's law, "
+        "the goal reached)"))
     replan_time_limit_s: float = Field(gt=0, description="the solver's limit per re-plan (s)")
     margin_s: float = Field(10.0, ge=0, description=(
         "no re-plan once the trial's own time limit is nearer than this plus the re-plan's "
@@ -66,10 +73,12 @@ def remaining_guess(problem, solution: np.ndarray, from_knot: int,
 
 
 def closed_loop(task, condition, problem, solution: np.ndarray, x_init: np.ndarray,
-                goal: np.ndarray, deadline: float) -> tuple[dict, np.ndarray]:
+                goal: np.ndarray, deadline: float,
+                plan_checks: Callable[[dict, object], list[str]]) -> tuple[dict, np.ndarray]:
     """Track the plan (`problem`'s `solution`) in MuJoCo and re-plan along the way (see the
-    module's docstring); `deadline` is the trial's own limit on time.monotonic(). Returns the
-    row's columns and the states at the knots (nx, N+1)."""
+    module's docstring); `deadline` is the trial's own limit on time.monotonic(),
+    `plan_checks(trajectories, result)` the reasons a re-plan's plan fails the task's checks.
+    Returns the row's columns and the states at the knots (nx, N+1)."""
     cl, params = task.replay.closed_loop, task.replay.plant
     form, settings = condition.formulation, condition.solver
     solver = get_solver(settings.name)
@@ -77,7 +86,7 @@ def closed_loop(task, condition, problem, solution: np.ndarray, x_init: np.ndarr
     plant = PLANTS.get(params.kind).make(params, task.scene, x_init)
     current, start = plan(problem, solution), 0          # the plan in force, its knot 0
     release = release_knot(current, len(task.scene.pairs), task.success.force_tol_n)
-    times, failed, cut, after_release = [], 0, 0, 0
+    times, failed, rejected, cut, after_release = [], 0, 0, 0, 0
     states = [plant.state()]
     for k in range(n):
         if k and k % cl.every_knots == 0 and n - k >= cl.min_knots and not (
@@ -92,13 +101,15 @@ def closed_loop(task, condition, problem, solution: np.ndarray, x_init: np.ndarr
                 res = solver.solve(rest, settings, cl.replan_time_limit_s)
                 times.append(res.wall_time_s)
                 after_release += k >= release
-                if res.success:
-                    problem, solution, start = rest, res.solution, k
-                    current = plan(problem, solution)
+                candidate = plan(rest, res.solution) if res.success else None
+                if candidate is None:
+                    failed += 1
+                elif cl.accept == "checked" and plan_checks(candidate, res):
+                    rejected += 1
+                else:
+                    problem, solution, start, current = rest, res.solution, k, candidate
                     release = k + release_knot(current, len(task.scene.pairs),
                                                task.success.force_tol_n)
-                else:
-                    failed += 1
         i = k - start
         plant.track(current["q"][:, i + 1], current["v"][:, i + 1], current["tau"][:, i], h)
         states.append(plant.state())
@@ -111,7 +122,8 @@ def closed_loop(task, condition, problem, solution: np.ndarray, x_init: np.ndarr
     t = np.array(times)
     return {"closed_loop_success": bool(err <= tol), "closed_loop_final_error": err,
             "closed_loop_replans": len(times), "closed_loop_replans_failed": failed,
-            "closed_loop_replans_cut": cut, "closed_loop_replans_after_release": after_release,
+            "closed_loop_replans_rejected": rejected, "closed_loop_replans_cut": cut,
+            "closed_loop_replans_after_release": after_release,
             "closed_loop_replan_time_median_s": float(np.median(t)) if t.size else np.nan,
             "closed_loop_replan_time_max_s": float(t.max()) if t.size else np.nan,
             "closed_loop_replans_in_budget": float((t <= budget).mean()) if t.size
@@ -119,6 +131,7 @@ def closed_loop(task, condition, problem, solution: np.ndarray, x_init: np.ndarr
 
 
 CLOSED_LOOP_METRICS = ("closed_loop_success", "closed_loop_final_error", "closed_loop_replans",
-                       "closed_loop_replans_failed", "closed_loop_replans_cut",
+                       "closed_loop_replans_failed", "closed_loop_replans_rejected",
+                       "closed_loop_replans_cut",
                        "closed_loop_replans_after_release", "closed_loop_replan_time_median_s",
                        "closed_loop_replan_time_max_s", "closed_loop_replans_in_budget")

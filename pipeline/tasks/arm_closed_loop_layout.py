@@ -1,7 +1,7 @@
 """The arm pushing kind's report layout `closed_loop`: the plans executed open loop and with
 re-plans (pipeline.tasks.arm_closed_loop). Per condition: the goals reached and the mean final
 error open loop and closed loop, over all plans and over the plans that pass every check; the
-re-plans per trial, those not solved, and their solve time against the budget a real arm would
+re-plans per trial, those not solved and those rejected by the plan checks, and their solve time against the budget a real arm would
 give them (the time between re-plans)."""
 from __future__ import annotations
 
@@ -18,8 +18,8 @@ def closed_loop_layout(df: pd.DataFrame, exp, heading: str = "##") -> list[str]:
              "the share solved within the time between re-plans.", "",
              "| condition | plans (pass) | open loop: reach | of passing | mean error | "
              "closed loop: reach | of passing | mean error | re-plans a trial | not solved | "
-             "solve median / max | within budget (s) |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "rejected | solve median / max | within budget (s) |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for c in exp.conditions:
         d = df[df.condition == c.name]
         if d.empty or "closed_loop_success" not in d:
@@ -32,11 +32,12 @@ def closed_loop_layout(df: pd.DataFrame, exp, heading: str = "##") -> list[str]:
             cells += [f"{int(hit.sum())}", f"{int((hit & ok).sum())}",
                       f"{np.nanmean(d[f'{prefix}_final_error'].to_numpy(float)):.3g}"]
         replans = d["closed_loop_replans"].to_numpy(float)
-        failed = d["closed_loop_replans_failed"].to_numpy(float)
         budget = cl.every_knots * c.task.horizon.h
-        cells += [f"{np.nanmean(replans):.1f}",
-                  f"{np.nansum(failed) / max(np.nansum(replans), 1):.0%}",
-                  f"{np.nanmedian(d['closed_loop_replan_time_median_s']):.2f} / "
+        cells.append(f"{np.nanmean(replans):.1f}")
+        for kind in ("failed", "rejected"):
+            count = d.get(f"closed_loop_replans_{kind}", pd.Series(np.nan, index=d.index))
+            cells.append(f"{np.nansum(count.to_numpy(float)) / max(np.nansum(replans), 1):.0%}")
+        cells += [f"{np.nanmedian(d['closed_loop_replan_time_median_s']):.2f} / "
                   f"{np.nanmax(d['closed_loop_replan_time_max_s']):.2f}",
                   f"{np.nanmean(d['closed_loop_replans_in_budget']):.0%} ({budget:g})"]
         lines.append("| " + " | ".join(cells) + " |")

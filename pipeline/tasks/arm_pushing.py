@@ -12,6 +12,7 @@ also reports the plan's impulse consistency (pipeline.tasks.arm_impulses), not p
 from __future__ import annotations
 
 import time
+from functools import partial
 from typing import Literal
 
 import casadi as ca
@@ -266,6 +267,12 @@ def judge(task: ArmPushingTask, res, m: dict) -> list[str]:
     return [msg for ok, msg in checks if not ok]
 
 
+def plan_reasons(task: ArmPushingTask, goal: np.ndarray, traj: dict, res) -> list[str]:
+    """The reasons a plan (`plan`'s trajectories, its solve's result) fails the task's checks."""
+    geo = knot_geometry(task.scene, traj["q"], traj["v"], traj["q_box"], traj["v_box"])
+    return judge(task, res, evaluate(task, traj, geo, goal))
+
+
 def replay(task: ArmPushingTask, params: ArmReplayParams, traj: dict, x_init: np.ndarray,
            goal: np.ndarray) -> tuple[dict, dict]:
     """Replay the plan in MuJoCo from its start: per step, the joint setpoints move to the
@@ -363,7 +370,7 @@ def run(condition, sample: dict, time_limit_s: float) -> TrialOutcome:
             replayed.update(paths)
         if task.replay.closed_loop is not None:
             loop_row, x = closed_loop(task, condition, problem, res.solution, x_init, goal,
-                                      deadline)
+                                      deadline, partial(plan_reasons, task, goal))
             metrics.update(loop_row)
             replayed["closed_loop_q_box"] = x[12:12 + len(goal)]
     t = np.arange(task.horizon.n + 1) * task.horizon.h
