@@ -7,11 +7,9 @@
 # that reference), so rows pair with its reference trial by trial. Declared 2026-12-24 with the
 # friction half's settings before the first full run, after a look at 3 goals of another seed
 # (7) a column: closed loop reached none (open loop none), 2 of 6 ended closer.
-# accept: checked (a re-plan replaces the plan in force only if its plan passes the task's plan
-# checks) set 2026-12-24 after the first full run of both halves at 8d32fd7, which took every
-# re-plan the solver solved: CC friction's re-plans, solved with slack, spun the box by up to
-# 13.7 rad (38 of 100 goals more than 0.5 rad off; STC's none); a controller should not
-# execute a plan its own checks reject. Every column of both halves rerun.
+# accept: solved (every re-plan the solver solves replaces the plan in force), as declared: the
+# friction half's `accept: checked`, set there after its first full run, was not run on this
+# half; both of this half's columns use the same rule.
 extends: table1_gap_rate_activation.yaml
 name: table1_closed_loop_activation
 description: >
@@ -23,7 +21,7 @@ task:
     servoj: false
     causes: null
     closed_loop: {every_knots: 1, min_knots: 2, until_release: true, replan_time_limit_s: 10.0,
-                 accept: checked}
+                 accept: solved}
 report:
   layout: closed_loop
   metrics: [replay_success, replay_final_error, closed_loop_success, closed_loop_final_error,

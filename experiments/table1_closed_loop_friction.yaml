@@ -11,7 +11,9 @@
 # checks) set 2026-12-24 after the first full run of both halves at 8d32fd7, which took every
 # re-plan the solver solved: CC friction's re-plans, solved with slack, spun the box by up to
 # 13.7 rad (38 of 100 goals more than 0.5 rad off; STC's none); a controller should not
-# execute a plan its own checks reject. Every column of both halves rerun.
+# execute a plan its own checks reject. Both columns rerun (the plan checks' penetration then
+# read knots 1..N only: a re-plan's start is measured, and MuJoCo's soft contact leaves the tip
+# a little inside the box there; the first rerun rejected 49% of STC's re-plans for it).
 extends: table1_gap_rate_friction.yaml
 name: table1_closed_loop_friction
 description: >

@@ -144,3 +144,14 @@ def test_a_checked_closed_loop_keeps_the_plan_when_the_replan_fails_the_checks(s
             m["closed_loop_replans_rejected"]) == (1, 0, 1)
     _, x_open = arm_pushing.replay(task, task.replay.plant, plan(problem, solution), x0, goal)
     assert x == pytest.approx(x_open)
+
+
+def test_a_replans_measured_start_inside_the_box_is_not_a_plan_defect(still):
+    """The start knot is given (measured, for a re-plan): the tip a little inside the box there,
+    as MuJoCo's soft contact leaves it, is not the plan's penetration."""
+    cond, problem, solution, x0, goal = still
+    traj = plan(problem, solution)
+    geo = arm_pushing.knot_geometry(cond.task.scene, traj["q"], traj["v"], traj["q_box"],
+                                    traj["v_box"])
+    geo["exterior"][0] = -0.5
+    assert arm_pushing.evaluate(cond.task, traj, geo, goal)["penetration_max"] == 0.0

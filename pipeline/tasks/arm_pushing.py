@@ -237,7 +237,9 @@ def evaluate(task: ArmPushingTask, traj: dict, geo: dict, goal: np.ndarray) -> d
         "friction_split_max_n": float(split.max()),
         "active_pairs": int(((force > s.force_tol_n) & in_contact).any(axis=1).sum()),
         "contact_knots": int(((force > s.force_tol_n) & in_contact).any(axis=0).sum()),
-        "penetration_max": float(np.maximum(-geo["exterior"], 0.0).max()),
+        # knots 1..N: knot 0 is the given start (a re-plan's is measured, MuJoCo's soft contact
+        # can put the tip a little inside the box there)
+        "penetration_max": float(np.maximum(-geo["exterior"][1:], 0.0).max()),
     }
 
 
