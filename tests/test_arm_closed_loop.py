@@ -155,3 +155,19 @@ def test_a_replans_measured_start_inside_the_box_is_not_a_plan_defect(still):
                                     traj["v_box"])
     geo["exterior"][0] = -0.5
     assert arm_pushing.evaluate(cond.task, traj, geo, goal)["penetration_max"] == 0.0
+
+
+def test_the_layout_marks_a_count_the_rows_do_not_have():
+    """Rows from before `closed_loop_replans_rejected` existed: a dash, not 0%."""
+    import pandas as pd
+
+    from pipeline.tasks.arm_closed_loop_layout import closed_loop_layout
+    exp = load_experiment(ROOT / "experiments" / "table1_closed_loop_friction.yaml")
+    cond = exp.conditions[0]
+    df = pd.DataFrame({
+        "condition": [cond.name], "success": [True], "replay_success": [False],
+        "replay_final_error": [0.2], "closed_loop_success": [True],
+        "closed_loop_final_error": [0.01], "closed_loop_replans": [10],
+        "closed_loop_replans_failed": [1], "closed_loop_replan_time_median_s": [0.2],
+        "closed_loop_replan_time_max_s": [1.0], "closed_loop_replans_in_budget": [0.0]})
+    assert "| 10.0 | 10% | – | 0.20 / 1.00 |" in "\n".join(closed_loop_layout(df, exp))

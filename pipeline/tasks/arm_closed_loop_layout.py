@@ -36,7 +36,9 @@ def closed_loop_layout(df: pd.DataFrame, exp, heading: str = "##") -> list[str]:
         cells.append(f"{np.nanmean(replans):.1f}")
         for kind in ("failed", "rejected"):
             count = d.get(f"closed_loop_replans_{kind}", pd.Series(np.nan, index=d.index))
-            cells.append(f"{np.nansum(count.to_numpy(float)) / max(np.nansum(replans), 1):.0%}")
+            count = count.to_numpy(float)
+            cells.append("–" if np.isnan(count).all()    # rows from before the column
+                         else f"{np.nansum(count) / max(np.nansum(replans), 1):.0%}")
         cells += [f"{np.nanmedian(d['closed_loop_replan_time_median_s']):.2f} / "
                   f"{np.nanmax(d['closed_loop_replan_time_max_s']):.2f}",
                   f"{np.nanmean(d['closed_loop_replans_in_budget']):.0%} ({budget:g})"]
