@@ -8,6 +8,8 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
+from pipeline.tasks.arm_execution_ways import reached
+
 
 def closed_loop_layout(df: pd.DataFrame, exp, heading: str = "##") -> list[str]:
     lines = [f"{heading} Open loop and closed loop in MuJoCo", "",
@@ -25,12 +27,10 @@ def closed_loop_layout(df: pd.DataFrame, exp, heading: str = "##") -> list[str]:
         if d.empty or "closed_loop_success" not in d:
             continue
         cl = c.task.replay.closed_loop
-        ok = d.success.astype(bool).to_numpy()
-        cells = [f"{c.name}", f"{len(d)} ({int(ok.sum())})"]
+        cells = [f"{c.name}", f"{len(d)} ({int(d.success.astype(bool).sum())})"]
         for prefix in ("replay", "closed_loop"):
-            hit = d[f"{prefix}_success"].eq(True).to_numpy()
-            cells += [f"{int(hit.sum())}", f"{int((hit & ok).sum())}",
-                      f"{np.nanmean(d[f'{prefix}_final_error'].to_numpy(float)):.3g}"]
+            hit, _, hit_ok, _, err = reached(d, prefix)
+            cells += [f"{hit}", f"{hit_ok}", f"{err:.3g}"]
         replans = d["closed_loop_replans"].to_numpy(float)
         budget = cl.every_knots * c.task.horizon.h
         cells.append(f"{np.nanmean(replans):.1f}")

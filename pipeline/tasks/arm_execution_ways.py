@@ -25,7 +25,7 @@ def today_of(variant_condition, today_conditions):
                  and c.solver == variant_condition.solver), None)
 
 
-def _way(rows: pd.DataFrame, prefix: str) -> tuple[int, int, int, int, float]:
+def reached(rows: pd.DataFrame, prefix: str) -> tuple[int, int, int, int, float]:
     """(goals reached, goals, of the passing plans reached, passing plans, mean error)."""
     hit = rows[f"{prefix}_success"].eq(True).to_numpy()
     ok = rows.success.astype(bool).to_numpy()
@@ -36,7 +36,7 @@ def _way(rows: pd.DataFrame, prefix: str) -> tuple[int, int, int, int, float]:
 def ways(today, today_rows: pd.DataFrame, variant, variant_rows: pd.DataFrame, closed,
          closed_rows: pd.DataFrame) -> list[dict]:
     """Per variant condition with a counterpart in both: its name, today's condition and the
-    three ways' figures (`_way`), each over the trials all three experiments ran."""
+    three ways' figures (`reached`), each over the trials all three experiments ran."""
     out = []
     for c in variant.conditions:
         base = today_of(c, today.conditions)
@@ -50,8 +50,9 @@ def ways(today, today_rows: pd.DataFrame, variant, variant_rows: pd.DataFrame, c
             continue
         t, v, cl = (p[p.trial.isin(trials)] for p in parts)
         out.append({"condition": c.name, "today": base.name,
-                    "open_today": _way(t, "replay"), "open_variant": _way(v, "replay"),
-                    "closed_loop": _way(cl, "closed_loop")})
+                    "open_today": reached(t, "replay"),
+                    "open_variant": reached(v, "replay"),
+                    "closed_loop": reached(cl, "closed_loop")})
     return out
 
 
