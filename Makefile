@@ -21,13 +21,14 @@ EXPERIMENTS := experiments/qs_planning.yaml experiments/fig3_line.yaml experimen
                experiments/table1_closed_loop_friction.yaml \
                experiments/contact_candidates.yaml experiments/hw_line.yaml \
                experiments/hw_circle.yaml experiments/hw_letters.yaml \
-               experiments/hw_camera_study.yaml
+               experiments/hw_camera_study.yaml experiments/snopt_mpc_step.yaml \
+               experiments/hw_ipopt_steps.yaml
 HARDWARE := experiments/hw_line.yaml experiments/hw_circle.yaml experiments/hw_letters.yaml
 EXP ?= qs_planning
 RUN_FLAGS ?=
 BENCH_FLAGS ?=
 
-.PHONY: setup test test-all qs-planning fig3 fig3-h003 fig3-mujoco fig4 tracking-at-speed table1 table1-strict table1-execution table1-start-faces table1-stage-solver candidates hardware-sim hardware-camera reproduce report reference bench view screenshots check clean
+.PHONY: setup test test-all qs-planning fig3 fig3-h003 fig3-mujoco fig4 tracking-at-speed table1 table1-strict table1-execution table1-start-faces table1-stage-solver candidates hardware-sim hardware-steps hardware-camera reproduce report reference bench view screenshots check clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -107,6 +108,10 @@ hardware-sim: setup               ## the hardware trials against the simulated r
 	@for f in $(HARDWARE); do $(PY) -m pipeline run $$f $(RUN_FLAGS) || exit 1; done
 	$(PY) -m pipeline.figures paths fig5 experiments/hw_line.yaml experiments/hw_circle.yaml
 	$(PY) -m pipeline.figures paths fig6 experiments/hw_letters.yaml
+
+hardware-steps: setup             ## the rig's controllers offline, every step kept: SNOPT's and IPOPT's step, where IPOPT's grows
+	$(PY) -m pipeline run experiments/snopt_mpc_step.yaml $(RUN_FLAGS)
+	$(PY) -m pipeline run experiments/hw_ipopt_steps.yaml $(RUN_FLAGS)
 
 hardware-camera: setup            ## tracking error against the tracker's latency and noise (a grid, the simulated rig)
 	$(PY) -m pipeline run experiments/hw_camera_study.yaml $(RUN_FLAGS)

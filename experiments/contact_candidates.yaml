@@ -136,10 +136,13 @@ grids:
     axes:
       formulation.activation: [*ca, *none]
       solver: [*ipopt, *snopt]
-  # the paper's setup (`make candidates` runs both), named paper-pN-...
+  # the paper's setup (`make candidates` runs both), named paper-pN-..., on the first 10 of
+  # the same 20 goals (max_trials, set on 2026-12-24 before any full run: its first 12 trials
+  # took 20 s each on 4 candidates, so 20 goals a point came to about 4.5 h on two workers)
   - name: "paper-p4-{formulation.activation.task}-{solver.name}"
     base:
       task: {scene: {pairs: *pairs4}}
+      max_trials: 10
       formulation: {kind: arm_cito, friction: *stc}
     axes:
       formulation.activation: [*ca_written, *none]
@@ -147,6 +150,7 @@ grids:
   - name: "paper-p8-{formulation.activation.task}-{solver.name}"
     base:
       task: {scene: {pairs: *pairs8}}
+      max_trials: 10
       formulation: {kind: arm_cito, friction: *stc}
     axes:
       formulation.activation: [*ca_written, *none]
@@ -154,6 +158,7 @@ grids:
   - name: "paper-p16-{formulation.activation.task}-{solver.name}"
     base:
       task: {scene: {pairs: *pairs16}}
+      max_trials: 10
       formulation: {kind: arm_cito, friction: *stc}
     axes:
       formulation.activation: [*ca_written, *none]
@@ -161,6 +166,7 @@ grids:
   - name: "paper-p32-{formulation.activation.task}-{solver.name}"
     base:
       task: {scene: {pairs: *pairs32}}
+      max_trials: 10
       formulation: {kind: arm_cito, friction: *stc}
     axes:
       formulation.activation: [*ca_written, *none]

@@ -174,6 +174,27 @@ conditions:
     task: {reference: {kind: path, file: paths/letter_u.csv, speed_mps: 0.04},
            success: {tracking_error_mean_m: 0.0310}}
 
+  # added on 2026-12-24, before its first rig run: the paper's controller (IPOPT) with the
+  # horizon's reference carried on past the path's end (task.reference.after_end: continue)
+  # instead of held there; the trial and its judgement end at the path's end as before.
+  # Offline (hw_ipopt_steps.yaml, 2026-12-24) the held end's standing knots are what make the
+  # line's steps slow: 10 iterations a step at the median, 4 with the reference carried on;
+  # on the letters, which turn all the way, 19-27 held and 13-17 carried on
+  - name: nlp_stc_continue_n
+    formulation: *stc
+    solver: *ipopt_warm
+    task: {reference: {after_end: continue}, success: {tracking_error_mean_m: 0.0313}}
+  - name: nlp_stc_continue_e
+    formulation: *stc
+    solver: *ipopt_warm
+    task: {reference: {kind: path, file: paths/letter_e.csv, speed_mps: 0.04, after_end: continue},
+           success: {tracking_error_mean_m: 0.0332}}
+  - name: nlp_stc_continue_u
+    formulation: *stc
+    solver: *ipopt_warm
+    task: {reference: {kind: path, file: paths/letter_u.csv, speed_mps: 0.04, after_end: continue},
+           success: {tracking_error_mean_m: 0.0310}}
+
 report:
   figures: [fig6.png]   # drawn from these rows by `make reproduce`
   # the figure's panels: the paper's controller (IPOPT) beside the project's tracking

@@ -134,6 +134,16 @@ conditions:
     solver: *sqp_rti1
     initial_solver: *ipopt_warm
 
+  # added on 2026-12-24, before its first rig run: the paper's controller (IPOPT) with the
+  # horizon's reference carried on past the path's end (task.reference.after_end: continue)
+  # instead of held there; the trial and its judgement end at the path's end as before.
+  # Offline (hw_ipopt_steps.yaml, 2026-12-24) the held end's standing knots are what make the
+  # line's steps slow: 10 iterations a step at the median, 4 with the reference carried on
+  - name: nlp_stc_continue
+    formulation: *stc
+    solver: *ipopt_warm
+    task: {reference: {after_end: continue}}
+
 report:
   figures: [fig5.png]   # drawn from these rows by `make reproduce`
   # the figure's panels: the paper's controller (IPOPT) beside the project's tracking

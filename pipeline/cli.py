@@ -105,9 +105,11 @@ def cmd_check(exp: Experiment, args) -> int:
     from pipeline.runner import trial_indices, unavailable_conditions
     from pipeline.trial import flatten
     conds = exp.select(args.only)
-    n = len(trial_indices(exp, args.trials, args.trial))
+    indices = trial_indices(exp, args.trials, args.trial)
+    n = len(indices)
+    total = sum(sum(i < c.trial_count(exp.trials) for i in indices) for c in conds)
     unavailable = unavailable_conditions(conds)
-    print(f"{exp.name}: {len(conds)} conditions x {n} trials = {len(conds) * n} trials "
+    print(f"{exp.name}: {len(conds)} conditions x {n} trials = {total} trials "
           f"(seed {exp.seed}, time limit {exp.time_limit_s} s)")
     flats = [flatten(c.model_dump(include={"formulation", "task"})) for c in conds]
     varying = _varying_keys(flats)
@@ -116,6 +118,8 @@ def cmd_check(exp: Experiment, args) -> int:
         if c.initial_solver:
             solver += f", first solve {_solver_summary(c.initial_solver)}"
         note = f"   UNAVAILABLE: {unavailable[c.name]}" if c.name in unavailable else ""
+        if c.trial_count(exp.trials) < exp.trials:
+            note += f"   trials 0..{c.trial_count(exp.trials) - 1} only (max_trials)"
         desc = c.formulation_kind.label(c.formulation)
         rest = ", ".join(f"{k}={flat[k]}" for k in varying
                          if k in flat and not (k.startswith("formulation.")

@@ -62,6 +62,13 @@ class Condition(Strict):
     solver: SolverConfig | None = None
     initial_solver: SolverConfig | None = None
     task: Task
+    max_trials: int | None = Field(None, gt=0, description=(
+        "run only the experiment's first K trials (the same goals, 0..K-1): a costly "
+        "condition on fewer goals"))
+
+    def trial_count(self, trials: int) -> int:
+        """How many of the experiment's `trials` (0..trials-1) this condition runs."""
+        return trials if self.max_trials is None else min(trials, self.max_trials)
 
     def solver_configs(self) -> dict[str, SolverConfig]:
         """The solver configs the condition names, by key ('solver', 'initial_solver')."""

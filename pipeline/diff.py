@@ -27,7 +27,7 @@ from pipeline.store import load_table
 EXACT = ("status", "success", "iterations")
 PROVENANCE = frozenset({"key", "date", "executor", "worker", "git_commit", "cpu_model", "python",
                         "hostname", "code_hash", "solver_log", "trajectory_file", "recording",
-                        "files_sha256"})
+                        "files_sha256", "cpu_share"})
 IRREPRODUCIBLE = "IRREPRODUCIBLE.yaml"
 def is_time_column(name: str) -> bool:
     """Columns that hold a measured duration (s), which no two runs share."""

@@ -11,7 +11,8 @@
 Fig. 3: per controller, the distribution of compute time per control step and of tracking
 error (line: mean error per episode; eight: error at every control step). Fig. 4(a): the
 eight's reference and executed paths per controller. Candidates: success rate, solve time and
-active pairs against the number of contact candidates, per solver and contact activation.
+active pairs against the number of contact candidates, per solver and contact activation
+(from the fresh rows or, where there are none, the shipped reference).
 Paths (Fig. 4(b), 5, 6): each shape of the hardware trials once, the reference and the block's
 path (the rig's truth) under the paper's controller and the project's best
 (`report.compare`), external pushes as arrows, and every trial's panel (with the pusher's path)
@@ -124,7 +125,7 @@ def candidates(yaml_path: str) -> list[Path]:
     """Success rate, median solve time over converged runs (bars: min to max) and mean active
     pairs per trial against the number of candidate pairs; one line per (solver, activation)."""
     exp = load_experiment(yaml_path)
-    table = load_table(RESULTS / exp.name)
+    table = stored_rows(exp)
     lines: dict[str, list[tuple]] = {}
     for c in exp.conditions:
         d = table[table.condition == c.name]
@@ -135,7 +136,7 @@ def candidates(yaml_path: str) -> list[Path]:
         act = c.formulation.activation
         key = (f"{c.solver.name} (tol {c.solver.tol:g}), activation {act.task}"
                + (", as written" if act.complementarity == "replaced" and act.task != "none"
-                  else ""))
+                  else "") + f"; {c.trial_count(exp.trials)} goals")
         lines.setdefault(key, []).append((
             len(c.task.scene.pairs), d.success.astype(bool).mean(),
             *((np.median(t), t.min(), t.max()) if t.size else (np.nan,) * 3),
@@ -155,7 +156,8 @@ def candidates(yaml_path: str) -> list[Path]:
         ax.set_ylabel(label)
     axes[1].set_yscale("log")
     axes[0].legend(fontsize=8)
-    fig.suptitle(f"{exp.name}: {int(table.groupby('condition').size().min())} goals a point")
+    fig.suptitle(f"{exp.name}: the same goals on every line (the first of them where a line "
+                 f"has fewer)")
     fig.tight_layout()
     return _save(fig, "candidates")
 

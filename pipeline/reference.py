@@ -33,6 +33,7 @@ from pipeline.diff import diff_trials, format_diff
 from pipeline.provenance import ROOT, code_folders, code_hash, cpu_model, git_commit, utc_now
 from pipeline.report import write_report
 from pipeline.runner import SKIPPED_FILE
+from pipeline.statuses import MIN_CPU_SHARE
 from pipeline.store import TABLE, UnreadableResults, load_table
 
 MANIFEST = "MANIFEST.json"
@@ -71,9 +72,10 @@ def regenerate(yaml_path: Path, fresh_root: Path, reference_root: Path, only: st
     selected = [c.name for c in exp.select(only) if c.name not in skipped]
     if not selected:
         raise ReferenceRefused(f"no available condition matches {only!r}")
-    rows = fresh[fresh.condition.isin(selected) & (fresh.trial < exp.trials)]
+    counts = {c.name: c.trial_count(exp.trials) for c in exp.conditions}
+    rows = fresh[fresh.condition.isin(selected) & (fresh.trial < fresh.condition.map(counts))]
     have = set(zip(rows.condition, rows.trial))
-    missing = [f"{c} trial {t}" for c in selected for t in range(exp.trials) if (c, t) not in have]
+    missing = [f"{c} trial {t}" for c in selected for t in range(counts[c]) if (c, t) not in have]
     if missing:
         raise ReferenceRefused(f"{fresh_dir} lacks {len(missing)} trials of the YAML's matrix "
                                f"(first: {', '.join(missing[:5])}); run the experiment in full")
@@ -81,6 +83,16 @@ def regenerate(yaml_path: Path, fresh_root: Path, reference_root: Path, only: st
     if stale:
         raise ReferenceRefused(f"{fresh_dir} holds rows of other code (code hash "
                                f"{stale[0][:12]}); run the experiment again")
+    share = rows.cpu_share if "cpu_share" in rows else pd.Series(dtype=float)
+    starved = rows[pd.to_numeric(share, errors="coerce") < MIN_CPU_SHARE]
+    if not starved.empty:
+        first = ", ".join(f"{r.condition} trial {r.trial} ({r.cpu_share:.0%})"
+                          for r in starved.head(3).itertuples())
+        raise ReferenceRefused(f"{fresh_dir}: {len(starved)} rows ran starved of CPU, on a CPU "
+                               f"for less than {MIN_CPU_SHARE:.0%} of their wall time, so their "
+                               f"times are not their own (first: {first}); rerun each with "
+                               f"python -m pipeline run {yaml_path} --force --only CONDITION "
+                               f"--trial K on a machine with a core for each worker")
     old = load_table(ref_dir) if (ref_dir / TABLE).exists() else pd.DataFrame()
     kept = old[~old.condition.isin(selected)] if only is not None and not old.empty else \
         pd.DataFrame()

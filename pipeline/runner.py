@@ -65,7 +65,7 @@ def build_specs(exp: Experiment, conditions: list[Condition], indices: list[int]
     for c in conditions:
         cdict = c.model_dump(mode="json")
         files = data_file_hashes(c)  # a changed data file changes the key as code does
-        for i in indices:
+        for i in (i for i in indices if i < c.trial_count(exp.trials)):
             params = {"experiment": exp.name, "condition": cdict, "trial": i, "seed": exp.seed,
                       "time_limit_s": exp.time_limit_s, "data_files": files}
             specs.append(TrialSpec(experiment=exp.name, condition_name=c.name, condition=cdict,

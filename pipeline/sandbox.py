@@ -26,10 +26,9 @@ from pathlib import Path
 
 from pipeline.framing import recv, send
 from pipeline.sandbox_child import PARENT_VAR
-from pipeline.statuses import INTERRUPTED, MACHINE, cut_by_wall_clock
+from pipeline.statuses import INTERRUPTED, MACHINE, MIN_CPU_SHARE, cut_by_wall_clock
 from pipeline.trial import TrialSpec, failed_row
 
-MIN_CPU_SHARE = 0.5  # a compute-bound trial with less CPU than this share of its wall was starved
 EXTERNAL_SIGNALS = (signal.SIGKILL, signal.SIGTERM, signal.SIGINT, signal.SIGHUP)
 THREAD_VARS = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS",
                "VECLIB_MAXIMUM_THREADS", "NUMEXPR_NUM_THREADS")
@@ -46,12 +45,13 @@ def log_tail(path: Path) -> str:
 
 
 def cpu_seconds(pid: int) -> float | None:
-    """The user and system CPU time (s) a process has had, from /proc (None elsewhere)."""
+    """The user and system CPU time (s) a process and its waited-for children (a compiler
+    it ran) have had, from /proc (None elsewhere)."""
     try:
         fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
     except (OSError, IndexError):
         return None
-    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+    return sum(int(f) for f in fields[11:15]) / os.sysconf("SC_CLK_TCK")
 
 
 def machine_cause(spec: TrialSpec, row: dict, code: int | None,
@@ -59,17 +59,22 @@ def machine_cause(spec: TrialSpec, row: dict, code: int | None,
     """Why a failed trial's row is the machine's doing rather than a result: its process
     killed by a signal from outside it (an OOM kill, a user), or a compute-bound trial cut by
     a wall-clock limit while starved of CPU; None when the row is the trial's own (a failure
-    no clock decided stands, however slow the machine was)."""
+    no clock decided stands, however slow the machine was; its times are marked by its
+    `cpu_share`, and no reference takes a starved row: pipeline.reference)."""
     if row.get("success"):
         return None
     if row.get("status") == "crashed" and code is not None and code < 0 and \
             -code in [int(s) for s in EXTERNAL_SIGNALS]:
         return f"killed by {signal.Signals(-code).name} from outside the trial"
-    if spec.compute_bound and cpu_share is not None and cpu_share < MIN_CPU_SHARE and \
-            cut_by_wall_clock(row):
+    if starved(spec, cpu_share) and cut_by_wall_clock(row):
         return (f"starved: its process was on a CPU for {cpu_share:.0%} of its wall time "
                 f"(a compute-bound trial below {MIN_CPU_SHARE:.0%})")
     return None
+
+
+def starved(spec: TrialSpec, cpu_share: float | None) -> bool:
+    """A compute-bound trial on a CPU for less than MIN_CPU_SHARE of its wall time."""
+    return spec.compute_bound and cpu_share is not None and cpu_share < MIN_CPU_SHARE
 
 
 def _as_machine(row: dict, cause: str | None) -> dict:
@@ -156,6 +161,7 @@ class Sandbox:
                               "next run recomputes it", time.monotonic() - t0,
                               log_tail(log) + "\n" + payload)
         if kind == "ok":
+            payload["cpu_share"] = share if spec.compute_bound else None
             return _as_machine(payload, machine_cause(spec, payload, None, share))
         row = failed_row(spec, self.executor, worker, "error", payload.strip().splitlines()[-1],
                          time.monotonic() - t0, log_tail(log) + "\n" + payload)

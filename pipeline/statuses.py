@@ -10,6 +10,7 @@ from typing import Mapping
 MACHINE = "machine"  # the machine's doing: killed from outside the trial, or starved of CPU
 INTERRUPTED = "interrupted"  # stopped by Ctrl-C
 RETRIED = (MACHINE, INTERRUPTED)
+MIN_CPU_SHARE = 0.5  # a compute-bound trial with less CPU than this share of its wall was starved
 
 # solver statuses that say a wall-clock limit stopped the solve
 TIME_LIMIT_STATUSES = ("timeout", "Maximum_WallTime_Exceeded", "timelimit", "kTimeLimit",

@@ -164,6 +164,24 @@ def test_a_starved_trial_cut_by_its_time_limit_is_the_machines_and_other_failure
         box.close()
 
 
+def test_every_compute_bound_row_records_the_cpu_share_its_times_were_measured_at(tmp_path):
+    """Asleep for its whole trial, a compute-bound trial that succeeds keeps its outcome and
+    says it ran starved (cpu_share near 0); one that computes says near 1."""
+    from dataclasses import replace
+    from pipeline.runner import build_specs
+    from pipeline.sandbox import Sandbox
+    box = Sandbox("local", "test")
+    try:
+        sleeps = load_experiment(_probe_with(tmp_path, "ok", sleep_s=0.5))
+        spec = replace(build_specs(sleeps, sleeps.conditions, [0], tmp_path)[0],
+                       compute_bound=True)
+        row = box.run(spec)
+        assert row["success"] and row["status"] != "machine" and row["cpu_share"] < 0.2
+        assert box.run(replace(spec, compute_bound=False))["cpu_share"] is None
+    finally:
+        box.close()
+
+
 def test_a_row_whose_files_changed_or_vanished_is_recomputed(tmp_path):
     exp = load_experiment(DATA / "probe.yaml")
     out = tmp_path / "probe"

@@ -2,6 +2,7 @@
 (the paper's controller, the project's best) pair, every trial's panel as a file of its own,
 the title clear of the panels."""
 import numpy as np
+import pytest
 import pandas as pd
 from PIL import Image
 
@@ -61,3 +62,22 @@ def test_the_title_stays_above_the_panels(tmp_path, monkeypatch):
     tops = [ax.get_tightbbox(renderer).y1 for ax in fig.axes if ax.get_visible()]
     assert len(tops) == 3 and title.y0 >= max(tops)
     plt.close(fig)
+
+
+@pytest.mark.parametrize("figure, args, size", [
+    ("candidates", ["contact_candidates.yaml"], (1500, 400)),
+    ("ways", ["table1_contact_activation.yaml", "table1_gap_rate_activation.yaml",
+              "table1_closed_loop_activation.yaml", "table1_friction.yaml",
+              "table1_gap_rate_friction.yaml", "table1_closed_loop_friction.yaml"],
+     (800, 350)),
+])
+def test_the_figures_drawn_from_rows_render_from_the_shipped_references(
+        tmp_path, monkeypatch, figure, args, size):
+    """With no fresh run (results/ empty), a figure drawn from rows alone reads the shipped
+    reference and is written at a size that reads on a page."""
+    monkeypatch.setattr(figures, "RESULTS", tmp_path)
+    written = figures.FIGURES[figure]([str(ROOT / "experiments" / a) for a in args])
+    png = next(p for p in written if p.suffix == ".png")
+    assert png.parent == tmp_path and all(p.exists() for p in written)
+    width, height = Image.open(png).size
+    assert width >= size[0] and height >= size[1] and width < 4000 and height < 3000

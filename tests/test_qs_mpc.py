@@ -194,3 +194,17 @@ def test_every_declared_metric_is_in_the_rows(episodes):
     # report.metrics may name only what a task kind declares: each declared name must be a column
     from pipeline.tasks.qs_mpc import METRICS
     assert set(METRICS) <= set(episodes.columns)
+
+
+def test_step_iterations_split_the_steps_at_the_horizon_reaching_the_references_end():
+    """Steps whose horizon (its last knot) ends after the reference's end count as past it;
+    the cold first solve counts in neither."""
+    from pipeline.tasks.qs_mpc import step_iterations
+    iters = np.array([90, 4, 4, 5, 12, 14])
+    initial = np.array([True, False, False, False, False, False])
+    horizon_end = 10.0 + np.arange(6)      # the reference ends at 12 s
+    m = step_iterations(iters, initial, horizon_end, 12.0)
+    assert m == {"step_iterations_median": 5.0, "step_iterations_median_before_end": 4.0,
+                 "step_iterations_median_past_end": 12.0}
+    assert np.isnan(step_iterations(iters, initial, horizon_end, 100.0)[
+        "step_iterations_median_past_end"])

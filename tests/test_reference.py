@@ -55,6 +55,35 @@ def test_refuses_an_incomplete_run(fresh, tmp_path):
     assert not (tmp_path / "ref").exists()
 
 
+def test_refuses_rows_whose_times_the_machine_starved(fresh, tmp_path):
+    """A trial on a CPU for 20% of its wall time (stopped, or sharing its core) keeps its
+    outcome in the run's table but not in a reference: its times are not its own
+    (regression: such rows once shipped silently, their times inflated by the pause)."""
+    rows = fresh / "probe" / "trials.parquet"
+    df = pd.read_parquet(rows)
+    df["cpu_share"] = [0.2 if (c, t) == ("ok", 1) else 0.97 for c, t in zip(df.condition, df.trial)]
+    df.to_parquet(rows)
+    with pytest.raises(ReferenceRefused, match=r"1 rows ran starved of CPU.*ok trial 1 \(20%\)"):
+        regenerate(PROBE, fresh, tmp_path / "ref", "ok", allow_dirty=True)
+    regenerate(PROBE, fresh, tmp_path / "ref", "raises", allow_dirty=True)
+
+
+def test_a_condition_with_max_trials_ships_its_first_trials_only(fresh, tmp_path):
+    """`max_trials: 2` on one condition: the run makes trials 0-1 of it, the others' 0-2,
+    and the reference takes that matrix as whole."""
+    path = tmp_path / "capped.yaml"
+    path.write_text(PROBE.read_text().replace(
+        "formulation: {kind: probe, behaviour: raise}",
+        "formulation: {kind: probe, behaviour: raise}\n    max_trials: 2"))
+    exp = load_experiment(path)
+    out = tmp_path / "fresh"
+    run_experiment(exp, out / "probe", only="[or]*", quiet=True)
+    table = load_table(out / "probe")
+    assert table.groupby("condition").size().to_dict() == {"ok": 3, "raises": 2}
+    regenerate(path, out, tmp_path / "ref", "[or]*", allow_dirty=True)
+    assert len(load_table(tmp_path / "ref" / "probe")) == 5
+
+
 def test_refuses_uncommitted_code(fresh, tmp_path, monkeypatch):
     monkeypatch.setattr(reference, "uncommitted", lambda paths: " M pipeline/trial.py")
     with pytest.raises(ReferenceRefused, match="commit them first"):

@@ -7,7 +7,8 @@ import pytest
 
 from conftest import DATA
 from formulations.pusher_slider.model import SliderParams
-from pipeline.tasks.pushing.targets import duration, path_pose, reference
+from pipeline.tasks.pushing.targets import (CircleReference, LineReference, duration,
+                                             path_pose, reference)
 from pipeline.config import ConfigError, load_experiment
 
 HOOK = DATA / "paths" / "hook.csv"
@@ -31,6 +32,29 @@ def test_path_reference_duration_and_nominal_inputs():
     x, u = reference(ref, np.array([0.0, duration(ref) + 1.0]), SliderParams())
     assert np.allclose(x[:2, 1], [0.17, 0.03])
     assert u[0, 0] > 0 and np.allclose(u[:, 1], 0.0)  # pushing while moving, at rest after
+
+
+def test_a_reference_that_continues_past_its_end_keeps_moving_and_ends_at_the_same_time():
+    """`after_end: continue`: one second past the end the path is one second further along its
+    last heading (the line along +x, the path along its last segment, the circle round) with
+    the moving push; `hold` (the default) stands at the end with no push."""
+    exp = load_experiment(DATA / "path_small.yaml")
+    path = exp.conditions[0].task.reference
+    carried = path.model_copy(update={"after_end": "continue"})
+    end = duration(path)
+    assert duration(carried) == end
+    held_x, held_u = reference(path, np.array([end, end + 1.0]), SliderParams())
+    x, u = reference(carried, np.array([end, end + 1.0]), SliderParams())
+    last = math.atan2(0.02, 0.03)
+    assert np.allclose(x[:2, 1] - x[:2, 0], 0.05 * np.array([math.cos(last), math.sin(last)]))
+    assert np.allclose(held_x[:, 1], held_x[:, 0]) and np.allclose(held_u[:, 1], 0.0)
+    assert u[0, 1] == pytest.approx(u[0, 0]) and u[0, 1] > 0
+    line = LineReference(kind="line", length_m=0.5, speed_mps=0.05, after_end="continue")
+    assert reference(line, np.array([11.0]), SliderParams())[0][0, 0] == pytest.approx(0.55)
+    circle = CircleReference(kind="circle", radius_m=0.15, laps=1, angular_velocity_radps=0.3,
+                             after_end="continue")
+    turned = reference(circle, np.array([duration(circle) + 1.0]), SliderParams())[0][2, 0]
+    assert turned == pytest.approx(2 * math.pi + 0.3)
 
 
 @pytest.mark.parametrize("text, said", [

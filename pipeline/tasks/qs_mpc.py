@@ -202,6 +202,8 @@ def run(condition, sample: dict, time_limit_s: float) -> TrialOutcome:
         "mip_gap_max": float(np.nanmax(rec["gap"])) if np.any(np.isfinite(rec["gap"]))
         else float("nan"),
         "time_limited_count": int(np.sum(rec["limited"])),
+        **step_iterations(np.array(rec["iters"]), initial, dt * np.arange(len(solve_s)) + n * h,
+                          duration(task.reference)),
         **plant.describe(),
     }
     u_all = np.array(rec["u"]).T
@@ -215,13 +217,30 @@ def run(condition, sample: dict, time_limit_s: float) -> TrialOutcome:
     return TrialOutcome(metrics=metrics, trajectories=trajectories)
 
 
+def step_iterations(iters: np.ndarray, initial: np.ndarray, horizon_end_s: np.ndarray,
+                    end_s: float) -> dict:
+    """The solver's iterations a control step (median), over the warm steps, over those whose
+    horizon ends before the reference does, and over those whose horizon reaches past its end
+    (`horizon_end_s`, the time the horizon's last knot stands for, s): nan where none."""
+    warm = ~initial
+
+    def median(mask) -> float:
+        return float(np.median(iters[mask])) if np.any(mask) else float("nan")
+
+    past = horizon_end_s > end_s + 1e-9
+    return {"step_iterations_median": median(warm),
+            "step_iterations_median_before_end": median(warm & ~past),
+            "step_iterations_median_past_end": median(warm & past)}
+
+
 METRICS = ("solve_time_median_s", "solve_time_p90_s", "solve_time_max_s", "init_solve_time_s",
            "solve_fail_count", "tracking_error_mean_m", "tracking_error_max_m",
            "cross_track_error_mean_m", "along_track_error_mean_m", "final_error_m",
            "orientation_error_mean_rad", "prediction_error_mean_m", "plan_error_mean_m",
            "mode_agreement", "control_steps", "off_face_s", "build_time_s",
            "verify_time_median_s", "verify_time_total_s", "mip_gap_max",
-           "time_limited_count", "plant_limit_surface_c_m")
+           "time_limited_count", "plant_limit_surface_c_m", "step_iterations_median",
+           "step_iterations_median_before_end", "step_iterations_median_past_end")
 
 
 def check(condition) -> None:

@@ -32,7 +32,19 @@ from common.schema import Strict
 from pipeline.data_files import DataFile, data_path
 
 
-class LineReference(Strict):
+AfterEnd = Literal["hold", "continue"]
+
+
+class EndedReference(Strict):
+    """What a reference is past its end, where a horizon's last knots reach before the trial
+    ends: `hold`, its last pose with zero inputs (the block is to stop there); `continue`, the
+    motion carried on at its speed (a line or path along its last heading, a circle or eight
+    around), so no knot of a horizon is at rest. The trial ends at the end either way."""
+
+    after_end: AfterEnd = "hold"
+
+
+class LineReference(EndedReference):
     """Straight line along world +x from the origin, heading 0 (m, m/s)."""
 
     kind: Literal["line"]
@@ -44,7 +56,7 @@ Heading = Literal["tangent", "sticking"]
 HEADINGS = get_args(Heading)
 
 
-class TurningReference(Strict):
+class TurningReference(EndedReference):
     """A reference that turns: which heading goes with its central push (module docstring)."""
 
     heading: Heading = Field(
@@ -86,7 +98,7 @@ Reference = Annotated[Union[LineReference, EightReference, CircleReference, Path
 
 
 def line_pose(t: np.ndarray, length: float, speed: float) -> np.ndarray:
-    """(4, T) poses along +x at `speed` m/s, held at the end of `length` m."""
+    """(4, T) poses along +x at `speed` m/s, held at the end of `length` m (inf: never)."""
     x = np.minimum(speed * np.asarray(t, float), length)
     return np.vstack([x, np.zeros_like(x), np.zeros_like(x), np.zeros_like(x)])
 
@@ -173,15 +185,20 @@ def waypoints(path: str | Path) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return _waypoints(path, path.stat().st_mtime_ns)
 
 
-def path_pose(t: np.ndarray, path: str | Path, speed: float) -> tuple[np.ndarray, np.ndarray]:
-    """(4, T) poses along a waypoint path at `speed` m/s (held at its end), heading
-    interpolated along the arc length, and the turn rate (T,) in rad/s."""
+def path_pose(t: np.ndarray, path: str | Path, speed: float,
+              after_end: str = "hold") -> tuple[np.ndarray, np.ndarray]:
+    """(4, T) poses along a waypoint path at `speed` m/s, heading interpolated along the arc
+    length, and the turn rate (T,) in rad/s; past the path's end held (`after_end` hold) or
+    carried on straight along its last heading (continue)."""
     s_k, xy, heading = waypoints(path)
-    s = np.minimum(speed * np.asarray(t, float), s_k[-1])
+    travelled = speed * np.asarray(t, float)
+    s = np.minimum(travelled, s_k[-1])
     seg = np.clip(np.searchsorted(s_k, s, side="right") - 1, 0, s_k.size - 2)
-    moving = speed * np.asarray(t, float) < s_k[-1]
+    moving = travelled < s_k[-1]
     omega = np.where(moving, speed * np.diff(heading)[seg] / np.diff(s_k)[seg], 0.0)
-    return np.vstack([np.interp(s, s_k, xy[0]), np.interp(s, s_k, xy[1]),
+    beyond = travelled - s if after_end == "continue" else np.zeros_like(s)
+    return np.vstack([np.interp(s, s_k, xy[0]) + beyond * math.cos(heading[-1]),
+                      np.interp(s, s_k, xy[1]) + beyond * math.sin(heading[-1]),
                       np.interp(s, s_k, heading), np.zeros_like(s)]), omega
 
 
@@ -222,17 +239,20 @@ def check_sticking(cfg, p: SliderParams) -> None:
 
 def _motion(cfg, times: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The reference's poses along the path (4, T), heading tangent, its speed (T,) m/s and its
-    turn rate (T,) rad/s at `times` (s); speed and turn rate zero at rest."""
-    moving = times < duration(cfg)
+    turn rate (T,) rad/s at `times` (s); speed and turn rate zero at rest (past the end, unless
+    it continues: `after_end`)."""
+    carry_on = cfg.after_end == "continue"
+    moving = (times < duration(cfg)) | carry_on
     if cfg.kind == "line":
-        return (line_pose(times, cfg.length_m, cfg.speed_mps),
+        return (line_pose(times, math.inf if carry_on else cfg.length_m, cfg.speed_mps),
                 np.where(moving, cfg.speed_mps, 0.0), np.zeros_like(times))
     if cfg.kind == "path":
-        poses, omega = path_pose(times, data_path(cfg.file), cfg.speed_mps)
+        poses, omega = path_pose(times, data_path(cfg.file), cfg.speed_mps, cfg.after_end)
         return poses, np.where(moving, cfg.speed_mps, 0.0), omega
     if cfg.kind not in ("eight", "circle"):
         raise ValueError(f"unknown reference kind {cfg.kind!r}")
-    w, held = cfg.angular_velocity_radps, np.minimum(times, duration(cfg))
+    w = cfg.angular_velocity_radps
+    held = times if carry_on else np.minimum(times, duration(cfg))
     if cfg.kind == "circle":
         poses, sign = circle_pose(held, cfg.radius_m, w), 1.0
     else:
