@@ -79,4 +79,5 @@ conditions:
 report:
   baseline: ipopt
   metrics: [solve_time_median_s, solve_time_p90_s, solve_time_max_s, solve_fail_count,
-            tracking_error_mean_m]
+            tracking_error_mean_m, step_iterations_median, function_time_median_s,
+            function_calls_median, verify_time_median_s]

@@ -8,7 +8,9 @@ has no iteration count: SNOPT writes its print file to a scratch directory, the 
 iterations are read from its summary, and the file goes to stdout (the trial's solver log).
 With `Verify level` above 0 SNOPT first checks the derivatives by finite differences; that
 check's time is reported apart (`verify_time_s`) and left out of the solve's wall and solver
-times.
+times. `function_time_s` is the time the solve (the check apart) spent in the evaluations
+SNOPT asked for, through Drake and CasADi, over `function_calls` of them; the rest of its wall
+time is SNOPT's own.
 """
 from __future__ import annotations
 
@@ -92,17 +94,21 @@ def solve(problem: NlpProblem, settings: SolverSettings,
     seeded: list[bool] = []
     at: dict[str, np.ndarray] = {}
     calls = VerificationClock()
+    evaluations: list[tuple[bool, float]] = []  # (during the derivative check, seconds)
 
     def cost(z):
         """f and its gradient; g and its Jacobian at the same point, for the blocks below
         (Drake evaluates the cost first at every point SNOPT asks for)."""
+        t = time.perf_counter()
         v = ExtractValue(z).ravel()
-        calls.saw(v)
+        checking = calls.saw(v)
         fv, gf = f_fun(v, p_val)
         gv, jg = g_fun(v, p_val)
         at.update(x=v, g=np.asarray(gv).ravel(), nz=np.asarray(jg.nonzeros()).ravel())
         grad = chain(np.asarray(gf).T, z, seeded)
-        return InitializeAutoDiff(np.array([float(fv)]), grad)[0, 0]
+        out = InitializeAutoDiff(np.array([float(fv)]), grad)[0, 0]
+        evaluations.append((checking, time.perf_counter() - t))
+        return out
 
     prog.AddCost(cost, w)
     columns = settings.constraint_block_columns or problem.w.shape[0]
@@ -139,14 +145,17 @@ def solve(problem: NlpProblem, settings: SolverSettings,
     violation = max(bound_violation(wsol, problem.lbw, problem.ubw),
                     bound_violation(gv, problem.lbg, problem.ubg))
     details = res.get_solver_details()
-    verify_s = calls.verification_s() if int(native.get("Verify level", 0)) > 0 else 0.0
+    verifying = int(native.get("Verify level", 0)) > 0
+    verify_s = calls.verification_s() if verifying else 0.0
+    solving = [d for checking, d in evaluations if not (verifying and checking)]
     return SolveResult(
         success=bool(res.is_success()), status=f"{res.get_solution_result().name} (info {details.info})",
         iterations=major_iterations(log), wall_time_s=wall - verify_s,
         solver_time_s=float(details.solve_time) - verify_s,
         objective=float(res.get_optimal_cost()), constraint_violation=violation, solution=wsol,
         extras={"build_time_s": build_s, "snopt_info": int(details.info),
-                "verify_time_s": verify_s})
+                "verify_time_s": verify_s, "function_time_s": float(sum(solving)),
+                "function_calls": len(solving)})
 
 
 class VerificationClock:
@@ -163,8 +172,9 @@ class VerificationClock:
         self._checking = True
         self._end = 0.0
 
-    def saw(self, point: np.ndarray) -> None:
-        """Note a call at `point` (at the time of the call, perf_counter)."""
+    def saw(self, point: np.ndarray) -> bool:
+        """Note a call at `point` (at the time of the call, perf_counter); whether it is the
+        check's."""
         if self._first is None:
             self._first = point.copy()
         if self._checking:
@@ -173,6 +183,7 @@ class VerificationClock:
                 self._end = time.perf_counter()
             else:
                 self._checking = False
+        return self._checking
 
     def verification_s(self) -> float:
         """Seconds from the solve's start to the check's last call."""

@@ -208,3 +208,12 @@ def test_step_iterations_split_the_steps_at_the_horizon_reaching_the_references_
                  "step_iterations_median_past_end": 12.0}
     assert np.isnan(step_iterations(iters, initial, horizon_end, 100.0)[
         "step_iterations_median_past_end"])
+
+
+def test_step_functions_are_the_warm_steps_median_and_nan_for_solvers_that_do_not_say():
+    from pipeline.tasks.qs_mpc import step_functions
+    initial = np.array([True, False, False, False])
+    m = step_functions(np.array([5.0, 0.01, 0.03, 0.02]), np.array([90, 4, 8, 6]), initial)
+    assert m == {"function_time_median_s": 0.02, "function_calls_median": 6.0}
+    silent = step_functions(np.full(4, np.nan), np.full(4, np.nan), initial)
+    assert all(np.isnan(v) for v in silent.values())

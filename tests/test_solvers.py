@@ -56,6 +56,22 @@ def test_snopt_reports_its_major_iterations():
     assert 1 <= res.iterations < 50
 
 
+def test_snopt_times_its_derivative_check_and_its_evaluations_apart():
+    """With Verify level 3 the finite-difference check's calls are the check's time, not the
+    solve's: the solve's evaluations are fewer than all of them and take part of its wall;
+    with no check every evaluation is the solve's."""
+    problem = _nearest_point_on_the_unit_disc("snopt-verify")
+    plain = get_solver("snopt").solve(problem, SolverConfig(name="snopt"))
+    checked = get_solver("snopt").solve(problem, SolverConfig(
+        name="snopt", options={"Verify level": 3}))
+    assert plain.extras["verify_time_s"] == 0.0 and checked.extras["verify_time_s"] > 0.0
+    assert plain.iterations == checked.iterations
+    for res in (plain, checked):
+        assert 0 < res.extras["function_time_s"] <= res.wall_time_s
+    assert plain.extras["function_calls"] - 2 <= checked.extras["function_calls"] <= \
+        plain.extras["function_calls"]
+
+
 @pytest.mark.parametrize("options, pivoting", [({}, "LU partial  pivoting"),
                                                ({"LU rook pivoting": 0}, "LU rook     pivoting")])
 def test_a_snopt_native_option_without_a_value_reaches_snopt(capsys, options, pivoting):

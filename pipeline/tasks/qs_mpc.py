@@ -127,7 +127,7 @@ def run(condition, sample: dict, time_limit_s: float) -> TrialOutcome:
     x = plant.measurement().state
     rec = {k: [] for k in ("x", "x_ref", "u", "mode_plan", "mode_plant", "solve_s", "iters",
                            "viol", "ok", "build_s", "horizon", "gap", "limited", "v", "initial",
-                           "verify_s")}
+                           "verify_s", "function_s", "function_calls")}
     off_face_s, left_workspace = 0.0, False
     for k in range(steps):
         t = k * dt
@@ -147,6 +147,8 @@ def run(condition, sample: dict, time_limit_s: float) -> TrialOutcome:
         rec["ok"].append(res.success)
         rec["build_s"].append(res.extras.get("build_time_s", 0.0))
         rec["verify_s"].append(res.extras.get("verify_time_s", 0.0))
+        rec["function_s"].append(res.extras.get("function_time_s", np.nan))
+        rec["function_calls"].append(res.extras.get("function_calls", np.nan))
         u0 = np.zeros(3) if u0 is None else u0
         v = np.array(pusher_velocity_world(x, u0, params, np)) if np.any(u0) else np.zeros(2)
         plant.command(v)
@@ -199,6 +201,8 @@ def run(condition, sample: dict, time_limit_s: float) -> TrialOutcome:
         "build_time_s": float(np.sum(rec["build_s"])),
         "verify_time_median_s": float(np.median(rec["verify_s"])),
         "verify_time_total_s": float(np.sum(rec["verify_s"])),
+        **step_functions(np.array(rec["function_s"], float),
+                         np.array(rec["function_calls"], float), initial),
         "mip_gap_max": float(np.nanmax(rec["gap"])) if np.any(np.isfinite(rec["gap"]))
         else float("nan"),
         "time_limited_count": int(np.sum(rec["limited"])),
@@ -233,6 +237,16 @@ def step_iterations(iters: np.ndarray, initial: np.ndarray, horizon_end_s: np.nd
             "step_iterations_median_past_end": median(warm & past)}
 
 
+def step_functions(function_s: np.ndarray, calls: np.ndarray, initial: np.ndarray) -> dict:
+    """Over the warm steps, the median time (s) a step's solve spent in the evaluations the
+    solver asked for and the median number of them; nan for solvers that do not say."""
+    warm = ~initial & np.isfinite(function_s)
+    return {"function_time_median_s": float(np.median(function_s[warm])) if warm.any()
+            else float("nan"),
+            "function_calls_median": float(np.median(calls[warm])) if warm.any()
+            else float("nan")}
+
+
 METRICS = ("solve_time_median_s", "solve_time_p90_s", "solve_time_max_s", "init_solve_time_s",
            "solve_fail_count", "tracking_error_mean_m", "tracking_error_max_m",
            "cross_track_error_mean_m", "along_track_error_mean_m", "final_error_m",
@@ -240,7 +254,8 @@ METRICS = ("solve_time_median_s", "solve_time_p90_s", "solve_time_max_s", "init_
            "mode_agreement", "control_steps", "off_face_s", "build_time_s",
            "verify_time_median_s", "verify_time_total_s", "mip_gap_max",
            "time_limited_count", "plant_limit_surface_c_m", "step_iterations_median",
-           "step_iterations_median_before_end", "step_iterations_median_past_end")
+           "step_iterations_median_before_end", "step_iterations_median_past_end",
+           "function_time_median_s", "function_calls_median")
 
 
 def check(condition) -> None:
