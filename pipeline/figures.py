@@ -141,7 +141,7 @@ def candidates(yaml_path: str) -> list[Path]:
             len(c.task.scene.pairs), d.success.astype(bool).mean(),
             *((np.median(t), t.min(), t.max()) if t.size else (np.nan,) * 3),
             d.active_pairs.mean()))
-    fig, axes = plt.subplots(1, 3, figsize=(13, 3.8))
+    fig, axes = plt.subplots(1, 3, figsize=(13, 4.8))
     for key, pts in lines.items():
         n, rate, med, lo, hi, active = np.array(sorted(pts)).T
         axes[0].plot(n, rate, marker="o", label=key)
@@ -155,10 +155,10 @@ def candidates(yaml_path: str) -> list[Path]:
         ax.set_xlabel("contact candidates")
         ax.set_ylabel(label)
     axes[1].set_yscale("log")
-    axes[0].legend(fontsize=8)
+    fig.legend(*axes[0].get_legend_handles_labels(), loc="lower center", ncol=2, fontsize=8)
     fig.suptitle(f"{exp.name}: the same goals on every line (the first of them where a line "
-                 f"has fewer)")
-    fig.tight_layout()
+                 f"has fewer); success by the plan checks")
+    fig.tight_layout(rect=(0, 0.22, 1, 1))
     return _save(fig, "candidates")
 
 
