@@ -33,7 +33,7 @@ from pipeline.diff import diff_trials, format_diff
 from pipeline.provenance import ROOT, code_folders, code_hash, cpu_model, git_commit, utc_now
 from pipeline.report import write_report
 from pipeline.runner import SKIPPED_FILE
-from pipeline.statuses import MIN_CPU_SHARE
+from pipeline.statuses import MIN_CPU_SHARE, starved_rows
 from pipeline.store import TABLE, UnreadableResults, load_table
 
 MANIFEST = "MANIFEST.json"
@@ -83,8 +83,7 @@ def regenerate(yaml_path: Path, fresh_root: Path, reference_root: Path, only: st
     if stale:
         raise ReferenceRefused(f"{fresh_dir} holds rows of other code (code hash "
                                f"{stale[0][:12]}); run the experiment again")
-    share = rows.cpu_share if "cpu_share" in rows else pd.Series(dtype=float)
-    starved = rows[pd.to_numeric(share, errors="coerce") < MIN_CPU_SHARE]
+    starved = starved_rows(rows)
     if not starved.empty:
         first = ", ".join(f"{r.condition} trial {r.trial} ({r.cpu_share:.0%})"
                           for r in starved.head(3).itertuples())

@@ -27,7 +27,7 @@ from pipeline.setups import setups_layout
 from pipeline.stats import (mcnemar_exact, shifted_geometric_mean, wilcoxon_signed_rank,
                             wilson_interval)
 from pipeline.store import UnreadableResults, load_table
-from pipeline.statuses import MIN_CPU_SHARE, RETRIED
+from pipeline.statuses import MIN_CPU_SHARE, RETRIED, starved_rows
 
 TIME = "solver_time_s"
 
@@ -176,9 +176,9 @@ def provenance(df: pd.DataFrame, exp: Experiment, skipped: dict) -> list[str]:
         lines.append(f"- {retried} rows are no result (a trial killed from outside it, starved "
                      "of CPU, or stopped by Ctrl-C) and are left out of every statistic; the "
                      "next run retries them (`retried`)")
-    share = pd.to_numeric(df.cpu_share, errors="coerce") if "cpu_share" in df else None
-    if share is not None and (share < MIN_CPU_SHARE).any():
-        lines.append(f"- {int((share < MIN_CPU_SHARE).sum())} rows ran starved of CPU (on a CPU "
+    starved = starved_rows(df)
+    if not starved.empty:
+        lines.append(f"- {len(starved)} rows ran starved of CPU (on a CPU "
                      f"for less than {MIN_CPU_SHARE:.0%} of their wall time, `cpu_share`): "
                      f"their outcomes stand, their times are the machine's; no reference "
                      f"takes them")

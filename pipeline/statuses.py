@@ -12,6 +12,13 @@ INTERRUPTED = "interrupted"  # stopped by Ctrl-C
 RETRIED = (MACHINE, INTERRUPTED)
 MIN_CPU_SHARE = 0.5  # a compute-bound trial with less CPU than this share of its wall was starved
 
+
+def starved_rows(table):
+    """The rows of a results table (a DataFrame) whose times were measured starved of CPU:
+    `cpu_share` below MIN_CPU_SHARE (rows without one, from before the column, are not)."""
+    share = table["cpu_share"] if "cpu_share" in table else table.trial * float("nan")
+    return table[share.astype(float) < MIN_CPU_SHARE]
+
 # solver statuses that say a wall-clock limit stopped the solve
 TIME_LIMIT_STATUSES = ("timeout", "Maximum_WallTime_Exceeded", "timelimit", "kTimeLimit",
                        "time limit")

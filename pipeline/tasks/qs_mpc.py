@@ -221,30 +221,28 @@ def run(condition, sample: dict, time_limit_s: float) -> TrialOutcome:
     return TrialOutcome(metrics=metrics, trajectories=trajectories)
 
 
+def _median(values: np.ndarray, mask: np.ndarray) -> float:
+    """The median of `values` where `mask` holds; nan where it holds nowhere."""
+    return float(np.median(values[mask])) if np.any(mask) else float("nan")
+
+
 def step_iterations(iters: np.ndarray, initial: np.ndarray, horizon_end_s: np.ndarray,
                     end_s: float) -> dict:
     """The solver's iterations a control step (median), over the warm steps, over those whose
     horizon ends before the reference does, and over those whose horizon reaches past its end
     (`horizon_end_s`, the time the horizon's last knot stands for, s): nan where none."""
-    warm = ~initial
-
-    def median(mask) -> float:
-        return float(np.median(iters[mask])) if np.any(mask) else float("nan")
-
-    past = horizon_end_s > end_s + 1e-9
-    return {"step_iterations_median": median(warm),
-            "step_iterations_median_before_end": median(warm & ~past),
-            "step_iterations_median_past_end": median(warm & past)}
+    warm, past = ~initial, horizon_end_s > end_s + 1e-9
+    return {"step_iterations_median": _median(iters, warm),
+            "step_iterations_median_before_end": _median(iters, warm & ~past),
+            "step_iterations_median_past_end": _median(iters, warm & past)}
 
 
 def step_functions(function_s: np.ndarray, calls: np.ndarray, initial: np.ndarray) -> dict:
     """Over the warm steps, the median time (s) a step's solve spent in the evaluations the
     solver asked for and the median number of them; nan for solvers that do not say."""
     warm = ~initial & np.isfinite(function_s)
-    return {"function_time_median_s": float(np.median(function_s[warm])) if warm.any()
-            else float("nan"),
-            "function_calls_median": float(np.median(calls[warm])) if warm.any()
-            else float("nan")}
+    return {"function_time_median_s": _median(function_s, warm),
+            "function_calls_median": _median(calls, warm)}
 
 
 METRICS = ("solve_time_median_s", "solve_time_p90_s", "solve_time_max_s", "init_solve_time_s",
