@@ -10,15 +10,15 @@ import pytest
 
 from conftest import DATA, ROOT, child_pids
 from pipeline.config import load_experiment
+from pipeline.diff import not_compared
 from pipeline.runner import run_experiment
 from pipeline.sampling import trial_rng
 from pipeline.store import load_table
 from pipeline.tasks import qs_planning
 
-TIME_OR_PROVENANCE = ("wall_time_s", "solver_time_s", "solve_wall_time_s", "build_time_s",
-                      "store_time_s", "executor", "worker", "date", "solver_final_inf_du",
-                      "files_sha256",
-                      "solver_final_inf_pr")
+# Which columns two runs of the same trials may not share: `pipeline diff`'s own rule, plus the
+# final dual/primal infeasibilities, which differ in their last digits between processes.
+FINAL_RESIDUALS = ("solver_final_inf_du", "solver_final_inf_pr")
 
 
 def test_raise_crash_and_timeout_become_failed_rows(tmp_path):
@@ -98,7 +98,7 @@ def test_dask_and_local_give_same_rows(tmp_path):
     assert set(a.executor) == {"local"} and set(b.executor) == {"dask"}
     assert b.worker.str.startswith("dask-tcp://").all()
     assert a.worker.str.startswith("local-").all()
-    cols = [c for c in a.columns if c not in TIME_OR_PROVENANCE]
+    cols = [c for c in a.columns if not (not_compared(c) or c in FINAL_RESIDUALS)]
     pd.testing.assert_frame_equal(a[cols].reset_index(drop=True), b[cols].reset_index(drop=True),
                                   check_exact=False, rtol=1e-9)
     assert np.all(a.success.to_numpy() == b.success.to_numpy())
