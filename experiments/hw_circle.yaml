@@ -18,6 +18,16 @@ anchors:                            # as in hw_line.yaml
     options: {warm_start_init_point: "yes", mu_init: 1.0e-4, warm_start_bound_push: 1.0e-6,
               warm_start_mult_bound_push: 1.0e-6, print_level: 0}
   stc: &stc {kind: qs_nlp, friction: {kind: stc, form: smooth, eps: 0.01, slack_weight: 1000}}
+  # the paper's controller as the paper ran it (declared 2026-12-24, before its first rig run):
+  # SNOPT set as IFOPT's adapter sets it (snopt_mpc_step.yaml's snopt_paper), started from the
+  # shifted last solution, but without Verify level 3: that derivative check runs inside every
+  # solve and costs 0.59 s a step here, where it goes through Drake and Python. Offline, with the
+  # check apart, its step takes 42 / 84 / 150 ms (median / p90 / max; snopt_mpc_step at
+  # 5edd2f8) against the 33 ms period: declared to measure what the rig makes of that
+  snopt_paper: &snopt_paper
+    {name: snopt, tol: 1.0e-3, max_iter: 1000,
+     options: {Major optimality tolerance: 1.0e-2, Minor feasibility tolerance: 1.0e-3,
+               Iterations limit: 200000, Derivative option: 1, Verify level: 0}}
   # the tracking variant (eight_at_speed.yaml): R weighs the inputs' deviation from the
   # reference's own push, one RK4 step per interval; by real-time iterations
   # the variant's second form (see its conditions): the deviation cost with Euler steps
@@ -133,8 +143,8 @@ conditions:
   # horizon's reference carried on past the path's end (task.reference.after_end: continue)
   # instead of held there; the trial and its judgement end at the path's end as before.
   # Offline (hw_ipopt_steps.yaml, 2026-12-24) the held end's standing knots are what make the
-  # line's steps slow (on the rig the circle's
-  # steps grow over its last 9 s only): 10 iterations a step at the median, 4 with the reference carried on
+  # line's steps slow, 10 iterations a step at the median against 4 with the reference carried
+  # on; on the rig the circle's steps grow over its last 9 s only
   - name: nlp_stc_continue
     formulation: *stc
     solver: *ipopt_warm
@@ -143,6 +153,16 @@ conditions:
     formulation: *stc
     solver: *ipopt_warm
     task: {reference: {after_end: continue}, rig: {sim: {profile: {pushes: *pushes}}}}
+
+  # added on 2026-12-24, before its first rig run: the paper's controller as the paper ran it
+  # (anchor snopt_paper), with the reference held at the path's end as nlp_stc
+  - name: snopt_paper
+    formulation: *stc
+    solver: *snopt_paper
+  - name: snopt_paper_pushed
+    formulation: *stc
+    solver: *snopt_paper
+    task: {rig: {sim: {profile: {pushes: *pushes}}}}
 
 report:
   figures: [fig5.png]   # drawn from these rows by `make reproduce`

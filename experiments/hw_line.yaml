@@ -22,6 +22,16 @@ anchors:
     options: {warm_start_init_point: "yes", mu_init: 1.0e-4, warm_start_bound_push: 1.0e-6,
               warm_start_mult_bound_push: 1.0e-6, print_level: 0}
   stc: &stc {kind: qs_nlp, friction: {kind: stc, form: smooth, eps: 0.01, slack_weight: 1000}}
+  # the paper's controller as the paper ran it (declared 2026-12-24, before its first rig run):
+  # SNOPT set as IFOPT's adapter sets it (snopt_mpc_step.yaml's snopt_paper), started from the
+  # shifted last solution, but without Verify level 3: that derivative check runs inside every
+  # solve and costs 0.59 s a step here, where it goes through Drake and Python. Offline, with the
+  # check apart, its step takes 42 / 84 / 150 ms (median / p90 / max; snopt_mpc_step at
+  # 5edd2f8) against the 33 ms period: declared to measure what the rig makes of that
+  snopt_paper: &snopt_paper
+    {name: snopt, tol: 1.0e-3, max_iter: 1000,
+     options: {Major optimality tolerance: 1.0e-2, Minor feasibility tolerance: 1.0e-3,
+               Iterations limit: 200000, Derivative option: 1, Verify level: 0}}
   # the tracking variant (eight_at_speed.yaml): R weighs the inputs' deviation from the
   # reference's own push, one RK4 step per interval; by real-time iterations
   # the variant's second form (see its conditions): the deviation cost with Euler steps
@@ -143,6 +153,12 @@ conditions:
     formulation: *stc
     solver: *ipopt_warm
     task: {reference: {after_end: continue}}
+
+  # added on 2026-12-24, before its first rig run: the paper's controller as the paper ran it
+  # (anchor snopt_paper), with the reference held at the path's end as nlp_stc
+  - name: snopt_paper
+    formulation: *stc
+    solver: *snopt_paper
 
 report:
   figures: [fig5.png]   # drawn from these rows by `make reproduce`

@@ -241,6 +241,7 @@ def test_a_short_line_against_the_simulated_rig_completes_and_tracks(tmp_path):
     assert read_application_id(tmp_path / "trial.rrd") == "stc_cip_hw_pushing"
     series = read_series(tmp_path / "trial.rrd")
     assert len(series["/series/compute_time/step"][0]) == len(out.trajectories["step_time_s"])
+    assert series["/series/iterations"][1].sum() == m["iterations"] > 0
     assert np.nanmax(series["/series/tracking_error"][1]) == pytest.approx(
         m["tracking_error_max_m"], abs=0.01)
 

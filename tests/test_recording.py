@@ -70,8 +70,8 @@ def test_blueprint_has_fixed_bounds_and_no_panel_without_data():
 
 def test_a_hardware_recording_keeps_the_live_views_steps_and_the_misses(tmp_path):
     """A hand-made trial of four control steps, the third late and its solve failed, the
-    phase changing from approach to track: the recording holds the misses, the commands, the
-    phase changes, the estimate and the verdict's stop."""
+    phase changing from approach to track: the recording holds the misses, the iterations, the
+    commands, the phase changes, the estimate and the verdict's stop."""
     from pipeline.recording import Verdict, chunks, read_application_id, read_verdict
     from pipeline.tasks.hw_recording import record_hardware
     t = np.linspace(0.0, 0.3, 10)
@@ -83,6 +83,7 @@ def test_a_hardware_recording_keeps_the_live_views_steps_and_the_misses(tmp_path
             "step_phase": np.array(["approach", "track", "track", "track"]),
             "step_deadline_missed": np.array([0.0, 0.0, 1.0, 0.0]),
             "step_solve_failed": np.array([0.0, 0.0, 1.0, 0.0]),
+            "step_iterations": np.array([0.0, 4.0, 31.0, 5.0]),
             "step_estimate": np.zeros((4, 4)), "step_command": np.ones((2, 4)),
             "step_reference": np.c_[np.full((4, 1), np.nan), np.zeros((4, 3))]}
     row = {"success": False, "status": "stopped", "tracking_error_mean_m": 0.01,
@@ -92,6 +93,7 @@ def test_a_hardware_recording_keeps_the_live_views_steps_and_the_misses(tmp_path
     series = read_series(path)
     np.testing.assert_array_equal(series["/series/misses/deadline"][1][:, 0], [0, 0, 1, 0])
     np.testing.assert_array_equal(series["/series/misses/solve"][1][:, 0], [0, 0, 1, 0])
+    np.testing.assert_array_equal(series["/series/iterations"][1][:, 0], [0, 4, 31, 5])
     assert series["/series/command"][1].shape == (4, 2)
     assert len(series["/series/compute_time/step"][0]) == 4
     entities = {c.entity_path for c in chunks(path)}

@@ -247,7 +247,8 @@ def failed_solves(statuses: np.ndarray, ok: np.ndarray) -> tuple[str, int]:
 
 def _step_series(st: dict) -> dict[str, np.ndarray]:
     """What the live view shows of each control step, for the recording: the phase, whether
-    the step solved, missed its deadline or failed its solve, the state estimate (4, steps;
+    the step solved, missed its deadline or failed its solve, the solver's iterations (0 on a
+    step that did not solve), the state estimate (4, steps;
     world frame, m, rad), the reference's pose now (4, steps; NaN off track) and the pusher
     velocity sent (2, steps; m/s)."""
     n = len(st["t"])
@@ -260,6 +261,7 @@ def _step_series(st: dict) -> dict[str, np.ndarray]:
             if n else np.zeros(0),
             "step_solve_failed": (solved & ~st["solve_ok"].astype(bool)).astype(float)
             if n else np.zeros(0),
+            "step_iterations": np.asarray(st["iterations"], float) if n else np.zeros(0),
             "step_estimate": stacked("x", 4), "step_reference": stacked("x_ref", 4),
             "step_command": stacked("v", 2)}
 

@@ -7,9 +7,10 @@ estimate of the block's centre), world/reference_now (where the reference is at 
 step), world/pusher (a disc), world/reference and world/path (the reference and the block's
 path), world/pushes (the external pushes as arrows, 0.2 m per N s); phase (the stage's phase,
 a text log at each change); series/tracking_error (m); per control step series/compute_time
-(ms, with the control period, the step's deadline), series/measurement_age (ms), series/command (vx, vy sent,
-m/s), series/deadline_missed and series/solve_failed (1 at a step that missed its deadline or
-failed its solve).
+(ms, with the control period, the step's deadline), series/iterations (the solver's, 0 where a
+step did not solve), series/measurement_age (ms), series/command (vx, vy sent, m/s),
+series/deadline_missed and series/solve_failed (1 at a step that missed its deadline or failed
+its solve).
 """
 from __future__ import annotations
 
@@ -45,6 +46,7 @@ def record_hardware(path: Path, recording_id: str, traj: dict[str, np.ndarray],
                      rrb.Tabs(series_view("series/compute_time", "compute time (ms)"),
                               series_view("series/misses",
                                           "deadline missed / solve failed (1 at a step)"),
+                              series_view("series/iterations", "solver iterations a step"),
                               series_view("series/command", "pusher command (m/s)"),
                               series_view("series/measurement_age", "measurement age (ms)"),
                               rrb.TextLogView(origin="phase", name="phase"))),
@@ -95,6 +97,9 @@ def _log_steps(rec, steps, traj: dict[str, np.ndarray]) -> None:
                ["deadline missed"], [[220, 40, 40]], True)
     log_series(rec, "series/misses/solve", steps, traj["step_solve_failed"][None],
                ["solve failed"], [[120, 40, 160]], True)
+    if "step_iterations" in traj:  # trajectories written before 2026-12-24 have none
+        log_series(rec, "series/iterations", steps, traj["step_iterations"][None],
+                   ["solver iterations"], [[40, 110, 220]], True)
     log_series(rec, "series/command", steps, traj["step_command"], ["vx", "vy"],
                [[200, 60, 60], [60, 160, 60]], True)
     t, phase = traj["step_time_s"], traj["step_phase"]
