@@ -111,7 +111,8 @@ def test_the_remaining_guess_slices_a_variable_repeated_within_a_stage():
 
 def test_the_closed_loop_layout_counts_goals_reached_open_and_closed_loop():
     """Two plans, one passing: open loop reaches neither, closed loop both; 20 re-plans of
-    which 2 not solved and 1 rejected; one trial's re-plans all within the 0.05 s budget, the other's none."""
+    which 2 not solved and 1 rejected (for its final error and its slack); one trial's re-plans
+    all within the 0.05 s budget, the other's none."""
     import pandas as pd
 
     from pipeline.tasks.arm_closed_loop_layout import closed_loop_layout
@@ -123,16 +124,17 @@ def test_the_closed_loop_layout_counts_goals_reached_open_and_closed_loop():
         "closed_loop_success": [True, True], "closed_loop_final_error": [0.01, 0.03],
         "closed_loop_replans": [10, 10], "closed_loop_replans_failed": [2, 0],
         "closed_loop_replans_rejected": [1, 0],
+        "closed_loop_rejections": ["final_error 1, slack 1", ""],
         "closed_loop_replan_time_median_s": [0.2, 0.4],
         "closed_loop_replan_time_max_s": [1.0, 3.0], "closed_loop_replans_in_budget": [1.0, 0.0]})
     text = "\n".join(closed_loop_layout(df, exp))
     assert (f"| {cond.name} | 2 (1) | 0 | 0 | 0.15 | 2 | 1 | 0.02 | 10.0 | 10% | 5% | "
-            "0.30 / 3.00 | 50% (0.05) |") in text
+            "final_error 100%, slack 100% | 0.30 / 3.00 | 50% (0.05) |") in text
 
 
 def test_a_checked_closed_loop_keeps_the_plan_when_the_replan_fails_the_checks(still):
     """A force tolerance no interior-point solve meets (1e-12 N out of contact): the re-plan is
-    solved, its plan rejected, and the plan in force runs as open loop."""
+    solved, its plan rejected for it, and the plan in force runs as open loop."""
     cond, problem, solution, x0, goal = still
     replay = cond.task.replay
     task = cond.task.model_copy(update={
@@ -142,6 +144,7 @@ def test_a_checked_closed_loop_keeps_the_plan_when_the_replan_fails_the_checks(s
     m, x = closed_loop(task, cond, problem, solution, x0, goal, time.monotonic() + 600)
     assert (m["closed_loop_replans"], m["closed_loop_replans_failed"],
             m["closed_loop_replans_rejected"]) == (1, 0, 1)
+    assert set(m["closed_loop_rejections"].split(", ")) == {"phantom_force 1", "friction 1", "cone 1"}
     _, x_open = arm_pushing.replay(task, task.replay.plant, plan(problem, solution), x0, goal)
     assert x == pytest.approx(x_open)
 
@@ -170,4 +173,4 @@ def test_the_layout_marks_a_count_the_rows_do_not_have():
         "closed_loop_final_error": [0.01], "closed_loop_replans": [10],
         "closed_loop_replans_failed": [1], "closed_loop_replan_time_median_s": [0.2],
         "closed_loop_replan_time_max_s": [1.0], "closed_loop_replans_in_budget": [0.0]})
-    assert "| 10.0 | 10% | – | 0.20 / 1.00 |" in "\n".join(closed_loop_layout(df, exp))
+    assert "| 10.0 | 10% | – | – | 0.20 / 1.00 |" in "\n".join(closed_loop_layout(df, exp))

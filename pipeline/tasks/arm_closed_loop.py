@@ -12,7 +12,9 @@ Columns: `closed_loop_success` and `closed_loop_final_error` (m or rad from the 
 plan's last knot time, judged by the replay's tolerances), `closed_loop_replans` (solves
 started), `closed_loop_replans_failed` (not solved: the plan kept), `closed_loop_replans_cut`
 (re-plans left out because the trial's own time limit was near), `closed_loop_replans_rejected`
-(solved, but failing the plan checks, with `accept: checked`), the re-plans' solve time
+(solved, but failing the plan checks, with `accept: checked`) and `closed_loop_rejections`
+(the checks those re-plans failed, with how many failed each, commonest first: 'final_error 9,
+slack 2'; a re-plan can fail several), the re-plans' solve time
 median and max (s) and `closed_loop_replans_in_budget` (the share solved within the budget).
 In the translation task the box leaves the arm's reach once it is thrown, so feedback can
 correct the push only until the release: `until_release` stops re-planning at the release knot
@@ -22,6 +24,7 @@ of the plan in force (the knot after its last step with a force), and
 from __future__ import annotations
 
 import time
+from collections import Counter
 from typing import Callable, Literal
 
 import numpy as np
@@ -74,10 +77,10 @@ def remaining_guess(problem, solution: np.ndarray, from_knot: int,
 
 def closed_loop(task, condition, problem, solution: np.ndarray, x_init: np.ndarray,
                 goal: np.ndarray, deadline: float,
-                plan_checks: Callable[[dict, object], list[str]]) -> tuple[dict, np.ndarray]:
+                plan_checks: Callable[[dict, object], dict[str, str]]) -> tuple[dict, np.ndarray]:
     """Track the plan (`problem`'s `solution`) in MuJoCo and re-plan along the way (see the
     module's docstring); `deadline` is the trial's own limit on time.monotonic(),
-    `plan_checks(trajectories, result)` the reasons a re-plan's plan fails the task's checks.
+    `plan_checks(trajectories, result)` the task's checks a re-plan's plan fails, by name.
     Returns the row's columns and the states at the knots (nx, N+1)."""
     cl, params = task.replay.closed_loop, task.replay.plant
     form, settings = condition.formulation, condition.solver
@@ -87,6 +90,7 @@ def closed_loop(task, condition, problem, solution: np.ndarray, x_init: np.ndarr
     current, start = plan(problem, solution), 0          # the plan in force, its knot 0
     release = release_knot(current, len(task.scene.pairs), task.success.force_tol_n)
     times, failed, rejected, cut, after_release = [], 0, 0, 0, 0
+    rejections = Counter()
     states = [plant.state()]
     for k in range(n):
         if k and k % cl.every_knots == 0 and n - k >= cl.min_knots and not (
@@ -102,10 +106,13 @@ def closed_loop(task, condition, problem, solution: np.ndarray, x_init: np.ndarr
                 times.append(res.wall_time_s)
                 after_release += k >= release
                 candidate = plan(rest, res.solution) if res.success else None
+                fails = plan_checks(candidate, res) if candidate is not None and \
+                    cl.accept == "checked" else {}
                 if candidate is None:
                     failed += 1
-                elif cl.accept == "checked" and plan_checks(candidate, res):
+                elif fails:
                     rejected += 1
+                    rejections.update(fails.keys())
                 else:
                     problem, solution, start, current = rest, res.solution, k, candidate
                     release = k + release_knot(current, len(task.scene.pairs),
@@ -122,7 +129,10 @@ def closed_loop(task, condition, problem, solution: np.ndarray, x_init: np.ndarr
     t = np.array(times)
     return {"closed_loop_success": bool(err <= tol), "closed_loop_final_error": err,
             "closed_loop_replans": len(times), "closed_loop_replans_failed": failed,
-            "closed_loop_replans_rejected": rejected, "closed_loop_replans_cut": cut,
+            "closed_loop_replans_rejected": rejected,
+            "closed_loop_rejections": ", ".join(f"{name} {n}"
+                                                for name, n in rejections.most_common()),
+            "closed_loop_replans_cut": cut,
             "closed_loop_replans_after_release": after_release,
             "closed_loop_replan_time_median_s": float(np.median(t)) if t.size else np.nan,
             "closed_loop_replan_time_max_s": float(t.max()) if t.size else np.nan,

@@ -1,14 +1,26 @@
 """The arm pushing kind's report layout `closed_loop`: the plans executed open loop and with
 re-plans (pipeline.tasks.arm_closed_loop). Per condition: the goals reached and the mean final
 error open loop and closed loop, over all plans and over the plans that pass every check; the
-re-plans per trial, those not solved and those rejected by the plan checks, and their solve time against the budget a real arm would
-give them (the time between re-plans)."""
+re-plans per trial, those not solved and those rejected by the plan checks (with the checks
+they failed, commonest first), and their solve time against the budget a real arm would give
+them (the time between re-plans)."""
 from __future__ import annotations
 
 import numpy as np
 import pandas as pd
 
 from pipeline.tasks.arm_execution_ways import reached
+
+
+def rejected_for(texts: pd.Series) -> dict[str, int]:
+    """How many rejected re-plans failed each check, summed over the rows'
+    `closed_loop_rejections` ('final_error 9, slack 2')."""
+    counts: dict[str, int] = {}
+    for text in texts.dropna():
+        for item in filter(None, str(text).split(", ")):
+            name, n = item.rsplit(" ", 1)
+            counts[name] = counts.get(name, 0) + int(n)
+    return counts
 
 
 def closed_loop_layout(df: pd.DataFrame, exp, heading: str = "##") -> list[str]:
@@ -20,8 +32,8 @@ def closed_loop_layout(df: pd.DataFrame, exp, heading: str = "##") -> list[str]:
              "the share solved within the time between re-plans.", "",
              "| condition | plans (pass) | open loop: reach | of passing | mean error | "
              "closed loop: reach | of passing | mean error | re-plans a trial | not solved | "
-             "rejected | solve median / max | within budget (s) |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "rejected | rejected for | solve median / max | within budget (s) |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for c in exp.conditions:
         d = df[df.condition == c.name]
         if d.empty or "closed_loop_success" not in d:
@@ -39,8 +51,20 @@ def closed_loop_layout(df: pd.DataFrame, exp, heading: str = "##") -> list[str]:
             count = count.to_numpy(float)
             cells.append("–" if np.isnan(count).all()    # rows from before the column
                          else f"{np.nansum(count) / max(np.nansum(replans), 1):.0%}")
+        cells.append(_reasons(d))
         cells += [f"{np.nanmedian(d['closed_loop_replan_time_median_s']):.2f} / "
                   f"{np.nanmax(d['closed_loop_replan_time_max_s']):.2f}",
                   f"{np.nanmean(d['closed_loop_replans_in_budget']):.0%} ({budget:g})"]
         lines.append("| " + " | ".join(cells) + " |")
     return lines + [""]
+
+
+def _reasons(d: pd.DataFrame, shown: int = 3) -> str:
+    """The commonest checks the rejected re-plans failed, each as a share of those re-plans
+    ('final_error 60%, slack 30%'); a dash for rows from before the column."""
+    if "closed_loop_rejections" not in d:
+        return "–"
+    counts = rejected_for(d["closed_loop_rejections"])
+    rejected = max(np.nansum(d["closed_loop_replans_rejected"].to_numpy(float)), 1)
+    top = sorted(counts.items(), key=lambda c: (-c[1], c[0]))[:shown]
+    return ", ".join(f"{name} {n / rejected:.0%}" for name, n in top) or "none"

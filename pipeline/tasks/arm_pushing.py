@@ -245,34 +245,44 @@ def evaluate(task: ArmPushingTask, traj: dict, geo: dict, goal: np.ndarray) -> d
 
 def judge(task: ArmPushingTask, res, m: dict) -> list[str]:
     """The reasons a plan fails (empty when it succeeds)."""
+    return list(failed_checks(task, res, m).values())
+
+
+def failed_checks(task: ArmPushingTask, res, m: dict) -> dict[str, str]:
+    """The checks a plan fails, by name (solver, final_error, final_speed, slack,
+    complementarity, phantom_force, friction, cone, penetration), each with its reason."""
     s = task.success
     rotation = task.scene.motion == "rotation"
     tol, unit = (s.angle_tol_rad, "rad") if rotation else (s.position_tol_m, "m")
-    checks = [
-        (res.success, f"solver: {res.status}"),
-        (m["box_final_error"] <= tol, f"final box error {m['box_final_error']:.2e} {unit} > {tol}"),
-        (m["box_final_speed"] <= s.speed_tol,
-         f"final box speed {m['box_final_speed']:.2e} > {s.speed_tol}"),
-        (m["slack_max"] <= s.slack_tol, f"slack {m['slack_max']:.2e} > {s.slack_tol}"),
-        (m["complementarity_max"] <= s.complementarity_tol,
-         f"phi * fn {m['complementarity_max']:.2e} > {s.complementarity_tol}"),
-        (m["phantom_force_max_n"] <= s.force_tol_n,
-         f"force {m['phantom_force_max_n']:.2e} N out of contact"),
-        (m["friction_violation_max_n"] <= s.force_tol_n,
-         f"friction law violated by {m['friction_violation_max_n']:.2e} N"),
-        (m["contact_cone_violation_max_n"] <= s.force_tol_n,
-         f"force {m['contact_cone_violation_max_n']:.2e} N outside the true contact's cone"),
-        (m["penetration_max"] <= s.penetration_tol,
-         f"tip inside the box by {m['penetration_max']:.2e} of its half side > "
-         f"{s.penetration_tol}"),
-    ]
-    return [msg for ok, msg in checks if not ok]
+    checks = {
+        "solver": (res.success, f"solver: {res.status}"),
+        "final_error": (m["box_final_error"] <= tol,
+                        f"final box error {m['box_final_error']:.2e} {unit} > {tol}"),
+        "final_speed": (m["box_final_speed"] <= s.speed_tol,
+                        f"final box speed {m['box_final_speed']:.2e} > {s.speed_tol}"),
+        "slack": (m["slack_max"] <= s.slack_tol, f"slack {m['slack_max']:.2e} > {s.slack_tol}"),
+        "complementarity": (m["complementarity_max"] <= s.complementarity_tol,
+                            f"phi * fn {m['complementarity_max']:.2e} > "
+                            f"{s.complementarity_tol}"),
+        "phantom_force": (m["phantom_force_max_n"] <= s.force_tol_n,
+                          f"force {m['phantom_force_max_n']:.2e} N out of contact"),
+        "friction": (m["friction_violation_max_n"] <= s.force_tol_n,
+                     f"friction law violated by {m['friction_violation_max_n']:.2e} N"),
+        "cone": (m["contact_cone_violation_max_n"] <= s.force_tol_n,
+                 f"force {m['contact_cone_violation_max_n']:.2e} N outside the true "
+                 f"contact's cone"),
+        "penetration": (m["penetration_max"] <= s.penetration_tol,
+                        f"tip inside the box by {m['penetration_max']:.2e} of its half side > "
+                        f"{s.penetration_tol}"),
+    }
+    return {name: msg for name, (ok, msg) in checks.items() if not ok}
 
 
-def plan_reasons(task: ArmPushingTask, goal: np.ndarray, traj: dict, res) -> list[str]:
-    """The reasons a plan (`plan`'s trajectories, its solve's result) fails the task's checks."""
+def plan_reasons(task: ArmPushingTask, goal: np.ndarray, traj: dict, res) -> dict[str, str]:
+    """The checks a plan (`plan`'s trajectories, its solve's result) fails, by name, with
+    their reasons."""
     geo = knot_geometry(task.scene, traj["q"], traj["v"], traj["q_box"], traj["v_box"])
-    return judge(task, res, evaluate(task, traj, geo, goal))
+    return failed_checks(task, res, evaluate(task, traj, geo, goal))
 
 
 def replay(task: ArmPushingTask, params: ArmReplayParams, traj: dict, x_init: np.ndarray,
