@@ -61,9 +61,10 @@ class ReplayLink:
 
 
 def replay(log: Path, make_stage: Callable, scale: float) -> list[dict]:
-    """Per control step that sent a command: the logged and the replayed command (m/s), and
-    whether the live solve was time-limited. `make_stage(link, clock)` builds the stage as the
-    trial did, its solves unlimited."""
+    """Per control step that sent a command: the logged and the replayed command (m/s),
+    whether the live solve was time-limited, and the replayed step's solver iterations (None
+    on a step that did not solve). `make_stage(link, clock)` builds the stage as the trial did,
+    its solves unlimited."""
     messages = list(read(log))
     steps = [i for i, (topic, _, _) in enumerate(messages) if topic == STEP]
     link, clock = ReplayLink(), ReplayClock(scale)
@@ -82,10 +83,12 @@ def replay(log: Path, make_stage: Callable, scale: float) -> list[dict]:
         if sent:
             clock.readings.append(seconds(sent[0].header.stamp))
         stage.start = record["start"]
-        before = len(link.sent)
+        before, rows = len(link.sent), len(stage.log.steps["t"])
         stage.step(record["now"], record["boundary"])
         if sent and len(link.sent) > before:
+            solved = len(stage.log.steps["t"]) > rows and stage.log.steps["solved"][-1]
             out.append({"logged": velocity(sent[0])[1], "replayed": link.sent[-1],
                         "time_limited": any(s in record["status"] for s in TIME_LIMITED),
-                        "phase": record["phase"]})
+                        "phase": record["phase"],
+                        "iterations": stage.log.steps["iterations"][-1] if solved else None})
     return out

@@ -60,5 +60,10 @@ def replay_main(argv: list[str]) -> int:
     diff = [float(np.max(np.abs(s["logged"] - s["replayed"]))) for s in steps[:limited]]
     print(f"{len(steps)} commands; compared up to the first time-limited solve: {limited}; "
           f"largest difference {max(diff, default=0.0):.3g} m/s")
+    iterations = np.array([s["iterations"] for s in steps if s["iterations"] is not None])
+    if iterations.size:  # what each step's solve needs on the trial's own measurements
+        print(f"{iterations.size} solves, unlimited: iterations a step median "
+              f"{np.median(iterations):.0f}, p90 {np.percentile(iterations, 90):.0f}, max "
+              f"{iterations.max()}; per step: {' '.join(str(int(i)) for i in iterations)}")
     return 0
 
