@@ -25,6 +25,35 @@ task:
     causes: null
     closed_loop: {every_knots: 1, min_knots: 2, until_release: false, replan_time_limit_s: 10.0,
                  accept: checked}
+anchors:
+  ipopt: &ipopt {name: ipopt, tol: 1.0e-6, max_iter: 3000, derivatives: compiled_stages, options: {mu_strategy: adaptive}}
+  stc: &stc {kind: stc, form: smooth, eps: 0.01, slack_weight: 1.0e4}
+  cc: &cc {kind: cc, slack_weight: 1.0e4}
+  # added on 2026-12-24 (after the full runs at 8d32fd7 and before the first run of these
+  # columns): the plan checks applied to a re-plan from its second knot on. A look at 10 goals
+  # of the STC column (closed_loop_rejections, and where each rejected re-plan keeps its slack)
+  # found every rejected re-plan failing on slack and phi * fn at its first step alone (1e-4 to
+  # 6e-3 there against at most 1e-5 on the later steps, the gap at its first knot 0.1-8 mm):
+  # the step that leaves the measured state, which the re-plan cannot change. Both columns
+  # declared together, on the same goals
+  after_first: &after_first
+    closed_loop: {every_knots: 1, min_knots: 2, until_release: false, replan_time_limit_s: 10.0,
+                  accept: checked_after_first_step}
+conditions:        # the base's two columns as they were, then the same with the new rule
+  - name: ipopt_stc_gap_rate
+    formulation: {kind: arm_cito, gap_rate: true, friction: *stc}
+    solver: *ipopt
+  - name: ipopt_cc_gap_rate
+    formulation: {kind: arm_cito, gap_rate: true, friction: *cc}
+    solver: *ipopt
+  - name: ipopt_stc_gap_rate_after_first
+    formulation: {kind: arm_cito, gap_rate: true, friction: *stc}
+    solver: *ipopt
+    task: {replay: *after_first}
+  - name: ipopt_cc_gap_rate_after_first
+    formulation: {kind: arm_cito, gap_rate: true, friction: *cc}
+    solver: *ipopt
+    task: {replay: *after_first}
 report:
   layout: closed_loop
   metrics: [replay_success, replay_final_error, closed_loop_success, closed_loop_final_error,

@@ -12,7 +12,7 @@ from pipeline.config import load_experiment
 from pipeline.tasks import arm_pushing
 from functools import partial
 
-from pipeline.tasks.arm_closed_loop import ClosedLoop, remaining_guess
+from pipeline.tasks.arm_closed_loop import ClosedLoop, after_first_step, remaining_guess
 from pipeline.tasks.arm_closed_loop import closed_loop as run_closed_loop
 from solvers.registry import get_solver
 
@@ -147,6 +147,26 @@ def test_a_checked_closed_loop_keeps_the_plan_when_the_replan_fails_the_checks(s
     assert set(m["closed_loop_rejections"].split(", ")) == {"phantom_force 1", "friction 1", "cone 1"}
     _, x_open = arm_pushing.replay(task, task.replay.plant, plan(problem, solution), x0, goal)
     assert x == pytest.approx(x_open)
+
+
+def test_checked_after_first_step_leaves_the_step_from_the_measured_state_out(still):
+    """A slack at the first step (where a re-plan leaves the measured state) fails the checks
+    as they are, and not from the second knot on; a slack later fails both."""
+    cond, problem, solution, x0, goal = still
+    task, traj = cond.task, plan(problem, solution)
+    first = {**traj, "s_0": np.r_[1.0, traj["s_0"][1:]]}
+    later = {**traj, "s_0": np.r_[traj["s_0"][:-1], 1.0]}
+    assert "slack" in arm_pushing.plan_reasons(task, goal, first, _solved())
+    assert "slack" not in arm_pushing.plan_reasons(task, goal, after_first_step(first), _solved())
+    assert "slack" in arm_pushing.plan_reasons(task, goal, after_first_step(later), _solved())
+    assert after_first_step(traj)["q"].shape == (6, task.horizon.n)
+    assert after_first_step(traj)["tau"].shape == (6, task.horizon.n - 1)
+
+
+def _solved():
+    """A solve result the solver check passes."""
+    from types import SimpleNamespace
+    return SimpleNamespace(success=True, status="Solve_Succeeded")
 
 
 def test_a_replans_measured_start_inside_the_box_is_not_a_plan_defect(still):

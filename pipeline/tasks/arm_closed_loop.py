@@ -3,8 +3,9 @@ tracked as in the open-loop replay (the same plant, task.replay.plant), and ever
 `every_knots` knots the NLP is re-solved from the measured state over the knots that remain (a
 shrinking horizon: the same formulation, goal and last knot time), started from the current
 plan's remaining knots with the measured state at its first; a re-plan that the solver does not
-solve (or, with `accept: checked`, whose plan fails the task's plan checks) leaves the current
-plan in force. The simulation waits while the solver runs; each
+solve (or, with `accept: checked`, whose plan fails the task's plan checks; with
+`checked_after_first_step`, fails them from its second knot on) leaves the current plan in
+force. The simulation waits while the solver runs; each
 re-plan's solve time is reported beside the budget a real arm would give it, the time between
 re-plans (every_knots * h).
 
@@ -12,7 +13,7 @@ Columns: `closed_loop_success` and `closed_loop_final_error` (m or rad from the 
 plan's last knot time, judged by the replay's tolerances), `closed_loop_replans` (solves
 started), `closed_loop_replans_failed` (not solved: the plan kept), `closed_loop_replans_cut`
 (re-plans left out because the trial's own time limit was near), `closed_loop_replans_rejected`
-(solved, but failing the plan checks, with `accept: checked`) and `closed_loop_rejections`
+(solved, but failing the plan checks the `accept` rule applies) and `closed_loop_rejections`
 (the checks those re-plans failed, with how many failed each, commonest first: 'final_error 9,
 slack 2'; a re-plan can fail several), the re-plans' solve time
 median and max (s) and `closed_loop_replans_in_budget` (the share solved within the budget).
@@ -44,10 +45,11 @@ class ClosedLoop(Strict):
     min_knots: int = Field(2, gt=0, description="no re-plan with fewer knots left")
     until_release: bool = Field(False, description=(
         "no re-plan from the release knot of the plan in force on"))
-    accept: Literal["solved", "checked"] = Field("solved", description=(
-        "which re-plans replace the plan in force: those the solver solves, or only those "
-        "whose plans also pass the task's plan checks (slacks, phantom forces, Coulomb's law, "
-        "the goal reached)"))
+    accept: Literal["solved", "checked", "checked_after_first_step"] = Field("solved", description=(
+        "which re-plans replace the plan in force: those the solver solves, only those whose "
+        "plans also pass the task's plan checks (slacks, phantom forces, Coulomb's law, the "
+        "goal reached), or only those that pass them from the plan's second knot on (its first "
+        "step leaves the measured state, which the re-plan cannot change)"))
     replan_time_limit_s: float = Field(gt=0, description="the solver's limit per re-plan (s)")
     margin_s: float = Field(10.0, ge=0, description=(
         "no re-plan once the trial's own time limit is nearer than this plus the re-plan's "
@@ -73,6 +75,12 @@ def remaining_guess(problem, solution: np.ndarray, from_knot: int,
         values[name] = w[cols[:, start:]]
     values["x"][:, 0] = state
     return values
+
+
+def after_first_step(trajectories: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+    """A plan's trajectories from its second knot on: every array's last axis runs over the
+    knots (N+1) or the stages (N), and loses its first entry."""
+    return {name: np.asarray(v)[..., 1:] for name, v in trajectories.items()}
 
 
 def closed_loop(task, condition, problem, solution: np.ndarray, x_init: np.ndarray,
@@ -106,8 +114,9 @@ def closed_loop(task, condition, problem, solution: np.ndarray, x_init: np.ndarr
                 times.append(res.wall_time_s)
                 after_release += k >= release
                 candidate = plan(rest, res.solution) if res.success else None
-                fails = plan_checks(candidate, res) if candidate is not None and \
-                    cl.accept == "checked" else {}
+                fails = {} if candidate is None or cl.accept == "solved" else plan_checks(
+                    after_first_step(candidate) if cl.accept == "checked_after_first_step"
+                    else candidate, res)
                 if candidate is None:
                     failed += 1
                 elif fails:
