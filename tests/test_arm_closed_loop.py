@@ -12,7 +12,7 @@ from pipeline.config import load_experiment
 from pipeline.tasks import arm_pushing
 from functools import partial
 
-from pipeline.tasks.arm_closed_loop import ClosedLoop, after_first_step, remaining_guess
+from pipeline.tasks.arm_closed_loop import ClosedLoop, after_first_step, past_goal, remaining_guess
 from pipeline.tasks.arm_closed_loop import closed_loop as run_closed_loop
 from solvers.registry import get_solver
 
@@ -110,7 +110,8 @@ def test_the_remaining_guess_slices_a_variable_repeated_within_a_stage():
 
 
 def test_the_closed_loop_layout_counts_goals_reached_open_and_closed_loop():
-    """Two plans, one passing: open loop reaches neither, closed loop both; 20 re-plans of
+    """Two plans, one passing: open loop reaches neither, closed loop the passing one and ends
+    beyond the other's goal; 20 re-plans of
     which 2 not solved and 1 rejected (for its final error and its slack); one trial's re-plans
     all within the 0.05 s budget, the other's none."""
     import pandas as pd
@@ -121,14 +122,15 @@ def test_the_closed_loop_layout_counts_goals_reached_open_and_closed_loop():
     df = pd.DataFrame({
         "condition": [cond.name] * 2, "success": [True, False],
         "replay_success": [False, False], "replay_final_error": [0.2, 0.1],
-        "closed_loop_success": [True, True], "closed_loop_final_error": [0.01, 0.03],
+        "closed_loop_success": [True, False], "closed_loop_final_error": [0.01, 0.03],
+        "closed_loop_past_goal": [False, True],
         "closed_loop_replans": [10, 10], "closed_loop_replans_failed": [2, 0],
         "closed_loop_replans_rejected": [1, 0],
         "closed_loop_rejections": ["final_error 1, slack 1", ""],
         "closed_loop_replan_time_median_s": [0.2, 0.4],
         "closed_loop_replan_time_max_s": [1.0, 3.0], "closed_loop_replans_in_budget": [1.0, 0.0]})
     text = "\n".join(closed_loop_layout(df, exp))
-    assert (f"| {cond.name} | 2 (1) | 0 | 0 | 0.15 | 2 | 1 | 0.02 | 10.0 | 10% | 5% | "
+    assert (f"| {cond.name} | 2 (1) | 0 | 0 | 0.15 | 1 | 1 | 0.02 | 1 of 1 | 10.0 | 10% | 5% | "
             "final_error 100%, slack 100% | 0.30 / 3.00 | 50% (0.05) |") in text
 
 
@@ -163,6 +165,14 @@ def test_checked_after_first_step_leaves_the_step_from_the_measured_state_out(st
     assert after_first_step(traj)["tau"].shape == (6, task.horizon.n - 1)
 
 
+def test_past_the_goal_is_beyond_it_along_the_way_from_the_start():
+    """On the hinge (rad) and on the table (m): beyond the goal, short of it, and sideways."""
+    assert past_goal(np.array([0.0]), np.array([0.6]), np.array([0.5]))
+    assert not past_goal(np.array([0.0]), np.array([0.4]), np.array([0.5]))
+    assert past_goal(np.array([0.0]), np.array([-0.6]), np.array([-0.5]))
+    assert not past_goal(np.zeros(2), np.array([0.5, 0.1]), np.array([0.5, 0.0]))
+
+
 def _solved():
     """A solve result the solver check passes."""
     from types import SimpleNamespace
@@ -193,4 +203,4 @@ def test_the_layout_marks_a_count_the_rows_do_not_have():
         "closed_loop_final_error": [0.01], "closed_loop_replans": [10],
         "closed_loop_replans_failed": [1], "closed_loop_replan_time_median_s": [0.2],
         "closed_loop_replan_time_max_s": [1.0], "closed_loop_replans_in_budget": [0.0]})
-    assert "| 10.0 | 10% | – | – | 0.20 / 1.00 |" in "\n".join(closed_loop_layout(df, exp))
+    assert "| – | 10.0 | 10% | – | – | 0.20 / 1.00 |" in "\n".join(closed_loop_layout(df, exp))

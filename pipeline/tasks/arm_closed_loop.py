@@ -10,7 +10,9 @@ re-plan's solve time is reported beside the budget a real arm would give it, the
 re-plans (every_knots * h).
 
 Columns: `closed_loop_success` and `closed_loop_final_error` (m or rad from the goal at the
-plan's last knot time, judged by the replay's tolerances), `closed_loop_replans` (solves
+plan's last knot time, judged by the replay's tolerances), `closed_loop_past_goal` (the box
+ended beyond the goal along its way from the start: a push can speed the box up, not brake
+it), `closed_loop_replans` (solves
 started), `closed_loop_replans_failed` (not solved: the plan kept), `closed_loop_replans_cut`
 (re-plans left out because the trial's own time limit was near), `closed_loop_replans_rejected`
 (solved, but failing the plan checks the `accept` rule applies) and `closed_loop_rejections`
@@ -77,6 +79,11 @@ def remaining_guess(problem, solution: np.ndarray, from_knot: int,
     return values
 
 
+def past_goal(start: np.ndarray, end: np.ndarray, goal: np.ndarray) -> bool:
+    """The box's pose `end` lies beyond `goal` along its way from `start` (m or rad)."""
+    return bool((end - goal) @ (goal - start) > 0)
+
+
 def after_first_step(trajectories: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
     """A plan's trajectories from its second knot on: every array's last axis runs over the
     knots (N+1) or the stages (N), and loses its first entry."""
@@ -137,6 +144,7 @@ def closed_loop(task, condition, problem, solution: np.ndarray, x_init: np.ndarr
     budget = cl.every_knots * h
     t = np.array(times)
     return {"closed_loop_success": bool(err <= tol), "closed_loop_final_error": err,
+            "closed_loop_past_goal": past_goal(x[12:12 + n_box, 0], x[12:12 + n_box, -1], goal),
             "closed_loop_replans": len(times), "closed_loop_replans_failed": failed,
             "closed_loop_replans_rejected": rejected,
             "closed_loop_rejections": ", ".join(f"{name} {n}"
@@ -149,7 +157,8 @@ def closed_loop(task, condition, problem, solution: np.ndarray, x_init: np.ndarr
             else np.nan}, x
 
 
-CLOSED_LOOP_METRICS = ("closed_loop_success", "closed_loop_final_error", "closed_loop_replans",
+CLOSED_LOOP_METRICS = ("closed_loop_success", "closed_loop_final_error", "closed_loop_past_goal",
+                       "closed_loop_replans",
                        "closed_loop_replans_failed", "closed_loop_replans_rejected",
                        "closed_loop_replans_cut",
                        "closed_loop_replans_after_release", "closed_loop_replan_time_median_s",

@@ -1,6 +1,7 @@
 """The arm pushing kind's report layout `closed_loop`: the plans executed open loop and with
 re-plans (pipeline.tasks.arm_closed_loop). Per condition: the goals reached and the mean final
-error open loop and closed loop, over all plans and over the plans that pass every check; the
+error open loop and closed loop, over all plans and over the plans that pass every check, and
+how many of the goals closed loop misses it ends beyond; the
 re-plans per trial, those not solved and those rejected by the plan checks (with the checks
 they failed, commonest first), and their solve time against the budget a real arm would give
 them (the time between re-plans)."""
@@ -31,9 +32,10 @@ def closed_loop_layout(df: pd.DataFrame, exp, heading: str = "##") -> list[str]:
              "check; then the re-plans, their solve time (the simulation waits for each) and "
              "the share solved within the time between re-plans.", "",
              "| condition | plans (pass) | open loop: reach | of passing | mean error | "
-             "closed loop: reach | of passing | mean error | re-plans a trial | not solved | "
+             "closed loop: reach | of passing | mean error | misses past the goal | "
+             "re-plans a trial | not solved | "
              "rejected | rejected for | solve median / max | within budget (s) |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for c in exp.conditions:
         d = df[df.condition == c.name]
         if d.empty or "closed_loop_success" not in d:
@@ -43,6 +45,7 @@ def closed_loop_layout(df: pd.DataFrame, exp, heading: str = "##") -> list[str]:
         for prefix in ("replay", "closed_loop"):
             hit, _, hit_ok, _, err = reached(d, prefix)
             cells += [f"{hit}", f"{hit_ok}", f"{err:.3g}"]
+        cells.append(_past_goal(d))
         replans = d["closed_loop_replans"].to_numpy(float)
         budget = cl.every_knots * c.task.horizon.h
         cells.append(f"{np.nanmean(replans):.1f}")
@@ -57,6 +60,15 @@ def closed_loop_layout(df: pd.DataFrame, exp, heading: str = "##") -> list[str]:
                   f"{np.nanmean(d['closed_loop_replans_in_budget']):.0%} ({budget:g})"]
         lines.append("| " + " | ".join(cells) + " |")
     return lines + [""]
+
+
+def _past_goal(d: pd.DataFrame) -> str:
+    """Of the goals closed loop misses, how many it ends beyond (a dash for rows from before
+    the column)."""
+    if "closed_loop_past_goal" not in d:
+        return "–"
+    missed = ~d["closed_loop_success"].astype(bool)
+    return f"{int(d.loc[missed, 'closed_loop_past_goal'].astype(bool).sum())} of {int(missed.sum())}"
 
 
 def _reasons(d: pd.DataFrame, shown: int = 3) -> str:
