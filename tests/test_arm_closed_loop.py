@@ -191,16 +191,21 @@ def test_a_replans_measured_start_inside_the_box_is_not_a_plan_defect(still):
 
 
 def test_the_layout_marks_a_count_the_rows_do_not_have():
-    """Rows from before `closed_loop_replans_rejected` existed: a dash, not 0%."""
+    """Rows from before `closed_loop_replans_rejected`, `closed_loop_rejections` and
+    `closed_loop_past_goal` existed: a dash, not 0% or 'none', also where another condition's
+    rows have the columns."""
     import pandas as pd
 
     from pipeline.tasks.arm_closed_loop_layout import closed_loop_layout
     exp = load_experiment(ROOT / "experiments" / "table1_closed_loop_friction.yaml")
     cond = exp.conditions[0]
-    df = pd.DataFrame({
-        "condition": [cond.name], "success": [True], "replay_success": [False],
-        "replay_final_error": [0.2], "closed_loop_success": [True],
-        "closed_loop_final_error": [0.01], "closed_loop_replans": [10],
-        "closed_loop_replans_failed": [1], "closed_loop_replan_time_median_s": [0.2],
-        "closed_loop_replan_time_max_s": [1.0], "closed_loop_replans_in_budget": [0.0]})
-    assert "| – | 10.0 | 10% | – | – | 0.20 / 1.00 |" in "\n".join(closed_loop_layout(df, exp))
+    old = {"condition": cond.name, "success": True, "replay_success": False,
+           "replay_final_error": 0.2, "closed_loop_success": False,
+           "closed_loop_final_error": 0.1, "closed_loop_replans": 10,
+           "closed_loop_replans_failed": 1, "closed_loop_replan_time_median_s": 0.2,
+           "closed_loop_replan_time_max_s": 1.0, "closed_loop_replans_in_budget": 0.0}
+    new = {**old, "condition": exp.conditions[1].name, "closed_loop_replans_rejected": 2,
+           "closed_loop_rejections": "slack 2", "closed_loop_past_goal": True}
+    text = "\n".join(closed_loop_layout(pd.DataFrame([old, new]), exp))
+    assert "| – | 10.0 | 10% | – | – | 0.20 / 1.00 |" in text
+    assert "| 1 of 1 | 10.0 | 10% | 20% | slack 100% | 0.20 / 1.00 |" in text

@@ -62,10 +62,15 @@ def closed_loop_layout(df: pd.DataFrame, exp, heading: str = "##") -> list[str]:
     return lines + [""]
 
 
+def _before_column(d: pd.DataFrame, column: str) -> bool:
+    """The condition's rows are from before `column` existed (other rows may have it)."""
+    return column not in d or d[column].isna().all()
+
+
 def _past_goal(d: pd.DataFrame) -> str:
     """Of the goals closed loop misses, how many it ends beyond (a dash for rows from before
     the column)."""
-    if "closed_loop_past_goal" not in d:
+    if _before_column(d, "closed_loop_past_goal"):
         return "–"
     missed = ~d["closed_loop_success"].astype(bool)
     return f"{int(d.loc[missed, 'closed_loop_past_goal'].astype(bool).sum())} of {int(missed.sum())}"
@@ -74,7 +79,7 @@ def _past_goal(d: pd.DataFrame) -> str:
 def _reasons(d: pd.DataFrame, shown: int = 3) -> str:
     """The commonest checks the rejected re-plans failed, each as a share of those re-plans
     ('final_error 60%, slack 30%'); a dash for rows from before the column."""
-    if "closed_loop_rejections" not in d:
+    if _before_column(d, "closed_loop_rejections"):
         return "–"
     counts = rejected_for(d["closed_loop_rejections"])
     rejected = max(np.nansum(d["closed_loop_replans_rejected"].to_numpy(float)), 1)
