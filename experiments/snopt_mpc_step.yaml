@@ -1,5 +1,6 @@
-# Does SNOPT (the paper's solver) fit the hardware stage's control period? A SNOPT hardware
-# condition is declared only where its step fits. This measures its warm-started MPC step
+# Does SNOPT (the paper's solver) fit the hardware stage's control period? (It does not: the
+# rig's snopt_paper* conditions, declared to measure it, stop 0.4 s in.) This measures its
+# warm-started MPC step
 # offline, beside IPOPT and the real-time iterations, on the hardware controller's NLP (hw_line's
 # model and weights, h = 0.3 s, N = 35). The plant is the MuJoCo plant with the simulated
 # rig's physics, its offline stand-in; the reference is one lap of hw_circle's circle,

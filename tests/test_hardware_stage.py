@@ -231,9 +231,11 @@ def test_a_short_line_against_the_simulated_rig_completes_and_tracks(tmp_path):
     assert len(tracked) > 5
     for st in steps[:limited]:
         np.testing.assert_allclose(st["replayed"], st["logged"], rtol=0, atol=1e-12)
-    # and each tracking step's solve takes the live solve's iterations
+    # and each tracking step's solve takes the live solve's iterations (a step that did not
+    # solve, as the one that enters tracking: None replayed, 0 logged)
     live = out.trajectories["step_iterations"][out.trajectories["step_phase"] == "track"]
-    assert [st["iterations"] for st in tracked] == list(live[:len(tracked)])
+    assert [st["iterations"] or 0 for st in tracked] == list(live[:len(tracked)])
+    assert sum(st["iterations"] is not None for st in tracked) > 5
     out.attachments[".mcap"].unlink()
     # its recording holds the block's path, the compute times and the tracking error
     record_hardware(tmp_path / "trial.rrd", "test", out.trajectories,
