@@ -97,9 +97,8 @@ def _log_steps(rec, steps, traj: dict[str, np.ndarray]) -> None:
                ["deadline missed"], [[220, 40, 40]], True)
     log_series(rec, "series/misses/solve", steps, traj["step_solve_failed"][None],
                ["solve failed"], [[120, 40, 160]], True)
-    if "step_iterations" in traj:  # trajectories written before 2026-12-24 have none
-        log_series(rec, "series/iterations", steps, traj["step_iterations"][None],
-                   ["solver iterations"], [[40, 110, 220]], True)
+    log_series(rec, "series/iterations", steps, traj["step_iterations"][None],
+               ["solver iterations"], [[40, 110, 220]], True)
     log_series(rec, "series/command", steps, traj["step_command"], ["vx", "vy"],
                [[200, 60, 60], [60, 160, 60]], True)
     t, phase = traj["step_time_s"], traj["step_phase"]
