@@ -63,7 +63,8 @@ def values_differ(a, b, rtol: float) -> bool:
 
 
 def known_irreproducible(reference_root: Path, experiment: str) -> dict[tuple[str, int], str]:
-    """(condition, trial) -> why, for the rows the reference folder's list names."""
+    """(condition, trial) -> why, for the rows the reference folder's list names; a condition
+    may be a shell-style pattern (`nlp_*`, `*`)."""
     path = Path(reference_root) / IRREPRODUCIBLE
     if not path.exists():
         return {}
@@ -109,6 +110,11 @@ def _select(df: pd.DataFrame, trials: int | None, only: str | None) -> pd.DataFr
     return df[keep]
 
 
+def _listed(irreproducible: dict[tuple[str, int], str], condition: str, trial: int) -> str | None:
+    return next((why for (pattern, t), why in irreproducible.items()
+                 if t == trial and fnmatch.fnmatchcase(condition, pattern)), None)
+
+
 def diff_trials(experiment: str, fresh: pd.DataFrame, reference: pd.DataFrame, *,
                 trials: int | None = None, only: str | None = None, rtol: float = 1e-6,
                 irreproducible: dict[tuple[str, int], str] | None = None) -> DiffResult:
@@ -128,8 +134,9 @@ def diff_trials(experiment: str, fresh: pd.DataFrame, reference: pd.DataFrame, *
             out.missing_fresh.append(idx)  # a retried row is no result yet
             continue
         new = fresh.loc[idx]
-        if idx in irreproducible:
-            out.irreproducible.append((*idx, irreproducible[idx]))
+        why = _listed(irreproducible, *idx)
+        if why is not None:
+            out.irreproducible.append((*idx, why))
             continue
         if cut_by_wall_clock(ref) or cut_by_wall_clock(new):
             out.wall_clock.append((*idx, f"fresh {new.get('status')}, reference "

@@ -47,11 +47,23 @@ from pipeline.tasks.arm_execution_ways import ways as execution_ways  # noqa: E4
 from pipeline.tasks.pushing.tracking import control_step_times, tracking_errors  # noqa: E402
 
 
+def stored(exp) -> tuple[Path, pd.DataFrame]:
+    """An experiment's folder and rows: its fresh run's, or its shipped reference's where it has
+    no fresh run (with the trajectory fields its figures draw, pipeline.figure_trajectories)."""
+    try:
+        return RESULTS / exp.name, load_table(RESULTS / exp.name)
+    except ResultsMissing:
+        return REFERENCE / exp.name, load_table(REFERENCE / exp.name)
+
+
+def stored_rows(exp) -> pd.DataFrame:
+    return stored(exp)[1]
+
+
 def episodes(yaml_path: str) -> tuple[str, dict[str, list[dict]]]:
     """Experiment name and, per condition in YAML order, the stored trajectories."""
     exp = load_experiment(yaml_path)
-    out = RESULTS / exp.name
-    table = load_table(out)
+    out, table = stored(exp)
     per = {}
     for c in exp.conditions:
         rows = table[(table.condition == c.name) & table.trajectory_file.notna()]
@@ -208,8 +220,7 @@ def paths(argv: list[str]) -> list[Path]:
     (RESULTS / name).mkdir(parents=True, exist_ok=True)
     for y in yaml_paths:
         exp = load_experiment(y)
-        table = load_table(RESULTS / exp.name)
-        rows = {r["condition"]: r for r in table.to_dict("records")}
+        rows = {r["condition"]: r for r in stored_rows(exp).to_dict("records")}
         exp_name, per = episodes(y)
         trajs = {c: ts[0] for c, ts in per.items() if ts}
         panels += [(exp_name, rows, trajs, pair) for pair in exp.report.compare]
@@ -244,7 +255,7 @@ def paths(argv: list[str]) -> list[Path]:
 
 def camera(yaml_path: str) -> list[Path]:
     exp = load_experiment(yaml_path)
-    table = load_table(RESULTS / exp.name).set_index("condition")
+    table = stored_rows(exp).set_index("condition")
     points: dict[str, dict[float, list]] = {}  # controller -> noise -> (latency, row)
     for c in exp.conditions:
         if c.name in table.index:
@@ -312,14 +323,6 @@ def execution(yaml_paths: list[str]) -> list[Path]:
     fig.suptitle("Table 1 plans: the box as planned, replayed, and replayed without each cause")
     fig.tight_layout(rect=(0, 0, 1, 1 - 0.3 / fig.get_figheight()))
     return _save(fig, "table1_execution")
-
-
-def stored_rows(exp) -> pd.DataFrame:
-    """An experiment's fresh rows, or its shipped reference's where it has no fresh run."""
-    try:
-        return load_table(RESULTS / exp.name)
-    except ResultsMissing:
-        return load_table(REFERENCE / exp.name)
 
 
 def ways(yaml_paths: list[str]) -> list[Path]:

@@ -3,6 +3,7 @@
 Usage: python -m pipeline.reference EXPERIMENT.yaml [--only PATTERN] [--out ROOT]
        [--reference ROOT] [--allow-dirty]
        python -m pipeline.reference EXPERIMENT.yaml --retabulate [--reference ROOT]
+       python -m pipeline.reference EXPERIMENT.yaml --trajectories [--out ROOT]
 
 The fresh run's rows (results/<name>/trials.parquet) must cover the YAML's whole matrix (every
 available condition selected by --only, trials 0..trials-1) and come from the code as it is
@@ -12,7 +13,9 @@ kept. The condition tables are rebuilt and `MANIFEST.json` records each file's s
 per regeneration, the commit, the machine, the date and the conditions; a test checks every
 reference against its manifest, so this is the only way results/reference/ changes.
 --retabulate rebuilds only the condition tables from the reference's own rows (after a fix to
-the report), and records that in the history too.
+the report), and records that in the history too. A reference also ships the trajectory fields
+its figures draw (pipeline.figure_trajectories); --trajectories adds them to a reference from
+the run that made its rows (each file's sha256 the one its row recorded).
 """
 from __future__ import annotations
 
@@ -29,6 +32,7 @@ import pandas as pd
 
 from pipeline.cli import REFERENCE, RESULTS
 from pipeline.config import ConfigError, load_experiment
+from pipeline import figure_trajectories
 from pipeline.diff import diff_trials, format_diff
 from pipeline.provenance import ROOT, code_folders, code_hash, cpu_model, git_commit, utc_now
 from pipeline.report import write_report
@@ -45,8 +49,9 @@ class ReferenceRefused(RuntimeError):
 
 
 def file_hashes(folder: Path) -> dict[str, str]:
-    return {name: hashlib.sha256((folder / name).read_bytes()).hexdigest()
-            for name in SHIPPED if (folder / name).exists()}
+    names = [n for n in SHIPPED if (folder / n).exists()] + \
+        figure_trajectories.shipped_files(folder)
+    return {name: hashlib.sha256((folder / name).read_bytes()).hexdigest() for name in names}
 
 
 def read_manifest(folder: Path) -> dict:
@@ -103,6 +108,9 @@ def regenerate(yaml_path: Path, fresh_root: Path, reference_root: Path, only: st
     names = {c.name for c in exp.select(only)}
     merged_skipped = {k: v for k, v in old_skipped.items() if k not in names} | \
         {k: v for k, v in skipped.items() if k in names}
+    figure_trajectories.drop(ref_dir, selected if only is not None else
+                             sorted(set(old.condition) if not old.empty else ()))
+    figure_trajectories.ship(rows, fresh_dir, ref_dir, exp.report.figures)
     _write_atomic(ref_dir / TABLE, lambda p: table.to_parquet(p, index=False))
     _write_atomic(ref_dir / SKIPPED_FILE, lambda p: p.write_text(json.dumps(merged_skipped,
                                                                             indent=2)))
@@ -130,6 +138,18 @@ def retabulate(yaml_path: Path, reference_root: Path, allow_dirty: bool) -> str:
     changed = sorted(name for name in after if before.get(name) != after[name])
     return f"{ref_dir}: tables rebuilt from its {len(table)} rows; changed: " + \
         (", ".join(changed) or "none")
+
+
+def add_trajectories(yaml_path: Path, fresh_root: Path, reference_root: Path,
+                     allow_dirty: bool) -> str:
+    """Ship the figure trajectories of a reference's own rows from the run that made them."""
+    exp = load_experiment(yaml_path)
+    ref_dir = reference_root / exp.name
+    _require_committed(yaml_path, allow_dirty)
+    table = load_table(ref_dir)
+    written = figure_trajectories.ship(table, fresh_root / exp.name, ref_dir, exp.report.figures)
+    _record(exp, ref_dir, {"trajectories": written, "from": str(fresh_root / exp.name)})
+    return f"{ref_dir}: {written} trajectory files shipped for {', '.join(exp.report.figures)}"
 
 
 def _require_committed(yaml_path: Path, allow_dirty: bool) -> None:
@@ -170,20 +190,31 @@ def main(argv: list[str] | None = None) -> int:
                     help="accept uncommitted code (the commit is recorded as '-dirty')")
     ap.add_argument("--retabulate", action="store_true",
                     help="rebuild the reference's tables from its own rows (no fresh run)")
+    ap.add_argument("--trajectories", action="store_true",
+                    help="ship the trajectories its figures draw from the run that made its rows")
     args = ap.parse_args(argv)
-    if args.retabulate and (args.only or args.out):
+    if args.retabulate and (args.only or args.out or args.trajectories):
         ap.error("--retabulate rebuilds every table of the reference from its own rows; "
-                 "it takes no --only or --out")
+                 "it takes no --only, --out or --trajectories")
+    if args.trajectories and args.only:
+        ap.error("--trajectories ships the files of every row of the reference; it takes no "
+                 "--only")
     reference_root = Path(args.reference) if args.reference else REFERENCE
+    fresh_root = Path(args.out) if args.out else RESULTS
     try:
-        print(retabulate(Path(args.file), reference_root, args.allow_dirty) if args.retabulate
-              else regenerate(Path(args.file), Path(args.out) if args.out else RESULTS,
-                              reference_root, args.only, args.allow_dirty))
+        if args.retabulate:
+            print(retabulate(Path(args.file), reference_root, args.allow_dirty))
+        elif args.trajectories:
+            print(add_trajectories(Path(args.file), fresh_root, reference_root,
+                                   args.allow_dirty))
+        else:
+            print(regenerate(Path(args.file), fresh_root, reference_root, args.only,
+                             args.allow_dirty))
     except ConfigError as exc:
         print("\n".join([f"{args.file}: {len(exc.errors)} error(s):", *exc.errors]),
               file=sys.stderr)
         return 2
-    except (ReferenceRefused, UnreadableResults) as exc:
+    except (ReferenceRefused, UnreadableResults, figure_trajectories.TrajectoryRefused) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
     return 0

@@ -1,4 +1,6 @@
 """`pipeline diff`: trial by trial against a reference, exit 1 naming what differs."""
+import fnmatch
+
 import pandas as pd
 import pytest
 import yaml
@@ -71,11 +73,12 @@ def test_a_row_listed_irreproducible_is_left_out_and_named(runs, capsys, tmp_pat
     ref.loc[(ref.condition == "ok") & (ref.trial == 1), "value"] += 1.0
     ref.to_parquet(tmp_path / "ref" / "probe" / TABLE)
     (tmp_path / "ref" / IRREPRODUCIBLE).write_text(
-        "probe:\n  - {condition: ok, trials: [1], reason: depends on the moon}\n")
+        "probe:\n  - {condition: o*, trials: [1], reason: depends on the moon}\n")
     code = main(["diff", str(DATA / "probe.yaml"), "--out", str(runs / "fresh"),
                  "--reference", str(tmp_path / "ref")])
     out = capsys.readouterr().out
-    assert code == 0 and "ok trial 1: depends on the moon" in out
+    assert code == 0 and "ok trial 1: depends on the moon" in out   # a pattern names it
+    assert "raises trial 1: depends" not in out
 
 
 def test_the_shipped_irreproducible_list_names_reference_rows():
@@ -83,7 +86,7 @@ def test_the_shipped_irreproducible_list_names_reference_rows():
     for experiment, entries in listed.items():
         table = pd.read_parquet(ROOT / "results" / "reference" / experiment / TABLE)
         for e in entries:
-            rows = table[table.condition == e["condition"]]
+            rows = table[[fnmatch.fnmatchcase(c, e["condition"]) for c in table.condition]]
             assert set(e["trials"]) <= set(rows.trial), (experiment, e)
             assert e["reason"].strip()
 

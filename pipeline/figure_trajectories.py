@@ -1,0 +1,89 @@
+"""The trajectory fields each figure draws, shipped with a reference so that every figure can
+be drawn from results/reference/ alone.
+
+A reference keeps, of each of its rows' trajectory files, the fields that its experiment's
+figures (`report.figures`) draw, in float32 where they are floating point, compressed, under
+results/reference/<experiment>/trajectories/. A file ships only from the run that made the
+row: its sha256 must be the one the row recorded (`files_sha256`).
+"""
+from __future__ import annotations
+
+import json
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+# figure file -> the trajectory fields it reads (pipeline.figures)
+FIELDS = {
+    "fig3.png": ("solve_time_s", "initial_solve", "x_rollout", "x_ref"),
+    "fig4a.png": ("x_rollout", "x_ref"),
+    "fig5.png": ("x_ref", "block_true", "pusher_true", "pushes"),
+    "fig6.png": ("x_ref", "block_true", "pusher_true", "pushes"),
+}
+FOLDER = "trajectories"
+
+
+class TrajectoryRefused(RuntimeError):
+    """A trajectory file cannot ship with the reference; the message says which and why."""
+
+
+def fields_for(figures: list[str]) -> tuple[str, ...]:
+    """The fields, in a stable order, that the figures named draw (none: ship no files)."""
+    return tuple(dict.fromkeys(f for fig in figures for f in FIELDS.get(fig, ())))
+
+
+def recorded_sha256(row) -> str | None:
+    """The sha256 the row recorded for its trajectory file, if it recorded one."""
+    text = row.get("files_sha256")
+    if not isinstance(text, str) or not isinstance(row.get("trajectory_file"), str):
+        return None
+    return json.loads(text).get(row["trajectory_file"])
+
+
+def ship(rows: pd.DataFrame, fresh_dir: Path, ref_dir: Path, figures: list[str]) -> int:
+    """Write the figure fields of each row's trajectory file from `fresh_dir` into `ref_dir`,
+    after checking the file is the one the row recorded; return how many were written."""
+    fields = fields_for(figures)
+    if not fields:
+        return 0
+    from pipeline.trial import file_sha256
+    written = 0
+    for row in rows.to_dict("records"):
+        name = row.get("trajectory_file")
+        if not isinstance(name, str):
+            continue
+        source = fresh_dir / name
+        want = recorded_sha256(row)
+        if not source.exists():
+            raise TrajectoryRefused(f"{source}: missing; a figure of {ref_dir.name} draws it")
+        if want is None or file_sha256(source) != want:
+            raise TrajectoryRefused(f"{source}: not the file its row recorded (files_sha256); "
+                                    "trajectories ship only from the run that made the rows")
+        with np.load(source) as full:
+            kept = {k: _compact(full[k]) for k in fields if k in full}
+        target = ref_dir / name
+        target.parent.mkdir(parents=True, exist_ok=True)
+        np.savez_compressed(target, **kept)
+        written += 1
+    return written
+
+
+def drop(ref_dir: Path, conditions: list[str]) -> None:
+    """Remove the shipped trajectories of `conditions` (before their rows are replaced)."""
+    folder = ref_dir / FOLDER
+    for c in conditions:
+        for f in folder.glob(f"{c}__trial*.npz"):
+            f.unlink()
+    if folder.exists() and not any(folder.iterdir()):
+        shutil.rmtree(folder)
+
+
+def shipped_files(ref_dir: Path) -> list[str]:
+    """The shipped trajectory files, relative to the reference folder, sorted."""
+    return sorted(str(p.relative_to(ref_dir)) for p in (ref_dir / FOLDER).glob("*.npz"))
+
+
+def _compact(a: np.ndarray) -> np.ndarray:
+    return a.astype(np.float32) if np.issubdtype(a.dtype, np.floating) else a
