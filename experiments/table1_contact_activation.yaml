@@ -187,7 +187,7 @@ conditions:
   # weights, each solve from the previous solution. Every failure of the two IPOPT columns is
   # a converged plan paying slack to push from a distance; a low weight first lets the plan
   # find a push that the rising weight then draws into contact. Chosen on the 9 goals that
-  # ipopt_with_ca fails, among three schedules tried once each (a scratch script): factors
+  # ipopt_with_ca fails, among three schedules tried once each (by a one-off script): factors
   # 1e-3, 1e-2, 1e-1 rescued 5 of the 9, 1e-2 alone 4, 1e-4 then 1e-2 7 (trials 0 and 88
   # still fail). Declared here for both sides before its first full run on the 100 goals.
   - name: ipopt_with_ca_slack_homotopy

@@ -67,6 +67,11 @@ def episodes(yaml_path: str) -> tuple[str, dict[str, list[dict]]]:
     per = {}
     for c in exp.conditions:
         rows = table[(table.condition == c.name) & table.trajectory_file.notna()]
+        missing = [f for f in rows.trajectory_file if not (out / f).exists()]
+        if missing:
+            raise FileNotFoundError(f"{out / missing[0]} (and {len(missing) - 1} more) missing: "
+                                    f"run the experiment, or regenerate its reference "
+                                    f"(make reference EXP={exp.name})")
         per[c.name] = [dict(np.load(out / f)) for f in rows.trajectory_file]
     return exp.name, per
 

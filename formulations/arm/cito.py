@@ -21,7 +21,8 @@ text instead: (2e) is replaced by the on-STCs (5a), (6a), the off-STCs (5b), (6b
 a pair whose triggers are all zero is free of any complementarity row. The tip's centre stays outside the box grown by the tip radius, the link
 frames above the table, the box at its goal at the last knot with its speed (the norm of
 its velocity) within a bound. With `gap_rate` a force also needs the gap not to close over its
-step: fn_{k+1} (phi_k - phi_{k+1}) <= s, the pair's slack. With `position_update: trapezoidal`
+step: fn_{k+1} (phi_k - phi_{k+1}) <= s, the pair's slack. With `landing_speed_mps` v a gap
+closes over a step by at most h v plus what is left of it: phi_k - phi_{k+1} <= h v + phi_{k+1}. With `position_update: trapezoidal`
 every position update (the arm's joints and the box's) is q_{k+1} = q_k + h (v_k + v_{k+1}) / 2:
 under a constant deceleration (Coulomb's support friction) the box's slide is then Coulomb's
 distance, where backward Euler's falls h v0 / 2 short from the speed v0; the arm's follows the
@@ -102,6 +103,12 @@ class ArmCitoFormulation(Strict):
         "`position_update: trapezoidal`, whose end velocities are not the step's displacement "
         "rate, also fn_{k+1} n . (v_point - v_tip)_{k+1} <= s: no force on a box whose point "
         "leaves the tip at the step's end (an elastic throw)"))
+    landing_speed_mps: float | None = Field(None, gt=0, description=(
+        "the tip's approach to a face: per pair and step, phi_k - phi_{k+1} <= h v + "
+        "phi_{k+1} (m), so a gap closes over a step by at most h v (v this speed, m/s) plus "
+        "the gap left at its end: the tip slows as it nears a face and meets it at no more "
+        "than v, where an unplanned impact of the arm's momentum would otherwise push the box "
+        "(a gap that opens, or stays, is free)"))
     position_update: Literal["backward_euler", "trapezoidal"] = Field(
         "backward_euler", description=(
             "every position update (arm and box): backward Euler as (2b), q_{k+1} = q_k + h "
@@ -266,11 +273,14 @@ def _add_stage(b: NlpBuilder, cfg: ArmCitoFormulation, scene: ArmScene, h: float
         phi = geo.pair_distance(scene, pair, tip_centre(), qb1)
         b.at_least(phi)                                   # (2d)
         slip_velocity = v_tip - geo.box_point_velocity(scene, qb1, vb1, point)
+        if cfg.gap_rate or cfg.landing_speed_mps is not None:
+            phi_start = geo.pair_distance(scene, pair, geo.tip(scene, q0)[0], qb0)
         if cfg.gap_rate:
-            add_gap_rate(b, fn, geo.pair_distance(scene, pair, geo.tip(scene, q0)[0], qb0),
-                         phi, slack)
+            add_gap_rate(b, fn, phi_start, phi, slack)
             if cfg.position_update == "trapezoidal":
                 b.at_most(fn * -ca.dot(normal, slip_velocity) - slack)   # no force separating
+        if cfg.landing_speed_mps is not None:
+            b.at_most(phi_start - 2 * phi - h * cfg.landing_speed_mps)   # a soft landing
         if cfg.activation.complementarity == "replaced" and cfg.activation.triggered:
             _add_activation_as_written(b, cfg.activation, normal, goal, qb1, start_box, scene,
                                        phi, fn, slack)
@@ -395,6 +405,8 @@ def label(cfg: ArmCitoFormulation) -> str:
         parts.append("tip-variables")
     if cfg.gap_rate:
         parts.append("gap-rate")
+    if cfg.landing_speed_mps is not None:
+        parts.append(f"landing-{cfg.landing_speed_mps:g}")
     if cfg.position_update == "trapezoidal":
         parts.append("trapezoidal")
     if cfg.gaps == "explicit":
