@@ -3,8 +3,10 @@ be drawn from results/reference/ alone.
 
 A reference keeps, of each of its rows' trajectory files, the fields that its experiment's
 figures (`report.figures`) draw, in float32 where they are floating point, compressed, under
-results/reference/<experiment>/trajectories/. A file ships only from the run that made the
-row: its sha256 must be the one the row recorded (`files_sha256`).
+results/reference/<experiment>/trajectories/. A path drawn as a line is thinned along its
+last (time) axis to at most the samples given, its last sample kept (the rig's truth at 1 kHz:
+one sample in 27 on the circle). A file ships only from the run that made the row: its sha256
+must be the one the row recorded (`files_sha256`).
 """
 from __future__ import annotations
 
@@ -15,12 +17,16 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-# figure file -> the trajectory fields it reads (pipeline.figures)
+PATH_SAMPLES = 2000   # a drawn path's samples at most
+_PATHS = {"x_ref": PATH_SAMPLES, "block_true": PATH_SAMPLES, "pusher_true": PATH_SAMPLES,
+          "pushes": None}
+# figure file -> the trajectory fields it reads (pipeline.figures), each with the samples
+# kept at most (None: all)
 FIELDS = {
-    "fig3.png": ("solve_time_s", "initial_solve", "x_rollout", "x_ref"),
-    "fig4a.png": ("x_rollout", "x_ref"),
-    "fig5.png": ("x_ref", "block_true", "pusher_true", "pushes"),
-    "fig6.png": ("x_ref", "block_true", "pusher_true", "pushes"),
+    "fig3.png": {"solve_time_s": None, "initial_solve": None, "x_rollout": None, "x_ref": None},
+    "fig4a.png": {"x_rollout": None, "x_ref": None},
+    "fig5.png": _PATHS,
+    "fig6.png": _PATHS,
 }
 FOLDER = "trajectories"
 
@@ -29,9 +35,15 @@ class TrajectoryRefused(RuntimeError):
     """A trajectory file cannot ship with the reference; the message says which and why."""
 
 
-def fields_for(figures: list[str]) -> tuple[str, ...]:
-    """The fields, in a stable order, that the figures named draw (none: ship no files)."""
-    return tuple(dict.fromkeys(f for fig in figures for f in FIELDS.get(fig, ())))
+def fields_for(figures: list[str]) -> dict[str, int | None]:
+    """The fields that the figures named draw, each with the samples kept at most (the most
+    any of them asks for); empty: ship no files."""
+    out: dict[str, int | None] = {}
+    for fig in figures:
+        for name, most in FIELDS.get(fig, {}).items():
+            all_of = most is None or (name in out and out[name] is None)
+            out[name] = None if all_of else max(out.get(name, 0), most)
+    return out
 
 
 def recorded_sha256(row) -> str | None:
@@ -62,7 +74,8 @@ def ship(rows: pd.DataFrame, fresh_dir: Path, ref_dir: Path, figures: list[str])
             raise TrajectoryRefused(f"{source}: not the file its row recorded (files_sha256); "
                                     "trajectories ship only from the run that made the rows")
         with np.load(source) as full:
-            kept = {k: _compact(full[k]) for k in fields if k in full}
+            kept = {k: _compact(_thinned(full[k], most)) for k, most in fields.items()
+                    if k in full}
         target = ref_dir / name
         target.parent.mkdir(parents=True, exist_ok=True)
         np.savez_compressed(target, **kept)
@@ -83,6 +96,15 @@ def drop(ref_dir: Path, conditions: list[str]) -> None:
 def shipped_files(ref_dir: Path) -> list[str]:
     """The shipped trajectory files, relative to the reference folder, sorted."""
     return sorted(str(p.relative_to(ref_dir)) for p in (ref_dir / FOLDER).glob("*.npz"))
+
+
+def _thinned(a: np.ndarray, most: int | None) -> np.ndarray:
+    """`a` with every k-th sample along its last axis, and its last, so that at most `most`
+    (+1) remain."""
+    if most is None or a.ndim == 0 or a.shape[-1] <= most:
+        return a
+    keep = np.unique(np.r_[np.arange(0, a.shape[-1], -(-a.shape[-1] // most)), a.shape[-1] - 1])
+    return a[..., keep]
 
 
 def _compact(a: np.ndarray) -> np.ndarray:

@@ -18,7 +18,7 @@ def drawn(tmp_path, monkeypatch):
     spec["report"] = {"figures": ["probe.png"]}
     path = tmp_path / "probe.yaml"
     path.write_text(yaml.safe_dump(spec))
-    monkeypatch.setitem(figure_trajectories.FIELDS, "probe.png", ("value",))
+    monkeypatch.setitem(figure_trajectories.FIELDS, "probe.png", {"value": None})
     run_experiment(load_experiment(path), tmp_path / "fresh" / "probe", only="ok", quiet=True)
     return path
 
@@ -47,3 +47,13 @@ def test_trajectories_ship_only_from_the_run_that_made_the_rows(drawn, tmp_path)
     with pytest.raises(figure_trajectories.TrajectoryRefused,
                        match="ok__trial0001.npz: not the file its row recorded"):
         add_trajectories(drawn, tmp_path / "fresh", ref, allow_dirty=True)
+
+
+def test_a_drawn_path_is_thinned_to_its_samples_and_keeps_its_last():
+    path = np.arange(3 * 5001.0).reshape(3, 5001)
+    thin = figure_trajectories._thinned(path, 2000)
+    assert thin.shape[1] <= 2001 and thin[:, 0] == pytest.approx(path[:, 0])
+    assert thin[:, -1] == pytest.approx(path[:, -1])
+    assert figure_trajectories._thinned(path, None) is path
+    assert figure_trajectories.fields_for(["fig3.png", "fig5.png"])["x_ref"] is None  # all
+    assert figure_trajectories.fields_for(["fig5.png"])["block_true"] == 2000

@@ -70,13 +70,18 @@ def test_the_title_stays_above_the_panels(tmp_path, monkeypatch):
               "table1_closed_loop_activation.yaml", "table1_friction.yaml",
               "table1_gap_rate_friction.yaml", "table1_closed_loop_friction.yaml"],
      (800, 350)),
-])
-def test_the_figures_drawn_from_rows_render_from_the_shipped_references(
+    ("fig3", ["fig3_line.yaml", "fig3_eight.yaml"], (1200, 900)),
+    ("fig4", ["fig3_eight.yaml"], (1000, 1000)),
+    ("paths", ["fig5", "hw_line.yaml", "hw_circle.yaml"], (1500, 500)),
+    ("paths", ["fig6", "hw_letters.yaml"], (1500, 500)),
+], ids=["candidates", "ways", "fig3", "fig4a", "fig5", "fig6"])
+def test_the_paper_figures_render_from_the_shipped_references(
         tmp_path, monkeypatch, figure, args, size):
-    """With no fresh run (results/ empty), a figure drawn from rows alone reads the shipped
-    reference and is written at a size that reads on a page."""
+    """With no fresh run (results/ empty), each figure reads the shipped reference's rows and
+    the trajectory fields it ships, and is written at a size that reads on a page."""
     monkeypatch.setattr(figures, "RESULTS", tmp_path)
-    written = figures.FIGURES[figure]([str(ROOT / "experiments" / a) for a in args])
+    written = figures.FIGURES[figure]([str(ROOT / "experiments" / a) if a.endswith(".yaml")
+                                       else a for a in args])
     png = next(p for p in written if p.suffix == ".png")
     assert png.parent == tmp_path and all(p.exists() for p in written)
     width, height = Image.open(png).size
