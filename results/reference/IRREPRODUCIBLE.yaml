@@ -15,3 +15,15 @@ qs_planning:
       out in the reference and stopped by iterations in a run here, 56 the other way round,
       8 (12.5 s and converged in the reference) timed out in a run with both cores loaded;
       the others ran longer than half the limit.
+hw_line: &real_time
+  - condition: "*"
+    trials: [0]
+    reason: >
+      A hardware trial runs in real time against the simulated rig: the controller acts on the
+      poses that reached it by each period's deadline, so the path, every metric and whether a
+      stop rule fires depend on the machine's load. Over two full runs (765ea98, 6d0a373) the
+      real-time iterations and the tracking variant's second form kept every outcome; the
+      paper's controller by IPOPT (30 and 15 Hz) changed on five of twelve trials, the first
+      tracking form on one of six (docs/results.md, "Fig. 4(b), 5, 6").
+hw_circle: *real_time
+hw_letters: *real_time
