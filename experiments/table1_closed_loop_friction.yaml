@@ -39,6 +39,16 @@ anchors:
   after_first: &after_first
     closed_loop: {every_knots: 1, min_knots: 2, until_release: false, replan_time_limit_s: 10.0,
                   accept: checked_after_first_step}
+  # added on 2026-12-24 (at the commit that adds `hover_gap_m`, before the first run of these
+  # columns): no hovering, the tip on the face or at least 3 mm off it (phi (d - phi) <= s).
+  # What it answers: on the look's goals the plans coast between a one-step kick and a
+  # one-step catch with the tip 0.01-0.17 mm off the face, and the MuJoCo replay's contact
+  # force grows to 0.3 N over that coast where the plan has none; the box then coasts 1.16-1.27x
+  # the plan's speed. Looked at on 10 goals of seed 7 (checked after the first step): closed
+  # loop STC 5 of 10 against 6 without, CC 8 against 3. A soft landing (`landing_speed_mps`
+  # 0.02 and 0.005 m/s) removed the 15 N impact at the kick and reached 4 of 10 (STC): not
+  # declared. 3 mm was set before the look (a round figure well above its 0.17 mm), not tuned
+  no_hover: &no_hover {kind: arm_cito, gap_rate: true, hover_gap_m: 0.003}
 conditions:        # the base's two columns as they were, then the same with the new rule
   - name: ipopt_stc_gap_rate
     formulation: {kind: arm_cito, gap_rate: true, friction: *stc}
@@ -52,6 +62,14 @@ conditions:        # the base's two columns as they were, then the same with the
     task: {replay: *after_first}
   - name: ipopt_cc_gap_rate_after_first
     formulation: {kind: arm_cito, gap_rate: true, friction: *cc}
+    solver: *ipopt
+    task: {replay: *after_first}
+  - name: ipopt_stc_gap_rate_no_hover
+    formulation: {<<: *no_hover, friction: *stc}
+    solver: *ipopt
+    task: {replay: *after_first}
+  - name: ipopt_cc_gap_rate_no_hover
+    formulation: {<<: *no_hover, friction: *cc}
     solver: *ipopt
     task: {replay: *after_first}
 report:

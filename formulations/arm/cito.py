@@ -22,7 +22,8 @@ a pair whose triggers are all zero is free of any complementarity row. The tip's
 frames above the table, the box at its goal at the last knot with its speed (the norm of
 its velocity) within a bound. With `gap_rate` a force also needs the gap not to close over its
 step: fn_{k+1} (phi_k - phi_{k+1}) <= s, the pair's slack. With `landing_speed_mps` v a gap
-closes over a step by at most h v plus what is left of it: phi_k - phi_{k+1} <= h v + phi_{k+1}. With `position_update: trapezoidal`
+closes over a step by at most h v plus what is left of it: phi_k - phi_{k+1} <= h v + phi_{k+1};
+with `hover_gap_m` d the tip is on a face or at least d off it: phi (d - phi) <= s. With `position_update: trapezoidal`
 every position update (the arm's joints and the box's) is q_{k+1} = q_k + h (v_k + v_{k+1}) / 2:
 under a constant deceleration (Coulomb's support friction) the box's slide is then Coulomb's
 distance, where backward Euler's falls h v0 / 2 short from the speed v0; the arm's follows the
@@ -109,6 +110,11 @@ class ArmCitoFormulation(Strict):
         "the gap left at its end: the tip slows as it nears a face and meets it at no more "
         "than v, where an unplanned impact of the arm's momentum would otherwise push the box "
         "(a gap that opens, or stays, is free)"))
+    hover_gap_m: float | None = Field(None, gt=0, description=(
+        "no hovering: per pair and knot the tip is on the face or at least this far (m) from "
+        "it, phi (d - phi) <= s (the pair's slack), where a plan that keeps the tip a "
+        "fraction of a millimetre off a face it does not push is, to an arm tracking it within "
+        "millimetres, pushing it"))
     position_update: Literal["backward_euler", "trapezoidal"] = Field(
         "backward_euler", description=(
             "every position update (arm and box): backward Euler as (2b), q_{k+1} = q_k + h "
@@ -281,6 +287,8 @@ def _add_stage(b: NlpBuilder, cfg: ArmCitoFormulation, scene: ArmScene, h: float
                 b.at_most(fn * -ca.dot(normal, slip_velocity) - slack)   # no force separating
         if cfg.landing_speed_mps is not None:
             b.at_most(phi_start - 2 * phi - h * cfg.landing_speed_mps)   # a soft landing
+        if cfg.hover_gap_m is not None:
+            b.at_most(phi * (cfg.hover_gap_m - phi) - slack)            # on the face or clear
         if cfg.activation.complementarity == "replaced" and cfg.activation.triggered:
             _add_activation_as_written(b, cfg.activation, normal, goal, qb1, start_box, scene,
                                        phi, fn, slack)
@@ -407,6 +415,8 @@ def label(cfg: ArmCitoFormulation) -> str:
         parts.append("gap-rate")
     if cfg.landing_speed_mps is not None:
         parts.append(f"landing-{cfg.landing_speed_mps:g}")
+    if cfg.hover_gap_m is not None:
+        parts.append(f"hover-gap-{cfg.hover_gap_m:g}")
     if cfg.position_update == "trapezoidal":
         parts.append("trapezoidal")
     if cfg.gaps == "explicit":
