@@ -17,6 +17,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from pipeline.trial import file_sha256
+
 PATH_SAMPLES = 2000   # a drawn path's samples at most
 _PATHS = {"x_ref": PATH_SAMPLES, "block_true": PATH_SAMPLES, "pusher_true": PATH_SAMPLES,
           "pushes": None}
@@ -60,7 +62,6 @@ def ship(rows: pd.DataFrame, fresh_dir: Path, ref_dir: Path, figures: list[str])
     fields = fields_for(figures)
     if not fields:
         return 0
-    from pipeline.trial import file_sha256
     written = 0
     for row in rows.to_dict("records"):
         name = row.get("trajectory_file")
