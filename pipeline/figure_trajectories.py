@@ -10,14 +10,13 @@ must be the one the row recorded (`files_sha256`).
 """
 from __future__ import annotations
 
-import json
 import shutil
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
-from pipeline.trial import file_sha256
+from pipeline.trial import file_intact
 
 PATH_SAMPLES = 2000   # a drawn path's samples at most
 _PATHS = {"x_ref": PATH_SAMPLES, "block_true": PATH_SAMPLES, "pusher_true": PATH_SAMPLES,
@@ -48,14 +47,6 @@ def fields_for(figures: list[str]) -> dict[str, int | None]:
     return out
 
 
-def recorded_sha256(row) -> str | None:
-    """The sha256 the row recorded for its trajectory file, if it recorded one."""
-    text = row.get("files_sha256")
-    if not isinstance(text, str) or not isinstance(row.get("trajectory_file"), str):
-        return None
-    return json.loads(text).get(row["trajectory_file"])
-
-
 def ship(rows: pd.DataFrame, fresh_dir: Path, ref_dir: Path, figures: list[str]) -> int:
     """Write the figure fields of each row's trajectory file from `fresh_dir` into `ref_dir`,
     after checking the file is the one the row recorded; return how many were written."""
@@ -68,10 +59,9 @@ def ship(rows: pd.DataFrame, fresh_dir: Path, ref_dir: Path, figures: list[str])
         if not isinstance(name, str):
             continue
         source = fresh_dir / name
-        want = recorded_sha256(row)
         if not source.exists():
             raise TrajectoryRefused(f"{source}: missing; a figure of {ref_dir.name} draws it")
-        if want is None or file_sha256(source) != want:
+        if not file_intact(fresh_dir, row, name):
             raise TrajectoryRefused(f"{source}: not the file its row recorded (files_sha256); "
                                     "trajectories ship only from the run that made the rows")
         with np.load(source) as full:
@@ -84,10 +74,11 @@ def ship(rows: pd.DataFrame, fresh_dir: Path, ref_dir: Path, figures: list[str])
     return written
 
 
-def drop(ref_dir: Path, conditions: list[str]) -> None:
-    """Remove the shipped trajectories of `conditions` (before their rows are replaced)."""
+def drop(ref_dir: Path, conditions: list[str] | None) -> None:
+    """Remove the shipped trajectories of `conditions` (None: of every condition) before their
+    rows are replaced."""
     folder = ref_dir / FOLDER
-    for c in conditions:
+    for c in conditions if conditions is not None else ["*"]:
         for f in folder.glob(f"{c}__trial*.npz"):
             f.unlink()
     if folder.exists() and not any(folder.iterdir()):

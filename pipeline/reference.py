@@ -108,8 +108,7 @@ def regenerate(yaml_path: Path, fresh_root: Path, reference_root: Path, only: st
     names = {c.name for c in exp.select(only)}
     merged_skipped = {k: v for k, v in old_skipped.items() if k not in names} | \
         {k: v for k, v in skipped.items() if k in names}
-    figure_trajectories.drop(ref_dir, selected if only is not None else
-                             sorted(set(old.condition) if not old.empty else ()))
+    figure_trajectories.drop(ref_dir, selected if only is not None else None)
     figure_trajectories.ship(rows, fresh_dir, ref_dir, exp.report.figures)
     _write_atomic(ref_dir / TABLE, lambda p: table.to_parquet(p, index=False))
     _write_atomic(ref_dir / SKIPPED_FILE, lambda p: p.write_text(json.dumps(merged_skipped,

@@ -21,7 +21,7 @@ import pyarrow.feather as feather
 
 from pipeline.provenance import code_hash
 from pipeline.statuses import RETRIED
-from pipeline.trial import file_sha256
+from pipeline.trial import file_intact
 
 TABLE = "trials.parquet"
 DAMAGED = "damaged"
@@ -66,9 +66,8 @@ class Store:
             return False
         if row.get("status") in RETRIED:
             return False
-        files = json.loads(row.get("files_sha256") or "{}")
-        return all((self.root / name).is_file() and file_sha256(self.root / name) == digest
-                   for name, digest in files.items())
+        return all(file_intact(self.root, row, name)
+                   for name in json.loads(row.get("files_sha256") or "{}"))
 
     def set_aside_damaged(self, keys: list[str]) -> list[Path]:
         """Move the stored rows of `keys` that cannot be read to rows/damaged/ (stamped with

@@ -76,6 +76,15 @@ def trial_files(row: dict) -> list[str]:
             and isinstance(row[c], str) and row[c]]
 
 
+def file_intact(folder: Path, row: dict, name: str) -> bool:
+    """Whether the file `name` the row names is in `folder` with the sha256 the row recorded
+    (`files_sha256`; a row that recorded none has no intact file)."""
+    text = row.get("files_sha256")
+    digest = json.loads(text).get(name) if isinstance(text, str) else None
+    return digest is not None and (folder / name).is_file() and \
+        file_sha256(folder / name) == digest
+
+
 def file_sha256(path: Path) -> str:
     digest = hashlib.sha256()
     with open(path, "rb") as f:
