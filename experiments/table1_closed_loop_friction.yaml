@@ -49,6 +49,15 @@ anchors:
   # 0.02 and 0.005 m/s) removed the 15 N impact at the kick and reached 4 of 10 (STC): not
   # declared. 3 mm was set before the look (a round figure well above its 0.17 mm), not tuned
   no_hover: &no_hover {kind: arm_cito, gap_rate: true, hover_gap_m: 0.003}
+  # added on 2026-12-24 (at 5391a7c, before the first run of these columns): the tip starting
+  # on the face, 0.1 mm off it (the task's check needs a start outside the box), where the
+  # base starts it 1 cm off. What it answers: per knot of the open-loop replays (10 goals of
+  # seed 7) the tip's approach, the step before the kick, lands at 9.6-16 N where the plan has
+  # no force, and the box starts 1-2 knots late. Looked at on those goals, closed loop checked
+  # after the first step: STC 7 of 10 against 6 in the same run (mean error 0.040 against
+  # 0.069 rad), CC 3 (2 without, in an earlier run that day); the approach then lands at
+  # 0.5-10 N and the box starts on time. 0.1 mm was set before the look, not tuned
+  on_face: &on_face {replay: *after_first, scene: {arm: {start: {tip_xyz_m: [0.4399, 0.0, 0.05]}}}}
 conditions:        # the base's two columns as they were, then the same with the new rule
   - name: ipopt_stc_gap_rate
     formulation: {kind: arm_cito, gap_rate: true, friction: *stc}
@@ -72,6 +81,14 @@ conditions:        # the base's two columns as they were, then the same with the
     formulation: {<<: *no_hover, friction: *cc}
     solver: *ipopt
     task: {replay: *after_first}
+  - name: ipopt_stc_gap_rate_on_face
+    formulation: {kind: arm_cito, gap_rate: true, friction: *stc}
+    solver: *ipopt
+    task: *on_face
+  - name: ipopt_cc_gap_rate_on_face
+    formulation: {kind: arm_cito, gap_rate: true, friction: *cc}
+    solver: *ipopt
+    task: *on_face
 report:
   layout: closed_loop
   metrics: [replay_success, replay_final_error, closed_loop_success, closed_loop_final_error,
