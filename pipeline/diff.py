@@ -5,7 +5,7 @@ other text, flag or integer column exactly (parameters, the sample, failure reas
 floating-point columns (objective, constraint violation, every task metric, the sample) to a
 relative tolerance (1e-6 by default; two NaNs agree). A reference cell that is empty where the
 fresh one has a value (the reference row predates the column) is not compared and counted. Not compared: times (columns holding
-`time` and ending in `_s`, apart from `time_limit_s`), provenance and bookkeeping (key, git
+`time` and ending in `_s`, apart from `time_limit_s`, and the deadlines met, `CLOCKED`), provenance and bookkeeping (key, git
 commit, versions, CPU, host, date, executor, worker, logs, file names). Trials cut by a
 wall-clock limit on either side (a sandbox timeout, a solver's time limit) and the rows that
 `results/reference/IRREPRODUCIBLE.yaml` lists are left out and listed apart.
@@ -29,9 +29,13 @@ PROVENANCE = frozenset({"key", "date", "executor", "worker", "git_commit", "cpu_
                         "hostname", "code_hash", "solver_log", "trajectory_file", "recording",
                         "files_sha256", "cpu_share"})
 IRREPRODUCIBLE = "IRREPRODUCIBLE.yaml"
+CLOCKED = frozenset({"closed_loop_replans_in_budget", "deadline_misses", "missed_boundaries"})
+
+
 def is_time_column(name: str) -> bool:
-    """Columns that hold a measured duration (s), which no two runs share."""
-    return "time" in name and name.endswith("_s") and name != "time_limit_s"
+    """Columns that hold a measured duration (s), or a count or share of deadlines met
+    (`CLOCKED`), which no two runs share."""
+    return name in CLOCKED or ("time" in name and name.endswith("_s") and name != "time_limit_s")
 
 
 def not_compared(name: str) -> bool:

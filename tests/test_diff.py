@@ -8,7 +8,7 @@ import yaml
 from conftest import DATA, ROOT
 from pipeline.cli import main
 from pipeline.config import load_experiment
-from pipeline.diff import IRREPRODUCIBLE, diff_trials, values_differ
+from pipeline.diff import IRREPRODUCIBLE, diff_trials, not_compared, values_differ
 from pipeline.runner import run_experiment
 from pipeline.store import TABLE
 
@@ -105,3 +105,12 @@ def test_missing_fresh_trials_fail_and_new_conditions_do_not(runs, capsys):
     (12, 12, False), (12, 13, True), (0.0, 1e-300, True), (None, float("nan"), False)])
 def test_cell_comparison(a, b, differ):
     assert values_differ(a, b, 1e-6) is differ
+
+
+@pytest.mark.parametrize("name, compared", [
+    ("wall_time_s", False), ("time_limit_s", True), ("closed_loop_replans_in_budget", False),
+    ("deadline_misses", False), ("closed_loop_replans", True), ("replay_final_error", True)])
+def test_wall_clock_measures_are_not_compared(name, compared):
+    """A share of re-plans solved within their budget moves with the machine's speed, as a
+    time does (a rerun found 1 of 18 against 2 of 18 with every other column equal)."""
+    assert not_compared(name) is not compared
