@@ -58,6 +58,15 @@ anchors:
   # 0.069 rad), CC 3 (2 without, in an earlier run that day); the approach then lands at
   # 0.5-10 N and the box starts on time. 0.1 mm was set before the look, not tuned
   on_face: &on_face {replay: *after_first, scene: {arm: {start: {tip_xyz_m: [0.4399, 0.0, 0.05]}}}}
+  # added on 2026-12-24 (at the commit that adds `no_slip_gap_m`, before the first run of these
+  # columns): no sliding contact, a tip within 3 mm of the face moving with it, from the face.
+  # What it answers: per knot of STC's closed loop from the face (trial 15, 0.20 rad past its
+  # goal) the plan slides the tip along the face 0.14-0.3 mm off it, with no force, at 2-6x
+  # the face's speed, and in those steps MuJoCo's tip presses 0.75-1.4 N and drags the box to
+  # 2-4x the plan's speed. Looked at on 10 goals of seed 7 in one run: closed loop STC 9 of 10
+  # against 7, CC 5 against 3 (open loop 5 and 5 against 2 and 1), 8 plans of 10 passing on
+  # each. 3 mm was set before the look, the no-hover rule's round figure, not tuned
+  no_slip: &no_slip {kind: arm_cito, gap_rate: true, no_slip_gap_m: 0.003}
 conditions:        # the base's two columns as they were, then the same with the new rule
   - name: ipopt_stc_gap_rate
     formulation: {kind: arm_cito, gap_rate: true, friction: *stc}
@@ -87,6 +96,14 @@ conditions:        # the base's two columns as they were, then the same with the
     task: *on_face
   - name: ipopt_cc_gap_rate_on_face
     formulation: {kind: arm_cito, gap_rate: true, friction: *cc}
+    solver: *ipopt
+    task: *on_face
+  - name: ipopt_stc_gap_rate_on_face_no_slip
+    formulation: {<<: *no_slip, friction: *stc}
+    solver: *ipopt
+    task: *on_face
+  - name: ipopt_cc_gap_rate_on_face_no_slip
+    formulation: {<<: *no_slip, friction: *cc}
     solver: *ipopt
     task: *on_face
 report:

@@ -18,13 +18,15 @@ pair at every knot: where an activation STC forces fn_c = 0 it holds trivially, 
 whose trigger is exactly zero (n^T d = 0: a side face, the box at its goal) keeps (2e), i.e.
 counts as active. With `activation.complementarity: replaced` the pairs follow the paper's
 text instead: (2e) is replaced by the on-STCs (5a), (6a), the off-STCs (5b), (6b) are hard, and
-a pair whose triggers are all zero is free of any complementarity row. The tip's centre stays outside the box grown by the tip radius, the link
-frames above the table, the box at its goal at the last knot with its speed (the norm of
-its velocity) within a bound. With `gap_rate` a force also needs the gap not to close over its
-step: fn_{k+1} (phi_k - phi_{k+1}) <= s, the pair's slack. With `landing_speed_mps` v a gap
-closes over a step by at most h v plus what is left of it: phi_k - phi_{k+1} <= h v + phi_{k+1};
-with `hover_gap_m` d the tip is on a face or at least d off it: phi (d - phi) <= s. With `position_update: trapezoidal`
-every position update (the arm's joints and the box's) is q_{k+1} = q_k + h (v_k + v_{k+1}) / 2:
+a pair whose triggers are all zero is free of any complementarity row. The tip's centre
+stays outside the box grown by the tip radius, the link frames above the table, the box at its
+goal at the last knot with its speed (the norm of its velocity) within a bound. With
+`gap_rate` a force also needs the gap not to close over its step: fn_{k+1} (phi_k - phi_{k+1})
+<= s, the pair's slack. With `landing_speed_mps` v a gap closes over a step by at most h v
+plus what is left of it: phi_k - phi_{k+1} <= h v + phi_{k+1}; with `hover_gap_m` d the tip is
+on a face or at least d off it: phi (d - phi) <= s; with `no_slip_gap_m` d a tip within d of a
+face moves with it along the face, (1 - phi / d) |v_slip,t|^2 <= s. With `position_update:
+trapezoidal` every position update (the arm's joints and the box's) is q_{k+1} = q_k + h (v_k + v_{k+1}) / 2:
 under a constant deceleration (Coulomb's support friction) the box's slide is then Coulomb's
 distance, where backward Euler's falls h v0 / 2 short from the speed v0; the arm's follows the
 same rule so that a tip and a face moving together stay together.
@@ -115,6 +117,12 @@ class ArmCitoFormulation(Strict):
         "it, phi (d - phi) <= s (the pair's slack), where a plan that keeps the tip a "
         "fraction of a millimetre off a face it does not push is, to an arm tracking it within "
         "millimetres, pushing it"))
+    no_slip_gap_m: float | None = Field(None, gt=0, description=(
+        "no sliding contact: per pair and knot a tip within this distance d (m) of a face "
+        "moves with the face's point along it, (1 - phi / d) |t . (v_tip - v_point)|^2 <= s "
+        "(t the face's two tangents, the pair's slack in (m/s)^2; free beyond d), where a "
+        "plan that slides the tip along a face it barely touches, with no force, is to an "
+        "arm tracking it within a fraction of a millimetre dragging the box"))
     position_update: Literal["backward_euler", "trapezoidal"] = Field(
         "backward_euler", description=(
             "every position update (arm and box): backward Euler as (2b), q_{k+1} = q_k + h "
@@ -289,6 +297,9 @@ def _add_stage(b: NlpBuilder, cfg: ArmCitoFormulation, scene: ArmScene, h: float
             b.at_most(phi_start - 2 * phi - h * cfg.landing_speed_mps)   # a soft landing
         if cfg.hover_gap_m is not None:
             b.at_most(phi * (cfg.hover_gap_m - phi) - slack)            # on the face or clear
+        if cfg.no_slip_gap_m is not None:
+            slide = ca.dot(t1, slip_velocity) ** 2 + ca.dot(t2, slip_velocity) ** 2
+            b.at_most((1 - phi / cfg.no_slip_gap_m) * slide - slack)    # moves with the face
         if cfg.activation.complementarity == "replaced" and cfg.activation.triggered:
             _add_activation_as_written(b, cfg.activation, normal, goal, qb1, start_box, scene,
                                        phi, fn, slack)
@@ -417,6 +428,8 @@ def label(cfg: ArmCitoFormulation) -> str:
         parts.append(f"landing-{cfg.landing_speed_mps:g}")
     if cfg.hover_gap_m is not None:
         parts.append(f"hover-gap-{cfg.hover_gap_m:g}")
+    if cfg.no_slip_gap_m is not None:
+        parts.append(f"no-slip-gap-{cfg.no_slip_gap_m:g}")
     if cfg.position_update == "trapezoidal":
         parts.append("trapezoidal")
     if cfg.gaps == "explicit":
