@@ -341,12 +341,12 @@ def ways(yaml_paths: list[str]) -> list[Path]:
                                                        for x in (e, stored_rows(e))))))
     (RESULTS / "table1_ways.md").write_text("\n".join(ways_markdown(tables)))
     rows = [r for _, t in tables for r in t]
-    fig, ax = plt.subplots(figsize=(1.9 * max(len(rows), 2) + 2, 3.8))
+    fig, ax = plt.subplots(figsize=(1.1 * max(len(rows), 2) + 2, 4.4))
     x = np.arange(len(rows))
     for j, (key, label) in enumerate(WAYS):
         share = [100 * r[key][0] / max(r[key][1], 1) for r in rows]
         ax.bar(x + (j - 1) * 0.27, share, 0.27, label=label)
-    ax.set_xticks(x, [r["condition"] for r in rows], rotation=15, fontsize=8)
+    ax.set_xticks(x, [r["condition"] for r in rows], rotation=30, ha="right", fontsize=8)
     ax.set_ylabel("goals reached in MuJoCo (%)")
     ax.set_ylim(0, 100)
     ax.legend(fontsize=8)

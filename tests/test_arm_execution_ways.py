@@ -43,3 +43,24 @@ def test_the_three_ways_count_goals_over_all_plans_and_over_the_passing_ones():
     text = "\n".join(ways_markdown([("friction", out)]))
     assert "| friction | ipopt_stc_gap_rate (ipopt_stc) | 2 of 3 | 1 of 2 | 0.08 | 1 of 3 | " \
            "1 of 2 | 0.08 | 3 of 3 | 2 of 2 | 0.02 |" in text
+
+
+def test_a_further_closed_loop_column_of_a_variant_gets_its_own_row_with_its_own_replay():
+    today = load_experiment(ROOT / "table1_friction.yaml")
+    variant = load_experiment(ROOT / "table1_gap_rate_friction.yaml")
+    closed = load_experiment(ROOT / "table1_closed_loop_friction.yaml")
+    trials = [0, 1]
+
+    def rows(condition, **columns):
+        return pd.DataFrame({"condition": condition, "trial": trials, "success": True,
+                             **columns})
+    replay = {"replay_success": [False, False], "replay_final_error": [0.2, 0.2]}
+    out = ways(today, rows("ipopt_stc", **replay), variant, rows("ipopt_stc_gap_rate", **replay),
+               closed, rows("ipopt_stc_gap_rate_on_face", replay_success=[True, False],
+                            replay_final_error=[0.01, 0.1], closed_loop_success=[True, True],
+                            closed_loop_final_error=[0.01, 0.02]))
+    assert [(r["condition"], r["today"]) for r in out] == \
+        [("ipopt_stc_gap_rate_on_face", "ipopt_stc")]
+    assert out[0]["open_today"][:2] == (0, 2)
+    assert out[0]["open_variant"][:2] == (1, 2)           # the column's own plans, open loop
+    assert out[0]["closed_loop"][:2] == (2, 2)

@@ -6,7 +6,10 @@ final error.
 
 A variant condition is paired with today's condition whose formulation and solver are its own
 with the variant's model options at their defaults (`VARIANT_OPTIONS`), and with the
-closed-loop experiment's condition of its own name.
+closed-loop experiment's condition of its own name. The closed-loop experiment's further
+columns of that variant (named after it: `ipopt_stc_gap_rate_on_face` of
+`ipopt_stc_gap_rate`) each get a row of their own, paired with the same today's condition,
+whose open loop with the variant is that column's own replay (its plans, open loop).
 """
 from __future__ import annotations
 
@@ -35,24 +38,29 @@ def reached(rows: pd.DataFrame, prefix: str) -> tuple[int, int, int, int, float]
 
 def ways(today, today_rows: pd.DataFrame, variant, variant_rows: pd.DataFrame, closed,
          closed_rows: pd.DataFrame) -> list[dict]:
-    """Per variant condition with a counterpart in both: its name, today's condition and the
-    three ways' figures (`reached`), each over the trials all three experiments ran."""
+    """Per variant condition with a counterpart in both, and per further closed-loop column
+    of it (see the module's docstring): its name, today's condition and the three ways'
+    figures (`reached`), each over the trials all three experiments ran."""
     out = []
     for c in variant.conditions:
         base = today_of(c, today.conditions)
-        if base is None or c.name not in {k.name for k in closed.conditions}:
+        if base is None:
             continue
-        parts = [today_rows[today_rows.condition == base.name],
-                 variant_rows[variant_rows.condition == c.name],
-                 closed_rows[closed_rows.condition == c.name]]
-        trials = set.intersection(*(set(p.trial) for p in parts))
-        if not trials:
-            continue
-        t, v, cl = (p[p.trial.isin(trials)] for p in parts)
-        out.append({"condition": c.name, "today": base.name,
-                    "open_today": reached(t, "replay"),
-                    "open_variant": reached(v, "replay"),
-                    "closed_loop": reached(cl, "closed_loop")})
+        for k in closed.conditions:
+            if k.name != c.name and not k.name.startswith(c.name + "_"):
+                continue
+            own = closed_rows[closed_rows.condition == k.name]
+            parts = [today_rows[today_rows.condition == base.name],
+                     variant_rows[variant_rows.condition == c.name] if k.name == c.name
+                     else own, own]
+            trials = set.intersection(*(set(p.trial) for p in parts))
+            if not trials:
+                continue
+            t, v, cl = (p[p.trial.isin(trials)] for p in parts)
+            out.append({"condition": k.name, "today": base.name,
+                        "open_today": reached(t, "replay"),
+                        "open_variant": reached(v, "replay"),
+                        "closed_loop": reached(cl, "closed_loop")})
     return out
 
 
