@@ -67,6 +67,16 @@ anchors:
   # against 7, CC 5 against 3 (open loop 5 and 5 against 2 and 1), 8 plans of 10 passing on
   # each. 3 mm was set before the look, the no-hover rule's round figure, not tuned
   no_slip: &no_slip {kind: arm_cito, gap_rate: true, no_slip_gap_m: 0.003}
+  # added on 2026-12-24 (after the no-slip columns' full run at aa40650, before the first run
+  # of these columns): the same with a soft landing, the tip meeting a face at 0.02 m/s at
+  # most (`landing_speed_mps`, the value of the look at the soft landing from 1 cm in
+  # Tried and not adopted). What it answers: per knot of a no-slip miss (trial 5, 0.078 rad
+  # past its goal, reached open loop) the re-plans back the tip off to 3 mm, where sliding is
+  # free, and land it again, 2.5 mm in one step; the landing before the last step presses
+  # 0.66 N where the plan has 0.09 and sends the box to 1.9x the plan's speed, which the
+  # last step does not catch. Looked at on 20 goals of another seed (8) in one run: closed
+  # loop STC 19 of 20 against 16, CC 10 against 3; 16 and 17 plans pass against 18 and 18
+  no_slip_landing: &no_slip_landing {<<: *no_slip, landing_speed_mps: 0.02}
 conditions:        # the base's two columns as they were, then the same with the new rule
   - name: ipopt_stc_gap_rate
     formulation: {kind: arm_cito, gap_rate: true, friction: *stc}
@@ -104,6 +114,14 @@ conditions:        # the base's two columns as they were, then the same with the
     task: *on_face
   - name: ipopt_cc_gap_rate_on_face_no_slip
     formulation: {<<: *no_slip, friction: *cc}
+    solver: *ipopt
+    task: *on_face
+  - name: ipopt_stc_gap_rate_on_face_no_slip_soft_landing
+    formulation: {<<: *no_slip_landing, friction: *stc}
+    solver: *ipopt
+    task: *on_face
+  - name: ipopt_cc_gap_rate_on_face_no_slip_soft_landing
+    formulation: {<<: *no_slip_landing, friction: *cc}
     solver: *ipopt
     task: *on_face
 report:
