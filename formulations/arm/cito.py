@@ -26,10 +26,10 @@ goal at the last knot with its speed (the norm of its velocity) within a bound. 
 plus what is left of it: phi_k - phi_{k+1} <= h v + phi_{k+1}; with `hover_gap_m` d the tip is
 on a face or at least d off it: phi (d - phi) <= s; with `no_slip_gap_m` d a tip within d of a
 face moves with it along the face, (1 - phi / d) |v_slip,t|^2 <= s. With `position_update:
-trapezoidal` every position update (the arm's joints and the box's) is q_{k+1} = q_k + h (v_k + v_{k+1}) / 2:
-under a constant deceleration (Coulomb's support friction) the box's slide is then Coulomb's
-distance, where backward Euler's falls h v0 / 2 short from the speed v0; the arm's follows the
-same rule so that a tip and a face moving together stay together.
+trapezoidal` every position update (the arm's joints and the box's) is q_{k+1} = q_k + h (v_k +
+v_{k+1}) / 2: under a constant deceleration (Coulomb's support friction) the box's slide is
+then Coulomb's distance, where backward Euler's falls h v0 / 2 short from the speed v0; the
+arm's follows the same rule so that a tip and a face moving together stay together.
 
 The explicit form (`gaps: explicit`) writes the same equations for a stage-structured solver:
 knot k+1's velocities are a stage variable v_next, x_{k+1} = (q_k + h v_next, v_next) is the
