@@ -15,6 +15,7 @@ EXPERIMENTS := experiments/qs_planning.yaml experiments/fig3_line.yaml experimen
                experiments/table1_gap_rate_activation.yaml experiments/table1_gap_rate_friction.yaml \
                experiments/table1_gap_rate_snopt_activation.yaml \
                experiments/table1_gap_rate_snopt_friction.yaml \
+               experiments/table1_gap_rate_paper_friction.yaml \
                experiments/table1_trapezoidal_activation.yaml \
                experiments/table1_trapezoidal_friction.yaml \
                experiments/table1_closed_loop_activation.yaml \
@@ -91,6 +92,7 @@ table1-execution: setup           ## why Table 1's plans fail in MuJoCo (the pap
 	@for half in activation friction; do \
 	  for f in execution gap_rate gap_rate_snopt trapezoidal closed_loop; do \
 	    $(PY) -m pipeline run experiments/table1_$${f}_$${half}.yaml $(RUN_FLAGS) || exit 1; done; done
+	$(PY) -m pipeline run experiments/table1_gap_rate_paper_friction.yaml $(RUN_FLAGS)
 	$(PY) -m pipeline.figures execution experiments/table1_execution_activation.yaml experiments/table1_execution_friction.yaml
 	$(PY) -m pipeline.figures ways experiments/table1_contact_activation.yaml experiments/table1_gap_rate_activation.yaml experiments/table1_closed_loop_activation.yaml experiments/table1_friction.yaml experiments/table1_gap_rate_friction.yaml experiments/table1_closed_loop_friction.yaml
 
