@@ -15,6 +15,7 @@ EXPERIMENTS := experiments/qs_planning.yaml experiments/fig3_line.yaml experimen
                experiments/table1_gap_rate_activation.yaml experiments/table1_gap_rate_friction.yaml \
                experiments/table1_gap_rate_snopt_activation.yaml \
                experiments/table1_gap_rate_snopt_friction.yaml \
+               experiments/table1_gap_rate_paper_activation.yaml \
                experiments/table1_gap_rate_paper_friction.yaml \
                experiments/table1_trapezoidal_activation.yaml \
                experiments/table1_trapezoidal_friction.yaml \
@@ -90,9 +91,8 @@ table1-strict: setup              ## Table 1's strict columns: exact-Hessian IPO
 
 table1-execution: setup           ## why Table 1's plans fail in MuJoCo (the paper's IPOPT columns replayed five ways, each without one cause); plans that execute: the gap-rate and trapezoidal variants, closed loop; the three-way table
 	@for half in activation friction; do \
-	  for f in execution gap_rate gap_rate_snopt trapezoidal closed_loop; do \
+	  for f in execution gap_rate gap_rate_snopt gap_rate_paper trapezoidal closed_loop; do \
 	    $(PY) -m pipeline run experiments/table1_$${f}_$${half}.yaml $(RUN_FLAGS) || exit 1; done; done
-	$(PY) -m pipeline run experiments/table1_gap_rate_paper_friction.yaml $(RUN_FLAGS)
 	$(PY) -m pipeline.figures execution experiments/table1_execution_activation.yaml experiments/table1_execution_friction.yaml
 	$(PY) -m pipeline.figures ways experiments/table1_contact_activation.yaml experiments/table1_gap_rate_activation.yaml experiments/table1_closed_loop_activation.yaml experiments/table1_friction.yaml experiments/table1_gap_rate_friction.yaml experiments/table1_closed_loop_friction.yaml
 
