@@ -46,8 +46,9 @@ anchors:
   # force grows to 0.3 N over that coast where the plan has none; the box then coasts 1.16-1.27x
   # the plan's speed. Looked at on 10 goals of seed 7 (checked after the first step): closed
   # loop STC 5 of 10 against 6 without, CC 8 against 3. A soft landing (`landing_speed_mps`
-  # 0.02 and 0.005 m/s) removed the 15 N impact of the approach (the step before the kick) and reached 4 of 10 (STC): not
-  # declared. 3 mm was set before the look (a round figure well above its 0.17 mm), not tuned
+  # 0.02 and 0.005 m/s) removed the 15 N impact of the approach (the step before the kick)
+  # and reached 4 of 10 (STC): not declared. 3 mm was set before the look (a round figure well
+  # above its 0.17 mm), not tuned
   no_hover: &no_hover {kind: arm_cito, gap_rate: true, hover_gap_m: 0.003}
   # added on 2026-12-24 (at 5391a7c, before the first run of these columns): the tip starting
   # on the face, 0.1 mm off it (the task's check needs a start outside the box), where the

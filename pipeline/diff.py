@@ -4,9 +4,10 @@ Rows are paired by (condition, trial). Compared: `status`, `success`, `iteration
 other text, flag or integer column exactly (parameters, the sample, failure reasons);
 floating-point columns (objective, constraint violation, every task metric, the sample) to a
 relative tolerance (1e-6 by default; two NaNs agree). A reference cell that is empty where the
-fresh one has a value (the reference row predates the column) is not compared and counted. Not compared: times (columns holding
-`time` and ending in `_s`, apart from `time_limit_s`, and the deadlines met, `CLOCKED`), provenance and bookkeeping (key, git
-commit, versions, CPU, host, date, executor, worker, logs, file names). Trials cut by a
+fresh one has a value (the reference row predates the column) is not compared and counted.
+Not compared: times (columns holding `time` and ending in `_s`, apart from `time_limit_s`, and
+the deadlines met, `CLOCKED`), provenance and bookkeeping (key, git commit, versions, CPU,
+host, date, executor, worker, logs, file names). Trials cut by a
 wall-clock limit on either side (a sandbox timeout, a solver's time limit) and the rows that
 `results/reference/IRREPRODUCIBLE.yaml` lists are left out and listed apart.
 """
