@@ -62,7 +62,7 @@ def test_the_remaining_guess_is_the_plans_tail_from_the_measured_state(still):
 
 def test_a_replan_from_the_measured_state_keeps_the_box_at_its_goal(still):
     cond, problem, solution, x0, goal = still
-    m, x = closed_loop(cond.task, cond, problem, solution, x0, goal, time.monotonic() + 600)
+    m, x, _ = closed_loop(cond.task, cond, problem, solution, x0, goal, time.monotonic() + 600)
     assert (m["closed_loop_replans"], m["closed_loop_replans_failed"],
             m["closed_loop_replans_cut"]) == (1, 0, 0)
     assert m["closed_loop_success"]
@@ -73,12 +73,13 @@ def test_a_replan_from_the_measured_state_keeps_the_box_at_its_goal(still):
 
 def test_no_replan_past_the_trials_time_limit_and_the_plan_runs_open_loop(still):
     cond, problem, solution, x0, goal = still
-    m, x = closed_loop(cond.task, cond, problem, solution, x0, goal, time.monotonic())
+    m, x, force = closed_loop(cond.task, cond, problem, solution, x0, goal, time.monotonic())
     assert (m["closed_loop_replans"], m["closed_loop_replans_cut"]) == (0, 1)
     assert np.isnan(m["closed_loop_replan_time_median_s"])
     traj = plan(problem, solution)
     open_loop, x_open = arm_pushing.replay(cond.task, cond.task.replay.plant, traj, x0, goal)
     assert x == pytest.approx(x_open)
+    assert force == pytest.approx(open_loop["contact_force"])   # the tip's force, per step
 
 
 def test_until_release_no_replan_once_the_plan_carries_no_more_force(still):
@@ -87,7 +88,7 @@ def test_until_release_no_replan_once_the_plan_carries_no_more_force(still):
     replay = cond.task.replay
     task = cond.task.model_copy(update={"replay": replay.model_copy(update={
         "closed_loop": replay.closed_loop.model_copy(update={"until_release": True})})})
-    m, _ = closed_loop(task, cond, problem, solution, x0, goal, time.monotonic() + 600)
+    m, _, _ = closed_loop(task, cond, problem, solution, x0, goal, time.monotonic() + 600)
     assert (m["closed_loop_replans"], m["closed_loop_replans_cut"]) == (0, 0)
 
 
@@ -143,7 +144,7 @@ def test_a_checked_closed_loop_keeps_the_plan_when_the_replan_fails_the_checks(s
         "success": cond.task.success.model_copy(update={"force_tol_n": 1e-12}),
         "replay": replay.model_copy(update={
             "closed_loop": replay.closed_loop.model_copy(update={"accept": "checked"})})})
-    m, x = closed_loop(task, cond, problem, solution, x0, goal, time.monotonic() + 600)
+    m, x, _ = closed_loop(task, cond, problem, solution, x0, goal, time.monotonic() + 600)
     assert (m["closed_loop_replans"], m["closed_loop_replans_failed"],
             m["closed_loop_replans_rejected"]) == (1, 0, 1)
     assert set(m["closed_loop_rejections"].split(", ")) == {"phantom_force 1", "friction 1", "cone 1"}

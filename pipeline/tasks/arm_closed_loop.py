@@ -96,7 +96,8 @@ def closed_loop(task, condition, problem, solution: np.ndarray, x_init: np.ndarr
     """Track the plan (`problem`'s `solution`) in MuJoCo and re-plan along the way (see the
     module's docstring); `deadline` is the trial's own limit on time.monotonic(),
     `plan_checks(trajectories, result)` the task's checks a re-plan's plan fails, by name.
-    Returns the row's columns and the states at the knots (nx, N+1)."""
+    Returns the row's columns, the states at the knots (nx, N+1) and the tip's mean force on
+    the box over each step (3, N; N, world frame)."""
     cl, params = task.replay.closed_loop, task.replay.plant
     form, settings = condition.formulation, condition.solver
     solver = get_solver(settings.name)
@@ -106,7 +107,7 @@ def closed_loop(task, condition, problem, solution: np.ndarray, x_init: np.ndarr
     release = release_knot(current, len(task.scene.pairs), task.success.force_tol_n)
     times, failed, rejected, cut, after_release = [], 0, 0, 0, 0
     rejections = Counter()
-    states = [plant.state()]
+    states, forces = [plant.state()], []
     for k in range(n):
         if k and k % cl.every_knots == 0 and n - k >= cl.min_knots and not (
                 cl.until_release and k >= release):
@@ -136,6 +137,7 @@ def closed_loop(task, condition, problem, solution: np.ndarray, x_init: np.ndarr
         i = k - start
         plant.track(current["q"][:, i + 1], current["v"][:, i + 1], current["tau"][:, i], h)
         states.append(plant.state())
+        forces.append(plant.take_impulse() / h)
     x = np.array(states).T
     n_box = len(goal)
     err = float(np.linalg.norm(x[12:12 + n_box, -1] - goal))
@@ -154,7 +156,7 @@ def closed_loop(task, condition, problem, solution: np.ndarray, x_init: np.ndarr
             "closed_loop_replan_time_median_s": float(np.median(t)) if t.size else np.nan,
             "closed_loop_replan_time_max_s": float(t.max()) if t.size else np.nan,
             "closed_loop_replans_in_budget": float((t <= budget).mean()) if t.size
-            else np.nan}, x
+            else np.nan}, x, np.array(forces).T
 
 
 CLOSED_LOOP_METRICS = ("closed_loop_success", "closed_loop_final_error", "closed_loop_past_goal",

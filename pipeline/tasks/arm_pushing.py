@@ -381,10 +381,13 @@ def run(condition, sample: dict, time_limit_s: float) -> TrialOutcome:
             metrics.update(cause_row)
             replayed.update(paths)
         if task.replay.closed_loop is not None:
-            loop_row, x = closed_loop(task, condition, problem, res.solution, x_init, goal,
-                                      deadline, partial(plan_reasons, task, goal))
+            loop_row, x, loop_force = closed_loop(task, condition, problem, res.solution,
+                                                  x_init, goal, deadline,
+                                                  partial(plan_reasons, task, goal))
             metrics.update(loop_row)
-            replayed["closed_loop_q_box"] = x[12:12 + len(goal)]
+            replayed.update({"closed_loop_q_box": x[12:12 + len(goal)],
+                             "closed_loop_v_box": x[12 + len(goal):],
+                             "closed_loop_contact_force": loop_force})
     t = np.arange(task.horizon.n + 1) * task.horizon.h
     return TrialOutcome(metrics=metrics, trajectories={
         "time_s": t, **traj, **geo, **replayed, "goal": goal,

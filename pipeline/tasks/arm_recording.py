@@ -9,10 +9,12 @@ Entities (scene frame = the robot's base frame, z up, m; seconds on the timeline
   label), world/goal (the goal: the box's footprint there), per knot; world/replay/arm and
   world/replay/box the MuJoCo replay where the trial has one;
 - series/box/position (x, y; m) or series/box/angle (rad), with the goal's tolerance band,
-  and series/box/speed (m/s or rad/s), per knot, plan and replay; series/gap (m, per pair,
+  and series/box/speed (m/s or rad/s), per knot, plan, replay and closed loop where the trial
+  has them; series/gap (m, per pair,
   with the contact tolerance) per knot;
 - series/torque (N m, one line per joint), series/contact_force (N: the tip's total force on
-  the box, the plan's and the replay's mean over the step), series/normal_force and
+  the box, the plan's, and the replay's and the closed loop's mean over the step),
+  series/normal_force and
   series/tangential_force (N, one line per pair), series/active (per pair, 1 while it
   carries force; pairs/<pair> the same as a state timeline, active or inactive),
   series/slack (the largest of the pairs' and of the friction law's, with their tolerance)
@@ -38,6 +40,7 @@ LONGEST_ARROW_M = 0.08   # the largest force's arrow
 PAIR_COLORS = [[220, 60, 60], [60, 160, 60], [60, 90, 220], [200, 140, 30], [150, 60, 200],
                [40, 170, 170], [120, 120, 120], [230, 100, 160]]
 PLAN, REPLAY = [230, 140, 30], [40, 110, 220, 110]   # the replay translucent over the plan
+CLOSED_LOOP = [60, 170, 90]
 
 
 def blueprint(rotation: bool, box_xyz: np.ndarray | None = None) -> rrb.Blueprint:
@@ -204,6 +207,9 @@ def record_arm(path: Path, recording_id: str, traj: dict[str, np.ndarray],
         _log_bodies(rec, "world/replay", times, traj["replay_skeleton"],
                     traj["replay_box_centre"], traj["replay_box_angle"], side, REPLAY)
         sources.append(("replay", traj["replay_q_box"], traj["replay_v_box"], REPLAY))
+    if "closed_loop_v_box" in traj:
+        sources.append(("closed_loop", traj["closed_loop_q_box"], traj["closed_loop_v_box"],
+                        CLOSED_LOOP))
     goal_tol = (None if task is None else
                 task.success.angle_tol_rad if rotation else task.success.position_tol_m)
     if goal_tol is not None:  # the goal and its tolerance band, per coordinate
@@ -236,6 +242,10 @@ def record_arm(path: Path, recording_id: str, traj: dict[str, np.ndarray],
         log_series(rec, "series/contact_force/replay", steps,
                    np.linalg.norm(traj["replay_contact_force"], axis=0)[None], ["MuJoCo replay"],
                    [REPLAY[:3]], True)
+    if "closed_loop_contact_force" in traj:
+        log_series(rec, "series/contact_force/closed_loop", steps,
+                   np.linalg.norm(traj["closed_loop_contact_force"], axis=0)[None],
+                   ["MuJoCo closed loop"], [CLOSED_LOOP], True)
     force = np.hypot(fn, np.array([np.linalg.norm(traj[f"ft_{c}"], axis=0)
                                    for c in range(n_pairs)]))
     grey = [[90, 90, 90]]
