@@ -333,18 +333,20 @@ def execution(yaml_paths: list[str]) -> list[Path]:
 def ways(yaml_paths: list[str]) -> list[Path]:
     if not yaml_paths or len(yaml_paths) % 3:
         raise SystemExit("ways: give the experiments in threes: today's, the variant's, the "
-                         "closed loop's (one three per Table 1 half)")
+                         "closed loop's or - where none was run (one three per Table 1 half "
+                         "and setup)")
     tables = []
     for i in range(0, len(yaml_paths), 3):
-        exps = [load_experiment(y) for y in yaml_paths[i:i + 3]]
-        tables.append((exps[0].name, execution_ways(*(x for e in exps
-                                                       for x in (e, stored_rows(e))))))
+        exps = [None if y == "-" else load_experiment(y) for y in yaml_paths[i:i + 3]]
+        tables.append((exps[0].name, execution_ways(*(x for e in exps for x in (
+            (None, None) if e is None else (e, stored_rows(e)))))))
     (RESULTS / "table1_ways.md").write_text("\n".join(ways_markdown(tables)))
     rows = [r for _, t in tables for r in t]
-    fig, ax = plt.subplots(figsize=(1.1 * max(len(rows), 2) + 2, 4.4))
+    fig, ax = plt.subplots(figsize=(0.7 * max(len(rows), 2) + 2, 4.8))
     x = np.arange(len(rows))
     for j, (key, label) in enumerate(WAYS):
-        share = [100 * r[key][0] / max(r[key][1], 1) for r in rows]
+        share = [np.nan if r[key] is None else 100 * r[key][0] / max(r[key][1], 1)
+                 for r in rows]
         ax.bar(x + (j - 1) * 0.27, share, 0.27, label=label)
     ax.set_xticks(x, [r["condition"] for r in rows], rotation=30, ha="right", fontsize=8)
     ax.set_ylabel("goals reached in MuJoCo (%)")

@@ -60,7 +60,31 @@ def test_a_further_closed_loop_column_of_a_variant_gets_its_own_row_with_its_own
                             replay_final_error=[0.01, 0.1], closed_loop_success=[True, True],
                             closed_loop_final_error=[0.01, 0.02]))
     assert [(r["condition"], r["today"]) for r in out] == \
-        [("ipopt_stc_gap_rate_on_face", "ipopt_stc")]
-    assert out[0]["open_today"][:2] == (0, 2)
-    assert out[0]["open_variant"][:2] == (1, 2)           # the column's own plans, open loop
-    assert out[0]["closed_loop"][:2] == (2, 2)
+        [("ipopt_stc_gap_rate", "ipopt_stc"), ("ipopt_stc_gap_rate_on_face", "ipopt_stc")]
+    assert out[1]["open_today"][:2] == (0, 2)
+    assert out[1]["open_variant"][:2] == (1, 2)           # the column's own plans, open loop
+    assert out[1]["closed_loop"][:2] == (2, 2)
+
+
+def test_a_variant_column_without_a_closed_loop_of_its_name_gets_a_row_with_it_not_run():
+    """No closed-loop experiment (SNOPT's variant), and one that has only a further column of
+    the variant (the paper setup's): the variant's own column keeps its row, its closed loop
+    not run."""
+    today = load_experiment(ROOT / "table1_friction.yaml")
+    variant = load_experiment(ROOT / "table1_gap_rate_friction.yaml")
+    closed = load_experiment(ROOT / "table1_closed_loop_friction.yaml")
+
+    def rows(condition, **columns):
+        return pd.DataFrame({"condition": condition, "trial": [0, 1], "success": True,
+                             "replay_success": [False, True], "replay_final_error": [0.2, 0.0],
+                             **columns})
+    alone = ways(today, rows("ipopt_stc"), variant, rows("ipopt_stc_gap_rate"))
+    assert [(r["condition"], r["closed_loop"]) for r in alone] == [("ipopt_stc_gap_rate", None)]
+    assert alone[0]["open_variant"][:2] == (1, 2)
+    further = ways(today, rows("ipopt_stc"), variant, rows("ipopt_stc_gap_rate"), closed,
+                   rows("ipopt_stc_gap_rate_on_face", closed_loop_success=[True, True],
+                        closed_loop_final_error=[0.0, 0.0]))
+    assert [(r["condition"], r["closed_loop"] is None) for r in further] == \
+        [("ipopt_stc_gap_rate", True), ("ipopt_stc_gap_rate_on_face", False)]
+    assert "| ipopt_stc_gap_rate (ipopt_stc) | 1 of 2 | 1 of 2 | 0.1 | 1 of 2 | 1 of 2 | 0.1 | " \
+           "not run | – | – |" in "\n".join(ways_markdown([("friction", alone)]))

@@ -9,7 +9,9 @@ with the variant's model options at their defaults (`VARIANT_OPTIONS`), and with
 closed-loop experiment's condition of its own name. The closed-loop experiment's further
 columns of that variant (named after it: `ipopt_stc_gap_rate_on_face` of
 `ipopt_stc_gap_rate`) each get a row of their own, paired with the same today's condition,
-whose open loop with the variant is that column's own replay (its plans, open loop).
+whose open loop with the variant is that column's own replay (its plans, open loop). A
+variant column with no closed-loop rows of its own name (or no closed-loop experiment) gets
+a row with its closed loop not run.
 """
 from __future__ import annotations
 
@@ -36,31 +38,36 @@ def reached(rows: pd.DataFrame, prefix: str) -> tuple[int, int, int, int, float]
             float(np.nanmean(rows[f"{prefix}_final_error"].to_numpy(float))))
 
 
-def ways(today, today_rows: pd.DataFrame, variant, variant_rows: pd.DataFrame, closed,
-         closed_rows: pd.DataFrame) -> list[dict]:
-    """Per variant condition with a counterpart in both, and per further closed-loop column
+def ways(today, today_rows: pd.DataFrame, variant, variant_rows: pd.DataFrame, closed=None,
+         closed_rows: pd.DataFrame | None = None) -> list[dict]:
+    """Per variant condition with a counterpart in today's, and per further closed-loop column
     of it (see the module's docstring): its name, today's condition and the three ways'
-    figures (`reached`), each over the trials all three experiments ran."""
+    figures (`reached`; the closed loop's None where it was not run), each over the trials
+    the experiments it draws on all ran."""
     out = []
+    ran = set() if closed_rows is None else set(closed_rows.condition)
     for c in variant.conditions:
         base = today_of(c, today.conditions)
         if base is None:
             continue
-        for k in closed.conditions:
-            if k.name != c.name and not k.name.startswith(c.name + "_"):
-                continue
-            own = closed_rows[closed_rows.condition == k.name]
-            parts = [today_rows[today_rows.condition == base.name],
-                     variant_rows[variant_rows.condition == c.name] if k.name == c.name
-                     else own, own]
+        todays = today_rows[today_rows.condition == base.name]
+        own = variant_rows[variant_rows.condition == c.name]
+        columns = [k.name for k in (closed.conditions if closed else []) if k.name in ran
+                   and (k.name == c.name or k.name.startswith(c.name + "_"))]
+        if c.name not in columns:
+            columns.insert(0, None)
+        for name in columns:
+            loop = None if name is None else closed_rows[closed_rows.condition == name]
+            parts = [todays, own if name in (None, c.name) else loop]
+            parts += [] if loop is None else [loop]
             trials = set.intersection(*(set(p.trial) for p in parts))
             if not trials:
                 continue
-            t, v, cl = (p[p.trial.isin(trials)] for p in parts)
-            out.append({"condition": k.name, "today": base.name,
+            t, v, *cl = (p[p.trial.isin(trials)] for p in parts)
+            out.append({"condition": name or c.name, "today": base.name,
                         "open_today": reached(t, "replay"),
                         "open_variant": reached(v, "replay"),
-                        "closed_loop": reached(cl, "closed_loop")})
+                        "closed_loop": reached(cl[0], "closed_loop") if cl else None})
     return out
 
 
@@ -80,6 +87,9 @@ def ways_markdown(tables: list[tuple[str, list[dict]]]) -> list[str]:
         for r in rows:
             cells = [title, f"{r['condition']} ({r['today']})"]
             for key, _ in WAYS:
+                if r[key] is None:
+                    cells += ["not run", "–", "–"]
+                    continue
                 hit, n, hit_ok, ok, err = r[key]
                 cells += [f"{hit} of {n}", f"{hit_ok} of {ok}", f"{err:.3g}"]
             lines.append("| " + " | ".join(cells) + " |")
