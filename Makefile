@@ -17,6 +17,7 @@ EXPERIMENTS := experiments/qs_planning.yaml experiments/fig3_line.yaml experimen
                experiments/table1_gap_rate_snopt_friction.yaml \
                experiments/table1_gap_rate_paper_activation.yaml \
                experiments/table1_gap_rate_paper_friction.yaml \
+               experiments/table1_closed_loop_paper_friction.yaml \
                experiments/table1_trapezoidal_activation.yaml \
                experiments/table1_trapezoidal_friction.yaml \
                experiments/table1_closed_loop_activation.yaml \
@@ -89,12 +90,25 @@ table1-strict: setup              ## Table 1's strict columns: exact-Hessian IPO
 	$(PY) -m pipeline run experiments/table1_friction.yaml --only '[!p]*' $(RUN_FLAGS) || exit 1; \
 	echo "make table1-strict: total $$(( $$(date +%s) - start )) s"
 
+# the three-way table's experiments in threes: today's, the variant's, the closed loop's (- where
+# none was run), per Table 1 half and setup (strict IPOPT, strict SNOPT, the paper's)
+WAYS := experiments/table1_contact_activation.yaml experiments/table1_gap_rate_activation.yaml \
+          experiments/table1_closed_loop_activation.yaml \
+        experiments/table1_contact_activation.yaml experiments/table1_gap_rate_snopt_activation.yaml - \
+        experiments/table1_contact_activation.yaml experiments/table1_gap_rate_paper_activation.yaml - \
+        experiments/table1_friction.yaml experiments/table1_gap_rate_friction.yaml \
+          experiments/table1_closed_loop_friction.yaml \
+        experiments/table1_friction.yaml experiments/table1_gap_rate_snopt_friction.yaml - \
+        experiments/table1_friction.yaml experiments/table1_gap_rate_paper_friction.yaml \
+          experiments/table1_closed_loop_paper_friction.yaml
+
 table1-execution: setup           ## why Table 1's plans fail in MuJoCo (the paper's IPOPT columns replayed five ways, each without one cause); plans that execute: the gap-rate and trapezoidal variants, closed loop; the three-way table
 	@for half in activation friction; do \
 	  for f in execution gap_rate gap_rate_snopt gap_rate_paper trapezoidal closed_loop; do \
 	    $(PY) -m pipeline run experiments/table1_$${f}_$${half}.yaml $(RUN_FLAGS) || exit 1; done; done
+	$(PY) -m pipeline run experiments/table1_closed_loop_paper_friction.yaml $(RUN_FLAGS)
 	$(PY) -m pipeline.figures execution experiments/table1_execution_activation.yaml experiments/table1_execution_friction.yaml
-	$(PY) -m pipeline.figures ways experiments/table1_contact_activation.yaml experiments/table1_gap_rate_activation.yaml experiments/table1_closed_loop_activation.yaml experiments/table1_friction.yaml experiments/table1_gap_rate_friction.yaml experiments/table1_closed_loop_friction.yaml
+	$(PY) -m pipeline.figures ways $(WAYS)
 
 table1-start-faces: setup         ## Table 1's translation task with the tip starting beside a side face
 	$(PY) -m pipeline run experiments/table1_start_faces.yaml $(RUN_FLAGS)
@@ -129,7 +143,7 @@ reproduce: setup                  ## every implemented table and figure, then re
 	$(PY) -m pipeline.figures paths fig6 experiments/hw_letters.yaml; \
 	$(PY) -m pipeline.figures camera experiments/hw_camera_study.yaml; \
 	$(PY) -m pipeline.figures execution experiments/table1_execution_activation.yaml experiments/table1_execution_friction.yaml; \
-	$(PY) -m pipeline.figures ways experiments/table1_contact_activation.yaml experiments/table1_gap_rate_activation.yaml experiments/table1_closed_loop_activation.yaml experiments/table1_friction.yaml experiments/table1_gap_rate_friction.yaml experiments/table1_closed_loop_friction.yaml; \
+	$(PY) -m pipeline.figures ways $(WAYS); \
 	$(PY) -m pipeline.summary $(EXPERIMENTS); \
 	echo "make reproduce: total $$(( $$(date +%s) - start )) s"
 
