@@ -110,3 +110,16 @@ def test_retabulate_refuses_uncommitted_code(fresh, tmp_path, monkeypatch):
     monkeypatch.setattr(reference, "uncommitted", lambda paths: " M pipeline/report.py")
     with pytest.raises(ReferenceRefused, match="commit them first"):
         reference.retabulate(PROBE, tmp_path / "ref", allow_dirty=False)
+
+
+TABLE1 = [p for p in SHIPPED if p.name.startswith("table1_")]
+
+
+@pytest.mark.parametrize("folder", TABLE1, ids=[p.name for p in TABLE1])
+def test_every_table1_plan_carries_the_impulse_check(folder):
+    """Every shipped Table 1 trial that returned a plan reports its impulse consistency
+    (pipeline.tasks.arm_impulses); only a trial killed at its time limit has none."""
+    rows = pd.read_parquet(folder / "trials.parquet")
+    assert "impulse_consistent" in rows, "made before the impulse check: rerun it"
+    missing = rows[rows.impulse_consistent.isna() & (rows.status != "timeout")]
+    assert missing.empty, missing[["condition", "trial", "status"]].to_string()
