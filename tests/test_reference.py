@@ -119,7 +119,7 @@ TABLE1 = [p for p in SHIPPED if p.name.startswith("table1_")]
 def test_every_table1_plan_carries_the_impulse_check(folder):
     """Every shipped Table 1 trial that returned a plan reports its impulse consistency
     (pipeline.tasks.arm_impulses); only a trial killed at its time limit has none."""
-    rows = pd.read_parquet(folder / "trials.parquet")
+    rows = load_table(folder)
     assert "impulse_consistent" in rows, "made before the impulse check: rerun it"
     missing = rows[rows.impulse_consistent.isna() & (rows.status != "timeout")]
     assert missing.empty, missing[["condition", "trial", "status"]].to_string()
